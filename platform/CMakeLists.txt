@@ -1,0 +1,7 @@
+# platform: the only code that talks to the OS (files, clock, log sink, threads).
+add_library(t2mx_platform STATIC
+  clock.cc
+  file_mapping.cc
+  log.cc)
+target_link_libraries(t2mx_platform PUBLIC t2mx_core Threads::Threads)
+t2mx_warnings(t2mx_platform)

@@ -1,0 +1,5 @@
+# runtime/motion: the SMPL-X skeleton and the T2M-X motion representation.
+add_library(t2mx_motion STATIC
+  skeleton.cc)
+target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
+t2mx_warnings(t2mx_motion)

@@ -1,0 +1,1 @@
+t2mx_add_test(core_test SOURCES status_test.cc LIBS t2mx_core)

@@ -1,0 +1,89 @@
+#include "runtime/core/status.h"
+#include "runtime/core/result.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <string>
+
+namespace t2mx {
+namespace {
+
+TEST(Status, DefaultIsOkWithEmptyMessage) {
+  Status s;
+  EXPECT_TRUE(s.is_ok());
+  EXPECT_STREQ(s.message(), "");
+  EXPECT_EQ(s.code(), StatusCode::kOk);
+}
+
+TEST(Status, ErrorCarriesCodeAndFormattedMessage) {
+  Status s = Status::error(StatusCode::kInvalidFile, "field %s: %d", "gpt.n_layer", 7);
+  EXPECT_FALSE(s.is_ok());
+  EXPECT_EQ(s.code(), StatusCode::kInvalidFile);
+  EXPECT_STREQ(s.message(), "field gpt.n_layer: 7");
+  EXPECT_STREQ(status_code_name(s.code()), "invalid_file");
+}
+
+TEST(Status, ErrorWithOkCodeBecomesInternal) {
+  EXPECT_EQ(Status::error(StatusCode::kOk, "x").code(), StatusCode::kInternal);
+}
+
+TEST(Status, LongMessageIsTruncatedNotOverflowed) {
+  std::string long_text(1000, 'x');
+  Status s = Status::error(StatusCode::kInternal, "%s", long_text.c_str());
+  EXPECT_EQ(std::strlen(s.message()), Status::kMessageCapacity - 1);
+}
+
+TEST(Status, WithContextPrefixesTheMessage) {
+  Status s = Status::error(StatusCode::kNotFound, "no such key").with_context("file %s", "a.t2mx");
+  EXPECT_STREQ(s.message(), "file a.t2mx: no such key");
+  EXPECT_EQ(s.code(), StatusCode::kNotFound);
+  EXPECT_TRUE(Status::ok().with_context("ignored").is_ok());
+}
+
+Result<int> parse_positive(int x) {
+  if (x <= 0) return Status::error(StatusCode::kOutOfRange, "x=%d", x);
+  return x * 2;
+}
+
+Status use_assign_or_return(int x, int* out) {
+  T2MX_ASSIGN_OR_RETURN(int v, parse_positive(x));
+  *out = v;
+  return Status::ok();
+}
+
+TEST(Result, HoldsValueOrStatus) {
+  Result<int> good = parse_positive(4);
+  ASSERT_TRUE(good.ok());
+  EXPECT_EQ(good.value(), 8);
+  Result<int> bad = parse_positive(-1);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kOutOfRange);
+  EXPECT_STREQ(bad.status().message(), "x=-1");
+}
+
+TEST(Result, AssignOrReturnPropagatesErrors) {
+  int out = 0;
+  EXPECT_TRUE(use_assign_or_return(3, &out).is_ok());
+  EXPECT_EQ(out, 6);
+  Status s = use_assign_or_return(0, &out);
+  EXPECT_EQ(s.code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(out, 6);
+}
+
+TEST(Result, MovesOwningValues) {
+  Result<std::unique_ptr<int>> r(std::make_unique<int>(5));
+  ASSERT_TRUE(r.ok());
+  std::unique_ptr<int> p = std::move(r).value();
+  EXPECT_EQ(*p, 5);
+}
+
+TEST(Result, MadeFromOkStatusIsAnError) {
+  Result<int> r(Status::ok());
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInternal);
+}
+
+}  // namespace
+}  // namespace t2mx

@@ -1,0 +1,58 @@
+#include "platform/file_mapping.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <utility>
+
+namespace t2mx::platform {
+namespace {
+
+std::string temp_path(const char* name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir != nullptr ? dir : "/tmp") + "/t2mx_" + std::to_string(::getpid()) + "_" +
+         name;
+}
+
+TEST(MappedFile, MapsWholeFileAtPageAlignedBase) {
+  std::string path = temp_path("map.bin");
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  const char text[] = "t2mx mapped bytes";
+  std::fwrite(text, 1, sizeof text, f);
+  std::fclose(f);
+
+  Result<MappedFile> mapped = MappedFile::open(path.c_str());
+  ASSERT_TRUE(mapped.ok()) << mapped.status().message();
+  EXPECT_EQ(mapped->size(), sizeof text);
+  EXPECT_EQ(std::memcmp(mapped->data(), text, sizeof text), 0);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(mapped->data()) % 4096, 0u);
+
+  MappedFile moved = std::move(mapped).value();
+  EXPECT_EQ(moved.size(), sizeof text);
+  std::remove(path.c_str());
+}
+
+TEST(MappedFile, MissingFileIsNotFoundAndNamesThePath) {
+  Result<MappedFile> mapped = MappedFile::open("/nonexistent/t2mx/model.t2mx");
+  ASSERT_FALSE(mapped.ok());
+  EXPECT_EQ(mapped.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(std::string(mapped.status().message()).find("/nonexistent/t2mx/model.t2mx"),
+            std::string::npos);
+}
+
+TEST(MappedFile, EmptyFileAndDirectoryAreInvalid) {
+  std::string path = temp_path("empty.bin");
+  std::fclose(std::fopen(path.c_str(), "wb"));
+  EXPECT_EQ(MappedFile::open(path.c_str()).status().code(), StatusCode::kInvalidFile);
+  std::remove(path.c_str());
+  EXPECT_EQ(MappedFile::open("/").status().code(), StatusCode::kInvalidFile);
+  EXPECT_EQ(MappedFile::open(nullptr).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace t2mx::platform
