@@ -4,4 +4,4 @@ add_library(t2mx_platform STATIC
   file_mapping.cc
   log.cc)
 target_link_libraries(t2mx_platform PUBLIC t2mx_core Threads::Threads)
-t2mx_warnings(t2mx_platform)
+t2mx_runtime_library(t2mx_platform)

@@ -1,7 +1,7 @@
 # runtime: the on-device library (no LibTorch). One static library per component folder,
 # all gathered into libt2mx.
 add_library(t2mx_core STATIC core/status.cc)
-t2mx_warnings(t2mx_core)
+t2mx_runtime_library(t2mx_core)
 
 foreach(component model arena kernels text motion rig export gpt vq session)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
