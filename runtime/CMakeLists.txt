@@ -3,7 +3,7 @@
 add_library(t2mx_core STATIC core/status.cc)
 t2mx_runtime_library(t2mx_core)
 
-foreach(component model arena kernels text motion rig export gpt vq session)
+foreach(component model arena kernels text motion rig export gpt vq session capi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
