@@ -1,5 +1,8 @@
 # runtime/motion: the SMPL-X skeleton and the T2M-X motion representation.
 add_library(t2mx_motion STATIC
-  skeleton.cc)
+  skeleton.cc
+  rotation.cc
+  forward_kinematics.cc
+  smplx_sequence.cc)
 target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
 t2mx_runtime_library(t2mx_motion)
