@@ -1,0 +1,11 @@
+# tests/support: helpers shared by every test suite.
+#   t2mx_test_support: AllocationCounter / EXPECT_NO_HEAP_ALLOCATION (allocation_counter.h).
+add_library(t2mx_test_support STATIC
+  allocation_counter.cc
+  heap_interposer_glibc.cc
+  heap_hooks_sanitizer.cc)
+target_link_libraries(t2mx_test_support PUBLIC GTest::gtest)
+t2mx_warnings(t2mx_test_support)
+
+# The counter's own proof: it sees new/malloc/strdup on its thread and nothing else.
+t2mx_add_test(test_support_test SOURCES allocation_counter_test.cc LIBS t2mx_test_support)
