@@ -1,0 +1,8 @@
+# tests/export: file formats (npy/npz, BVH, glTF binary, SMPL-X motion files).
+add_library(t2mx_export_test_support STATIC host_programs.cc)
+target_link_libraries(t2mx_export_test_support PUBLIC GTest::gtest)
+t2mx_warnings(t2mx_export_test_support)
+
+t2mx_add_test(export_test
+  SOURCES npz_test.cc
+  LIBS t2mx_export t2mx_export_test_support ZLIB::ZLIB)
