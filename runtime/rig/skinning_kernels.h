@@ -1,0 +1,40 @@
+// The per-frame arithmetic of the SMPL-X forward pass on caller buffers: blend shapes, pose
+// correctives (fp32 or fp16) and linear blend skinning. No allocation, no error paths: the
+// Rig has verified every index these loops follow, and RigDriver checks the arguments.
+// On x86-64 the hot loops are compiled for AVX-512, AVX2+FMA and baseline, chosen at load
+// time by the CPU (GCC target_clones); aarch64 builds use NEON (fp16 through __fp16).
+#pragma once
+
+#include <cstdint>
+
+#include "runtime/motion/skeleton.h"
+#include "runtime/rig/rig.h"
+
+namespace t2mx::rig {
+
+// Vertices a pose-corrective pass handles at once: its 3 x kCorrectiveChunk float scratch
+// stays in L1 while the 27 value planes stream by.
+constexpr std::uint32_t kCorrectiveChunk = 256;
+
+// vertices[support[i]] += sum_k coefficients[k] * deltas[k][i] for the first `num_coefficients`
+// components (<= basis.num_components). Zero coefficients cost nothing.
+void add_blend_shapes(const BlendShapeView& basis, const float* coefficients,
+                      std::uint32_t num_coefficients, float* vertices);
+
+// The pose feature of one joint: (R - I) in row-major order, SMPL-X's pose_feature entries.
+// Returns false when R is exactly the identity (the corrective adds nothing).
+bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJoint]);
+
+// vertices[support[i]] += value[c][e][i] * feature[e] for one joint's correctives.
+// `scratch` holds 3 * kCorrectiveChunk floats.
+void add_joint_corrective(const JointCorrectiveView& corrective,
+                          const float feature[kCorrectiveFeaturesPerJoint], float* scratch,
+                          float* vertices);
+
+// out[v] = (sum_j w_vj A_j) [rest[v]; 1] for every vertex: `transforms` are the 55 row-major
+// 4x4 skinning transforms (motion::skinning_transforms), weights the rig's CSR skin weights.
+void linear_blend_skinning(const SparseRowsView& weights,
+                           const float transforms[motion::kNumJoints][16], const float* rest,
+                           std::uint32_t num_vertices, float* out);
+
+}  // namespace t2mx::rig

@@ -1,0 +1,9 @@
+# Rig tests: the driver against a double-precision SMPL-X reference, the file format and its
+# verifier, fp16 conversion, and the shipped stand-in rig.
+add_library(t2mx_rig_test_support STATIC random_rig.cc smplx_reference.cc)
+target_link_libraries(t2mx_rig_test_support PUBLIC t2mx_rig_builder Eigen3::Eigen)
+t2mx_warnings(t2mx_rig_test_support)
+
+t2mx_add_test(rig_test
+  SOURCES rig_driver_test.cc
+  LIBS t2mx_rig_test_support)
