@@ -363,7 +363,8 @@ void transpose_layout(const std::uint8_t* src, std::uint8_t* dst,
                       const std::vector<std::int64_t>& shape, std::size_t item_size,
                       std::size_t count, bool to_c) {
   std::size_t rank = shape.size();
-  if (rank <= 1 || count == 0) {
+  if (count == 0) return;
+  if (rank <= 1) {
     std::memcpy(dst, src, count * item_size);
     return;
   }

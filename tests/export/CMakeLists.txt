@@ -4,5 +4,5 @@ target_link_libraries(t2mx_export_test_support PUBLIC GTest::gtest)
 t2mx_warnings(t2mx_export_test_support)
 
 t2mx_add_test(export_test
-  SOURCES npz_test.cc
-  LIBS t2mx_export t2mx_export_test_support ZLIB::ZLIB)
+  SOURCES bvh_test.cc npz_test.cc
+  LIBS t2mx_export t2mx_motion t2mx_export_test_support ZLIB::ZLIB)

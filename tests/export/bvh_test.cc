@@ -1,0 +1,239 @@
+// BVH: what the writer makes reads back equal (hierarchy, offsets, channels, values to the
+// printed precision, rotations and root positions); the reader composes any channel order;
+// malformed files are refused with the line and token at fault.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "runtime/export/bvh.h"
+#include "runtime/motion/rotation.h"
+#include "runtime/motion/skeleton.h"
+#include "tests/export/host_programs.h"
+
+namespace t2mx::exporter {
+namespace {
+
+ExportSkeleton smplx_like_skeleton() {
+  ExportSkeleton s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
+  for (int j = 0; j < motion::kNumJoints; ++j) {
+    s.names.push_back(motion::kSmplxJointNames[j]);
+    s.parents.push_back(motion::kSmplxParents[j]);
+    std::array<float, 3> p = {u(rng), 0.9f + u(rng), u(rng)};
+    if (j > 0) {
+      const auto& parent = s.rest_positions[static_cast<std::size_t>(motion::kSmplxParents[j])];
+      p = {parent[0] + u(rng) * 0.5f, parent[1] + u(rng), parent[2] + u(rng) * 0.5f};
+    }
+    s.rest_positions.push_back(p);
+  }
+  return s;
+}
+
+ExportAnimation random_animation(const ExportSkeleton& s, int frames) {
+  ExportAnimation a;
+  a.fps = 30.0f;
+  a.num_frames = frames;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
+  std::size_t n = s.names.size();
+  a.local_rotations.resize(static_cast<std::size_t>(frames) * n * 9);
+  a.root_translations.resize(static_cast<std::size_t>(frames) * 3);
+  for (int f = 0; f < frames; ++f) {
+    for (std::size_t j = 0; j < n; ++j) {
+      float aa[3] = {u(rng), u(rng), u(rng)};
+      if (f == 1 && j == 2) {  // gimbal lock of Z/X/Y: x = +90 degrees
+        aa[0] = static_cast<float>(M_PI / 2);
+        aa[1] = aa[2] = 0.0f;
+      }
+      motion::axis_angle_to_matrix(aa,
+                                   &a.local_rotations[(static_cast<std::size_t>(f) * n + j) * 9]);
+    }
+    for (int k = 0; k < 3; ++k)
+      a.root_translations[static_cast<std::size_t>(f) * 3 + static_cast<std::size_t>(k)] = u(rng);
+  }
+  return a;
+}
+
+TEST(Bvh, WrittenFileReadsBackWithTheSameHierarchyChannelsAndValues) {
+  ExportSkeleton skeleton = smplx_like_skeleton();
+  ExportAnimation animation = random_animation(skeleton, 4);
+  auto made = make_bvh_motion(skeleton, animation);
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  std::string path = testing::temp_path("motion.bvh");
+  ASSERT_TRUE(write_bvh_file(path.c_str(), *made).is_ok());
+  auto back = read_bvh_file(path.c_str());
+  ASSERT_TRUE(back.ok()) << back.status().message();
+
+  ASSERT_EQ(back->joints.size(), 55u);
+  EXPECT_EQ(back->num_frames, 4);
+  EXPECT_NEAR(back->frame_time, 1.0 / 30.0, 1e-9);
+  for (std::size_t j = 0; j < 55; ++j) {
+    const BvhJoint& a = made->joints[j];
+    const BvhJoint& b = back->joints[j];
+    SCOPED_TRACE(a.name);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.parent, b.parent);
+    EXPECT_EQ(a.channels, b.channels);
+    EXPECT_EQ(a.has_end_site, b.has_end_site);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(a.offset[k], b.offset[k], 5e-7);
+      EXPECT_NEAR(a.end_site[k], b.end_site[k], 5e-7);
+    }
+    // Offsets are the rest pose: joint minus parent, in metres.
+    int sj = motion::find_joint(a.name.c_str());
+    ASSERT_GE(sj, 0);
+    int sp = motion::kSmplxParents[sj];
+    for (std::size_t k = 0; k < 3; ++k) {
+      float expected = skeleton.rest_positions[static_cast<std::size_t>(sj)][k] -
+                       (sp < 0 ? 0.0f : skeleton.rest_positions[static_cast<std::size_t>(sp)][k]);
+      EXPECT_NEAR(b.offset[k], expected, 1e-6);
+    }
+  }
+  EXPECT_EQ(back->joints[0].channels.size(), 6u);
+  EXPECT_EQ(back->channel_count(), 3 + 55 * 3);
+  ASSERT_EQ(back->values.size(), made->values.size());
+  for (std::size_t i = 0; i < made->values.size(); ++i) {
+    ASSERT_NEAR(back->values[i], made->values[i], 0.5e-6 + 1e-9) << "value " << i;
+  }
+  // Printing what was read gives the same text: nothing is lost below the precision.
+  EXPECT_EQ(serialize_bvh(*back), serialize_bvh(*made));
+}
+
+TEST(Bvh, ReadRotationsAndRootPositionsEqualTheAnimation) {
+  ExportSkeleton skeleton = smplx_like_skeleton();
+  ExportAnimation animation = random_animation(skeleton, 3);
+  auto made = make_bvh_motion(skeleton, animation);
+  ASSERT_TRUE(made.ok());
+  std::string text = serialize_bvh(*made);
+  auto back = parse_bvh(text.data(), text.size(), "m.bvh");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  for (int f = 0; f < 3; ++f) {
+    for (int sj = 0; sj < 55; ++sj) {
+      int bj = back->find_joint(motion::kSmplxJointNames[sj]);
+      ASSERT_GE(bj, 0);
+      float r[9];
+      bvh_local_rotation(*back, f, bj, r);
+      const float* expected =
+          &animation
+               .local_rotations[(static_cast<std::size_t>(f) * 55 + static_cast<std::size_t>(sj)) *
+                                9];
+      EXPECT_LT(motion::rotation_angle_between(r, expected), 2e-4f)
+          << "frame " << f << " joint " << sj;
+    }
+    float t[3];
+    bvh_local_translation(*back, f, 0, t);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(t[k],
+                  skeleton.rest_positions[0][k] +
+                      animation.root_translations[static_cast<std::size_t>(f) * 3 + k],
+                  1e-5);
+    }
+  }
+}
+
+TEST(Bvh, CentimetreOptionScalesOffsetsAndPositionsOnly) {
+  ExportSkeleton skeleton = smplx_like_skeleton();
+  ExportAnimation animation = random_animation(skeleton, 1);
+  auto m = make_bvh_motion(skeleton, animation);
+  auto cm = make_bvh_motion(skeleton, animation, BvhWriteOptions{100.0f, 6});
+  ASSERT_TRUE(m.ok() && cm.ok());
+  EXPECT_NEAR(cm->joints[1].offset[1], 100.0f * m->joints[1].offset[1], 1e-4);
+  EXPECT_NEAR(cm->values[1], 100.0 * m->values[1], 1e-4);
+  EXPECT_DOUBLE_EQ(cm->values[5], m->values[5]);  // degrees do not scale
+}
+
+TEST(Bvh, ReaderComposesAnyChannelOrderAndPositionChannelsReplaceTheOffset) {
+  const std::string text =
+      "HIERARCHY\r\nROOT Hips\r\n{\r\n  OFFSET 1 2 3\r\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Xrotation Yrotation Zrotation\r\n  JOINT Spine\r\n  {\r\n    OFFSET 0 10 0\r\n    "
+      "CHANNELS 3 Yrotation Xrotation Zrotation\r\n    End Site\r\n    {\r\n      OFFSET 0 5 "
+      "0\r\n    }\r\n  }\r\n}\r\nMOTION\r\nFrames: 1\r\nFrame Time: 0.0333333\r\n"
+      "5 6 7 30 40 50 10 20 30\r\n";
+  auto m = parse_bvh(text.data(), text.size(), "mixamo.bvh");
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->joints.size(), 2u);
+  EXPECT_EQ(m->joints[1].parent, 0);
+  EXPECT_TRUE(m->joints[1].has_end_site);
+  EXPECT_FLOAT_EQ(m->joints[1].end_site[1], 5.0f);
+  auto axis = [](int k, float degrees, float out[9]) {
+    float aa[3] = {0, 0, 0};
+    aa[k] = degrees * static_cast<float>(M_PI / 180.0);
+    motion::axis_angle_to_matrix(aa, out);
+  };
+  float rx[9], ry[9], rz[9], t1[9], expected[9], r[9];
+  // Root: X then Y then Z listed -> R = Rx Ry Rz.
+  axis(0, 30, rx);
+  axis(1, 40, ry);
+  axis(2, 50, rz);
+  motion::multiply(rx, ry, t1);
+  motion::multiply(t1, rz, expected);
+  bvh_local_rotation(*m, 0, 0, r);
+  EXPECT_LT(motion::rotation_angle_between(r, expected), 1e-5f);
+  // Spine: Y X Z -> R = Ry Rx Rz.
+  axis(1, 10, ry);
+  axis(0, 20, rx);
+  axis(2, 30, rz);
+  motion::multiply(ry, rx, t1);
+  motion::multiply(t1, rz, expected);
+  bvh_local_rotation(*m, 0, 1, r);
+  EXPECT_LT(motion::rotation_angle_between(r, expected), 1e-5f);
+  float t[3];
+  bvh_local_translation(*m, 0, 0, t);
+  EXPECT_EQ(t[0], 5.0f);
+  EXPECT_EQ(t[1], 6.0f);
+  EXPECT_EQ(t[2], 7.0f);
+  bvh_local_translation(*m, 0, 1, t);
+  EXPECT_EQ(t[1], 10.0f);
+}
+
+TEST(Bvh, MalformedFilesAreRejectedWithLineAndToken) {
+  const std::string head =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation Zrotation\n}\n";
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"no hierarchy", "ROOT Hips", "line 1 at 'ROOT': expected 'HIERARCHY'"},
+      {"bad channel",
+       "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Wrotation\n}\n",
+       "line 5 at 'Wrotation': not a channel name"},
+      {"bad offset", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 zero 0\n",
+       "line 4 at 'zero': OFFSET is not a number"},
+      {"unbalanced", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\nMOTION\n",
+       "expected JOINT, End Site or '}'"},
+      {"missing frames", head + "MOTION\nFrame Time: 0.1\n", "expected 'Frames:'"},
+      {"truncated values", head + "MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5\n",
+       "MOTION holds 5 values, Frames 2 x 3 channels need 6 (truncated)"},
+      {"bad value", head + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 x 3\n",
+       "line 10 at 'x': a frame value is not a number"},
+      {"zero frame time", head + "MOTION\nFrames: 1\nFrame Time: 0\n1 2 3\n",
+       "Frame Time is not positive"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    auto r = parse_bvh(c.text.data(), c.text.size(), "bad.bvh");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(std::string(r.status().message()).find(c.expected), std::string::npos)
+        << r.status().message();
+    EXPECT_NE(std::string(r.status().message()).find("bad.bvh"), std::string::npos);
+  }
+}
+
+TEST(Bvh, InvalidSkeletonIsRefusedNamingTheJoint) {
+  ExportSkeleton skeleton = smplx_like_skeleton();
+  skeleton.parents[5] = 9;  // later than the joint itself
+  ExportAnimation animation = random_animation(smplx_like_skeleton(), 1);
+  auto r = make_bvh_motion(skeleton, animation);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(std::string(r.status().message()).find("joint 5 (right_knee): parent 9"),
+            std::string::npos)
+      << r.status().message();
+}
+
+}  // namespace
+}  // namespace t2mx::exporter
