@@ -5,5 +5,5 @@ target_link_libraries(t2mx_rig_test_support PUBLIC t2mx_rig_builder Eigen3::Eige
 t2mx_warnings(t2mx_rig_test_support)
 
 t2mx_add_test(rig_test
-  SOURCES rig_driver_test.cc
+  SOURCES rig_driver_test.cc rig_file_test.cc
   LIBS t2mx_rig_test_support)
