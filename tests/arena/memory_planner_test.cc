@@ -109,6 +109,8 @@ BufferRequest request(std::size_t size, int first_use, int last_use, std::size_t
 TEST(MemoryPlanner, RandomProblemsGiveValidPlans) {
   std::mt19937 rng(20261212);
   double worst_efficiency = 1.0;
+  double efficiency_sum = 0.0;
+  int planned_problems = 0;
   for (int problem = 0; problem < 400; ++problem) {
     const int count = std::uniform_int_distribution<int>(0, 40)(rng);
     const int steps = std::uniform_int_distribution<int>(1, 30)(rng);
@@ -127,9 +129,18 @@ TEST(MemoryPlanner, RandomProblemsGiveValidPlans) {
     ASSERT_TRUE(p.status.is_ok()) << "problem " << problem << ": " << p.status.message();
     ASSERT_TRUE(plan_is_valid(requests, p.offsets, p.summary)) << "problem " << problem;
     worst_efficiency = std::min(worst_efficiency, p.summary.efficiency);
+    if (count > 0) {
+      efficiency_sum += p.summary.efficiency;
+      ++planned_problems;
+    }
   }
-  // Greedy by size is a heuristic, but not a terrible one on random lifetimes.
-  EXPECT_GT(worst_efficiency, 0.5);
+  // Visible in --gtest_output=xml: how close greedy-by-size comes to the lower bound.
+  RecordProperty("worst_efficiency", std::to_string(worst_efficiency));
+  RecordProperty("mean_efficiency", std::to_string(efficiency_sum / planned_problems));
+  // Greedy by size is a heuristic, but close to the bound on random lifetimes (seen: worst 0.80,
+  // mean 0.97); a planner that stopped reusing memory would fall far below these.
+  EXPECT_GT(worst_efficiency, 0.7);
+  EXPECT_GT(efficiency_sum / planned_problems, 0.9);
 }
 
 TEST(MemoryPlanner, PlansAreDeterministic) {

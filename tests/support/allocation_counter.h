@@ -48,7 +48,8 @@ class AllocationCounter {
 }  // namespace t2mx
 
 // Runs the statement(s) and fails the test (non-fatally) if they made any heap allocation on
-// this thread, saying how many and how many bytes.
+// this thread, saying how many and how many bytes. The statements run in their own block:
+// assign results to variables declared before the macro to check them afterwards.
 #define EXPECT_NO_HEAP_ALLOCATION(...) T2MX_NO_HEAP_ALLOCATION_IMPL_(EXPECT_EQ, __VA_ARGS__)
 // As EXPECT_NO_HEAP_ALLOCATION, but returns from the test on failure.
 #define ASSERT_NO_HEAP_ALLOCATION(...) T2MX_NO_HEAP_ALLOCATION_IMPL_(ASSERT_EQ, __VA_ARGS__)

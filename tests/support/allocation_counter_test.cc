@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -133,6 +134,14 @@ TEST(AllocationCounter, StringAndContainerGrowthAreCounted) {
   std::vector<double> values(50);
   escape(values.data());
   EXPECT_EQ(counter.allocations(), 2u);
+}
+
+TEST(AllocationCounter, AllocationsInsideTheCxxRuntimeLibraryAreCounted) {
+  AllocationCounter counter;
+  // libstdc++ builds the exception's message string inside its own shared library.
+  const std::runtime_error error("a message long enough to need the heap");
+  escape(error.what());
+  EXPECT_GE(counter.allocations(), 1u);
 }
 
 TEST(AllocationCounter, OtherThreadsAllocationsAreNotCounted) {
