@@ -4,10 +4,11 @@
 # need LibTorch are added only when T2MX_RUNTIME_ONLY is off.
 include(GoogleTest)
 
-# t2mx_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [TORCH])
+# t2mx_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [HOST_ONLY])
+# HOST_ONLY: the suite tests host tools (converter, training) and is skipped in runtime-only builds.
 function(t2mx_add_test name)
-  cmake_parse_arguments(ARG "TORCH" "" "SOURCES;LIBS" ${ARGN})
-  if(ARG_TORCH AND T2MX_RUNTIME_ONLY)
+  cmake_parse_arguments(ARG "HOST_ONLY" "" "SOURCES;LIBS" ${ARGN})
+  if(ARG_HOST_ONLY AND T2MX_RUNTIME_ONLY)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
