@@ -1,0 +1,44 @@
+# kernels: the runtime's compute. reference/ is the specification (portable C++); x86/ and
+# arm/ are t2mx's own SIMD micro-kernels, each file compiled with its own -m flags so the
+# library still runs on CPUs without them (cpu_features() decides at run time); xnnpack/
+# wraps XNNPACK's operators; dispatch.cc is the one place that chooses.
+add_library(t2mx_kernels STATIC
+  aligned_buffer.cc
+  conv1d_int8.cc
+  cpu_features.cc
+  dispatch.cc
+  int8_layer_core.cc
+  int8_layer_spec.cc
+  kernels.cc
+  linear_int8.cc
+  reference/activations.cc
+  reference/attention_step.cc
+  reference/layer_norm.cc
+  reference/linear_int8.cc
+  reference/lookup.cc
+  reference/quantize_rows.cc
+  reference/softmax.cc
+  reference/upsample.cc
+  xnnpack/qc8_convolution.cc)
+
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(t2mx_kernels PRIVATE
+    x86/int8_gemm_avx2.cc
+    x86/int8_gemm_avx512vnni.cc
+    x86/quantize_rows_avx2.cc)
+  set_source_files_properties(x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*).
+  set_source_files_properties(x86/int8_gemm_avx512vnni.cc
+    PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-Wno-uninitialized;-Wno-maybe-uninitialized")
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  target_sources(t2mx_kernels PRIVATE
+    arm/int8_gemm_neon_dotprod.cc
+    arm/quantize_rows_neon.cc)
+  set_source_files_properties(arm/int8_gemm_neon_dotprod.cc
+    PROPERTIES COMPILE_OPTIONS "-march=armv8.2-a+dotprod")
+endif()
+
+target_link_libraries(t2mx_kernels PUBLIC t2mx_core t2mx_platform t2mx::xnnpack)
+t2mx_runtime_library(t2mx_kernels)
