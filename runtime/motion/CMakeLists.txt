@@ -3,6 +3,13 @@ add_library(t2mx_motion STATIC
   skeleton.cc
   rotation.cc
   forward_kinematics.cc
-  smplx_sequence.cc)
+  smplx_sequence.cc
+  body_feature.cc
+  feature_encoder.cc
+  motion_assembler.cc
+  root_integrator.cc
+  humanml3d.cc
+  mirror.cc
+  resample.cc)
 target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
 t2mx_runtime_library(t2mx_motion)

@@ -1,0 +1,8 @@
+# Motion representation tests and the motion benchmark.
+add_library(t2mx_motion_fixtures STATIC motion_fixtures.cc)
+target_link_libraries(t2mx_motion_fixtures PUBLIC t2mx_motion)
+t2mx_warnings(t2mx_motion_fixtures)
+
+t2mx_add_test(motion_test
+  SOURCES rotation_test.cc forward_kinematics_test.cc
+  LIBS t2mx_motion_fixtures t2mx_motion)
