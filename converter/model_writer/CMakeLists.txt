@@ -1,0 +1,8 @@
+# t2mx_model_writer: builds .t2mx files from plain C++ structs (the schema's object API) and
+# float weights. No LibTorch: used by tests that also run on aarch64 under QEMU.
+add_library(t2mx_model_writer STATIC
+  example_model.cc
+  model_serializer.cc
+  tensor_builders.cc)
+target_link_libraries(t2mx_model_writer PUBLIC t2mx_core t2mx_model t2mx_schema_t2mx_model)
+t2mx_warnings(t2mx_model_writer)

@@ -1,0 +1,65 @@
+// ModelT -> bytes (flatbuffers object API Pack, which honours force_align: 64) -> file.
+#include "converter/model_writer/model_serializer.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "runtime/model/model_version.h"
+
+namespace t2mx::converter {
+
+std::vector<std::uint8_t> serialize_model(const fb::ModelT& model) {
+  if (model.version == nullptr)
+    throw std::invalid_argument(
+        "serialize_model: model.version is unset (current_schema_version())");
+  flatbuffers::FlatBufferBuilder builder(1 << 20);
+  // Defaults are written too, so that file_size is present and can be patched in place.
+  builder.ForceDefaults(true);
+  auto root = fb::Model::Pack(builder, &model);
+  fb::FinishModelBuffer(builder, root);
+  std::vector<std::uint8_t> bytes(builder.GetBufferPointer(),
+                                  builder.GetBufferPointer() + builder.GetSize());
+  // (The generated code has no mutators; Table::SetField is what they would call.)
+  auto* root_table = flatbuffers::GetMutableRoot<flatbuffers::Table>(bytes.data());
+  if (!root_table->SetField<std::uint64_t>(fb::Model::VT_FILE_SIZE, bytes.size(), 0))
+    throw std::logic_error("serialize_model: file_size field not written");
+  return bytes;
+}
+
+std::unique_ptr<fb::SchemaVersion> current_schema_version() {
+  return std::make_unique<fb::SchemaVersion>(model::kSchemaMajor, model::kSchemaMinor);
+}
+
+Status write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(temp.c_str(), "wb");
+  if (f == nullptr)
+    return Status::error(StatusCode::kIoError, "%s: cannot create: %s", temp.c_str(),
+                         std::strerror(errno));
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !flushed || !closed) {
+    const int err = errno;
+    std::remove(temp.c_str());
+    return Status::error(StatusCode::kIoError, "%s: write failed: %s", temp.c_str(),
+                         std::strerror(err));
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(temp.c_str());
+    return Status::error(StatusCode::kIoError, "%s: rename failed: %s", path.c_str(),
+                         std::strerror(err));
+  }
+  return Status::ok();
+}
+
+Status write_model_file(const std::string& path, const fb::ModelT& model) {
+  return write_file_atomically(path, serialize_model(model));
+}
+
+}  // namespace t2mx::converter

@@ -1,0 +1,135 @@
+// Semantic check of the GPT: configuration, condition and body-token inputs, base blocks,
+// and each branch (unique name, a modality the file has, blocks, ln_f, head [K + 1, E]).
+#include <cstring>
+
+#include "runtime/model/verify_context.h"
+
+namespace t2mx::model {
+namespace {
+
+Status verify_body_token_input(VerifyContext& ctx, const fb::Gpt& gpt, const fb::Modality& body) {
+  const std::uint32_t e = gpt.embed_dim();
+  auto present = [&](const char* name, const void* field) -> Status {
+    if (field == nullptr) return Status::ok();
+    auto f = ctx.path.field(name);
+    return ctx.fail("present, but body_token_input is %s",
+                    fb::EnumNameBodyTokenInput(gpt.body_token_input()));
+  };
+  switch (gpt.body_token_input()) {
+    case fb::BodyTokenInput::CODEBOOK_PROJECTION: {
+      T2MX_RETURN_IF_ERROR(present("token_embedding", gpt.token_embedding()));
+      {
+        auto f = ctx.path.field("code_projection");
+        T2MX_RETURN_IF_ERROR(
+            check_linear(ctx, gpt.code_projection(), e, body.code_dim(), BiasRule::kOptional));
+      }
+      {
+        auto f = ctx.path.field("end_embedding");
+        T2MX_RETURN_IF_ERROR(check_tensor(ctx, gpt.end_embedding(), kFloatDTypes, {e}));
+      }
+      auto f = ctx.path.field("pad_embedding");
+      return check_tensor(ctx, gpt.pad_embedding(), kFloatDTypes, {e});
+    }
+    case fb::BodyTokenInput::EMBEDDING_TABLE: {
+      T2MX_RETURN_IF_ERROR(present("code_projection", gpt.code_projection()));
+      T2MX_RETURN_IF_ERROR(present("end_embedding", gpt.end_embedding()));
+      T2MX_RETURN_IF_ERROR(present("pad_embedding", gpt.pad_embedding()));
+      auto f = ctx.path.field("token_embedding");
+      return check_tensor(ctx, gpt.token_embedding(), kWeightDTypes, {body.codebook_size() + 2, e});
+    }
+  }
+  auto f = ctx.path.field("body_token_input");
+  return ctx.unknown_enum("BodyTokenInput", static_cast<int>(gpt.body_token_input()));
+}
+
+Status verify_branch(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt,
+                     flatbuffers::uoffset_t index) {
+  auto scope = ctx.path.field("branches");
+  auto at = ctx.path.index(index);
+  const fb::GptBranch& branch = *gpt.branches()->Get(index);
+  {
+    auto f = ctx.path.field("name");
+    if (branch.name()->size() == 0) return ctx.fail("empty");
+    for (flatbuffers::uoffset_t j = 0; j < index; ++j) {
+      const flatbuffers::String* other = gpt.branches()->Get(j)->name();
+      if (other->size() == branch.name()->size() &&
+          std::memcmp(other->data(), branch.name()->data(), other->size()) == 0)
+        return ctx.fail("'%s' repeats branches[%u]", branch.name()->c_str(), j);
+    }
+  }
+  const fb::Modality* modality = find_modality(model, branch.modality());
+  if (modality == nullptr) {
+    auto f = ctx.path.field("modality");
+    if (static_cast<int>(branch.modality()) < 0 ||
+        static_cast<int>(branch.modality()) > static_cast<int>(fb::ModalityKind::MAX))
+      return ctx.unknown_enum("ModalityKind", static_cast<int>(branch.modality()));
+    return ctx.fail("%s, but the file has no such modality",
+                    fb::EnumNameModalityKind(branch.modality()));
+  }
+  T2MX_RETURN_IF_ERROR(check_blocks(ctx, "blocks", branch.blocks(), gpt.embed_dim(), gpt.ff_dim()));
+  {
+    auto f = ctx.path.field("ln_f");
+    T2MX_RETURN_IF_ERROR(check_layer_norm(ctx, branch.ln_f(), gpt.embed_dim()));
+  }
+  auto f = ctx.path.field("head");
+  return check_linear(ctx, branch.head(), modality->codebook_size() + 1, gpt.embed_dim(),
+                      BiasRule::kNone);
+}
+
+}  // namespace
+
+Status verify_gpt(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt) {
+  auto scope = ctx.path.field("gpt");
+  const std::pair<const char*, std::uint32_t> sizes[] = {
+      {"embed_dim", gpt.embed_dim()}, {"num_heads", gpt.num_heads()}, {"ff_dim", gpt.ff_dim()}};
+  for (const auto& [name, value] : sizes) {
+    if (value == 0) {
+      auto f = ctx.path.field(name);
+      return ctx.fail("0, expected >= 1");
+    }
+  }
+  if (gpt.embed_dim() % gpt.num_heads() != 0) {
+    auto f = ctx.path.field("num_heads");
+    return ctx.fail("%u does not divide embed_dim %u", gpt.num_heads(), gpt.embed_dim());
+  }
+  T2MX_RETURN_IF_ERROR(check_activation(ctx, gpt.activation()));
+  if (gpt.block_size() < static_cast<std::uint64_t>(model.max_tokens()) + 1) {
+    auto f = ctx.path.field("block_size");
+    return ctx.fail("%u, expected >= max_tokens + 1 = %llu", gpt.block_size(),
+                    static_cast<unsigned long long>(model.max_tokens()) + 1);
+  }
+  if (gpt.positional_encoding() != fb::PositionalEncoding::SINUSOIDAL) {
+    auto f = ctx.path.field("positional_encoding");
+    return ctx.unknown_enum("PositionalEncoding", static_cast<int>(gpt.positional_encoding()));
+  }
+  const std::uint32_t text_dim = model.text_encoder()->embed_dim();
+  if (gpt.cond_dim() != text_dim) {
+    auto f = ctx.path.field("cond_dim");
+    return ctx.fail("%u, expected text_encoder.embed_dim %u", gpt.cond_dim(), text_dim);
+  }
+  {
+    auto f = ctx.path.field("cond_projection");
+    T2MX_RETURN_IF_ERROR(check_linear(ctx, gpt.cond_projection(), gpt.embed_dim(), gpt.cond_dim(),
+                                      BiasRule::kOptional));
+  }
+  const fb::Modality* body = find_modality(model, fb::ModalityKind::BODY);
+  T2MX_RETURN_IF_ERROR(verify_body_token_input(ctx, gpt, *body));
+  T2MX_RETURN_IF_ERROR(
+      check_blocks(ctx, "base_blocks", gpt.base_blocks(), gpt.embed_dim(), gpt.ff_dim()));
+  if (gpt.branches()->size() == 0) {
+    auto f = ctx.path.field("branches");
+    return ctx.fail("empty, expected at least a body branch");
+  }
+  bool has_body_branch = false;
+  for (flatbuffers::uoffset_t i = 0; i < gpt.branches()->size(); ++i) {
+    T2MX_RETURN_IF_ERROR(verify_branch(ctx, model, gpt, i));
+    has_body_branch |= gpt.branches()->Get(i)->modality() == fb::ModalityKind::BODY;
+  }
+  if (!has_body_branch) {
+    auto f = ctx.path.field("branches");
+    return ctx.fail("no BODY branch (the body tokens drive the GPT)");
+  }
+  return Status::ok();
+}
+
+}  // namespace t2mx::model

@@ -1,0 +1,298 @@
+// Semantic checks of the schema's building blocks: tensors (dtype, shape, size, alignment,
+// scales), activation quantization, Linear, Conv1d, LayerNorm and transformer blocks.
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+#include "runtime/model/model_version.h"
+#include "runtime/model/tensor_view.h"
+#include "runtime/model/verify_context.h"
+
+namespace t2mx::model {
+namespace {
+
+constexpr std::size_t kWeightAlignment = 64;
+constexpr std::uint32_t kMaxRank = 4;
+
+// "[a,b,c]" into `out` (truncated to `capacity`).
+void format_shape(char* out, std::size_t capacity, const std::uint32_t* dims, std::size_t rank) {
+  std::size_t used = 0;
+  auto put = [&](const char* format, unsigned long value) {
+    if (used + 1 >= capacity) return;
+    int n = std::snprintf(out + used, capacity - used, format, value);
+    if (n > 0) used = std::min(capacity - 1, used + static_cast<std::size_t>(n));
+  };
+  out[0] = '\0';
+  put("[", 0);
+  for (std::size_t i = 0; i < rank; ++i) put(i == 0 ? "%lu" : ",%lu", dims[i]);
+  put("]", 0);
+}
+
+const char* quant_kind_name(fb::ActivationQuantKind kind) {
+  switch (kind) {
+    case fb::ActivationQuantKind::FLOAT:
+      return "FLOAT";
+    case fb::ActivationQuantKind::STATIC_PER_TENSOR:
+      return "STATIC_PER_TENSOR";
+    case fb::ActivationQuantKind::DYNAMIC_PER_ROW:
+      return "DYNAMIC_PER_ROW";
+  }
+  return "unknown";
+}
+
+fb::ActivationQuantKind kind_of(const fb::ActivationQuant* q) {
+  return q == nullptr ? fb::ActivationQuantKind::FLOAT : q->kind();
+}
+
+// One ActivationQuant: known kind, allowed here, STATIC scale/zero point in range.
+Status check_activation_quant(VerifyContext& ctx, const char* field, const fb::ActivationQuant* q,
+                              bool int8_layer, bool is_input) {
+  auto scope = ctx.path.field(field);
+  const fb::ActivationQuantKind kind = kind_of(q);
+  if (static_cast<int>(kind) > static_cast<int>(fb::ActivationQuantKind::MAX) ||
+      static_cast<int>(kind) < 0)
+    return ctx.unknown_enum("ActivationQuantKind", static_cast<int>(kind));
+  if (!int8_layer && kind != fb::ActivationQuantKind::FLOAT)
+    return ctx.fail("%s, but the weight is float (a float layer takes and gives FLOAT)",
+                    quant_kind_name(kind));
+  if (int8_layer && is_input && kind == fb::ActivationQuantKind::FLOAT)
+    return ctx.fail("FLOAT, but an int8 layer needs STATIC_PER_TENSOR or DYNAMIC_PER_ROW input");
+  if (!is_input && kind == fb::ActivationQuantKind::DYNAMIC_PER_ROW)
+    return ctx.fail("DYNAMIC_PER_ROW is only valid for a layer's input");
+  if (kind == fb::ActivationQuantKind::STATIC_PER_TENSOR) {
+    if (!std::isfinite(q->scale()) || q->scale() <= 0.0f)
+      return ctx.fail("scale %g, expected finite and > 0", static_cast<double>(q->scale()));
+    if (q->zero_point() < -128 || q->zero_point() > 127)
+      return ctx.fail("zero_point %d, expected -128..127", q->zero_point());
+  } else if (q != nullptr && q->zero_point() != 0) {
+    return ctx.fail("zero_point %d with %s, expected 0", q->zero_point(), quant_kind_name(kind));
+  }
+  return Status::ok();
+}
+
+// Weight, bias and quantizations shared by Linear and Conv1d.
+template <typename Layer>
+Status check_weighted_layer(VerifyContext& ctx, const Layer* layer,
+                            std::initializer_list<std::uint32_t> weight_shape, BiasRule bias) {
+  if (layer == nullptr) return ctx.fail("missing");
+  {
+    auto scope = ctx.path.field("weight");
+    T2MX_RETURN_IF_ERROR(check_tensor(ctx, layer->weight(), kWeightDTypes, weight_shape, 0));
+  }
+  const bool int8_layer = layer->weight()->dtype() == fb::DType::INT8;
+  T2MX_RETURN_IF_ERROR(
+      check_activation_quant(ctx, "input_quant", layer->input_quant(), int8_layer, true));
+  T2MX_RETURN_IF_ERROR(
+      check_activation_quant(ctx, "output_quant", layer->output_quant(), int8_layer, false));
+  auto scope = ctx.path.field("bias");
+  if (layer->bias() == nullptr) return Status::ok();
+  if (bias == BiasRule::kNone) return ctx.fail("present, but this layer has no bias");
+  const bool int32_bias =
+      int8_layer && kind_of(layer->input_quant()) == fb::ActivationQuantKind::STATIC_PER_TENSOR;
+  return check_tensor(ctx, layer->bias(), int32_bias ? dtypes({fb::DType::INT32}) : kFp32Only,
+                      {*weight_shape.begin()});
+}
+
+}  // namespace
+
+Status VerifyContext::fail(const char* format, ...) {
+  char detail[Status::kMessageCapacity];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(detail, sizeof detail, format, args);
+  va_end(args);
+  return Status::error(StatusCode::kInvalidFile, "%s: %s", path.c_str(), detail);
+}
+
+Status VerifyContext::unknown_enum(const char* enum_name, int value) {
+  if (file_minor > kSchemaMinor)
+    return Status::error(StatusCode::kUnsupportedVersion,
+                         "%s: %s value %d is newer than this reader (file minor %u > %u)",
+                         path.c_str(), enum_name, value, file_minor, kSchemaMinor);
+  return fail("unknown %s value %d", enum_name, value);
+}
+
+Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allowed,
+                    std::initializer_list<std::uint32_t> expected, std::uint32_t int8_axis) {
+  if (tensor == nullptr) return ctx.fail("missing");
+  const fb::DType dtype = tensor->dtype();
+  if (dtype_size(dtype) == 0) return ctx.unknown_enum("DType", static_cast<int>(dtype));
+  if ((allowed & (1u << static_cast<int>(dtype))) == 0) {
+    char names[64] = {};
+    std::size_t used = 0;
+    for (int d = 0; d <= static_cast<int>(fb::DType::MAX); ++d) {
+      if ((allowed & (1u << d)) == 0) continue;
+      int n = std::snprintf(names + used, sizeof names - used, "%s%s", used ? "," : "",
+                            dtype_name(static_cast<fb::DType>(d)));
+      if (n > 0) used += static_cast<std::size_t>(n);
+      if (used >= sizeof names) break;
+    }
+    return ctx.fail("dtype %s, expected %s", dtype_name(dtype), names);
+  }
+  const auto* shape = tensor->shape();
+  const std::size_t rank = shape->size();
+  bool same = rank == expected.size();
+  for (std::size_t i = 0; same && i < rank; ++i) same = shape->Get(i) == expected.begin()[i];
+  if (!same) {
+    char got[96], want[96];
+    format_shape(got, sizeof got, shape->data(), rank < 8 ? rank : 8);
+    format_shape(want, sizeof want, expected.begin(), expected.size());
+    return ctx.fail("shape %s, expected %s", got, want);
+  }
+  if (rank == 0 || rank > kMaxRank) return ctx.fail("rank %zu, expected 1..%u", rank, kMaxRank);
+  // Sizes from the configuration are uint32; a product of up to 4 can overflow 64 bits.
+  std::uint64_t bytes = dtype_size(dtype);
+  for (std::size_t i = 0; i < rank; ++i) {
+    if (__builtin_mul_overflow(bytes, static_cast<std::uint64_t>(shape->Get(i)), &bytes))
+      return ctx.fail("shape overflows 64 bits");
+  }
+  const std::uint64_t have = tensor->data()->size();
+  if (have != bytes)
+    return ctx.fail("data has %llu bytes, shape needs %llu", static_cast<unsigned long long>(have),
+                    static_cast<unsigned long long>(bytes));
+  const auto address = reinterpret_cast<std::uintptr_t>(tensor->data()->data());
+  if (address % kWeightAlignment != 0)
+    return ctx.fail("data at file offset %zu is not %zu-byte aligned",
+                    static_cast<std::size_t>(tensor->data()->data() - ctx.base), kWeightAlignment);
+  const auto* scales = tensor->scales();
+  const std::size_t num_scales = scales == nullptr ? 0 : scales->size();
+  if (dtype != fb::DType::INT8) {
+    if (num_scales != 0) {
+      auto scope = ctx.path.field("scales");
+      return ctx.fail("%zu entries, but only int8 tensors have scales", num_scales);
+    }
+    return Status::ok();
+  }
+  if (tensor->quant_axis() != int8_axis) {
+    auto scope = ctx.path.field("quant_axis");
+    return ctx.fail("%u, expected %u", tensor->quant_axis(), int8_axis);
+  }
+  auto scope = ctx.path.field("scales");
+  if (num_scales != shape->Get(int8_axis))
+    return ctx.fail("%zu entries, expected %u (shape[%u])", num_scales, shape->Get(int8_axis),
+                    int8_axis);
+  for (std::size_t i = 0; i < num_scales; ++i) {
+    const float s = scales->Get(static_cast<flatbuffers::uoffset_t>(i));
+    if (!std::isfinite(s) || s <= 0.0f) {
+      auto index = ctx.path.index(i);
+      return ctx.fail("%g, expected finite and > 0", static_cast<double>(s));
+    }
+  }
+  return Status::ok();
+}
+
+Status check_fp32_values(VerifyContext& ctx, const fb::Tensor* tensor, bool positive) {
+  const TensorView v = view_of(tensor);
+  const float* values = v.as<float>();
+  for (std::size_t i = 0; i < v.elements(); ++i) {
+    if (!std::isfinite(values[i]) || (positive && values[i] <= 0.0f)) {
+      auto index = ctx.path.index(i);
+      return ctx.fail("%g, expected finite%s", static_cast<double>(values[i]),
+                      positive ? " and > 0" : "");
+    }
+  }
+  return Status::ok();
+}
+
+Status check_linear(VerifyContext& ctx, const fb::Linear* layer, std::uint32_t out,
+                    std::uint32_t in, BiasRule bias) {
+  return check_weighted_layer(ctx, layer, {out, in}, bias);
+}
+
+Status check_conv1d(VerifyContext& ctx, const fb::Conv1d* layer, std::uint32_t out,
+                    std::uint32_t in, std::uint32_t kernel, std::uint32_t dilation) {
+  T2MX_RETURN_IF_ERROR(check_weighted_layer(ctx, layer, {out, in, kernel}, BiasRule::kOptional));
+  if (layer->stride() != 1) {
+    auto scope = ctx.path.field("stride");
+    return ctx.fail("%u, expected 1", layer->stride());
+  }
+  if (layer->dilation() != dilation) {
+    auto scope = ctx.path.field("dilation");
+    return ctx.fail("%u, expected %u", layer->dilation(), dilation);
+  }
+  const std::uint64_t padding = static_cast<std::uint64_t>(dilation) * (kernel - 1) / 2;
+  if (layer->padding() != padding) {
+    auto scope = ctx.path.field("padding");
+    return ctx.fail("%u, expected %llu (dilation * (kernel - 1) / 2)", layer->padding(),
+                    static_cast<unsigned long long>(padding));
+  }
+  return Status::ok();
+}
+
+Status check_layer_norm(VerifyContext& ctx, const fb::LayerNorm* ln, std::uint32_t dim) {
+  if (ln == nullptr) return ctx.fail("missing");
+  {
+    auto scope = ctx.path.field("weight");
+    T2MX_RETURN_IF_ERROR(check_tensor(ctx, ln->weight(), kFp32Only, {dim}));
+  }
+  {
+    auto scope = ctx.path.field("bias");
+    T2MX_RETURN_IF_ERROR(check_tensor(ctx, ln->bias(), kFp32Only, {dim}));
+  }
+  if (!std::isfinite(ln->epsilon()) || ln->epsilon() <= 0.0f) {
+    auto scope = ctx.path.field("epsilon");
+    return ctx.fail("%g, expected finite and > 0", static_cast<double>(ln->epsilon()));
+  }
+  return Status::ok();
+}
+
+Status check_transformer_block(VerifyContext& ctx, const fb::TransformerBlock* block,
+                               std::uint32_t width, std::uint32_t ff_dim) {
+  {
+    auto scope = ctx.path.field("ln1");
+    T2MX_RETURN_IF_ERROR(check_layer_norm(ctx, block->ln1(), width));
+  }
+  {
+    auto scope = ctx.path.field("attn");
+    const fb::Attention* attn = block->attn();
+    const std::pair<const char*, const fb::Linear*> projections[] = {{"query", attn->query()},
+                                                                     {"key", attn->key()},
+                                                                     {"value", attn->value()},
+                                                                     {"out", attn->out()}};
+    for (const auto& [name, layer] : projections) {
+      auto inner = ctx.path.field(name);
+      T2MX_RETURN_IF_ERROR(check_linear(ctx, layer, width, width, BiasRule::kOptional));
+    }
+  }
+  {
+    auto scope = ctx.path.field("ln2");
+    T2MX_RETURN_IF_ERROR(check_layer_norm(ctx, block->ln2(), width));
+  }
+  auto scope = ctx.path.field("mlp");
+  {
+    auto inner = ctx.path.field("fc");
+    T2MX_RETURN_IF_ERROR(check_linear(ctx, block->mlp()->fc(), ff_dim, width, BiasRule::kOptional));
+  }
+  auto inner = ctx.path.field("proj");
+  return check_linear(ctx, block->mlp()->proj(), width, ff_dim, BiasRule::kOptional);
+}
+
+Status check_blocks(VerifyContext& ctx, const char* field,
+                    const flatbuffers::Vector<flatbuffers::Offset<fb::TransformerBlock>>* blocks,
+                    std::uint32_t width, std::uint32_t ff_dim) {
+  auto scope = ctx.path.field(field);
+  if (blocks->size() == 0) return ctx.fail("empty, expected at least one block");
+  for (flatbuffers::uoffset_t i = 0; i < blocks->size(); ++i) {
+    auto index = ctx.path.index(i);
+    T2MX_RETURN_IF_ERROR(check_transformer_block(ctx, blocks->Get(i), width, ff_dim));
+  }
+  return Status::ok();
+}
+
+Status check_activation(VerifyContext& ctx, fb::Activation activation) {
+  auto scope = ctx.path.field("activation");
+  if (static_cast<int>(activation) < 0 ||
+      static_cast<int>(activation) > static_cast<int>(fb::Activation::MAX))
+    return ctx.unknown_enum("Activation", static_cast<int>(activation));
+  return Status::ok();
+}
+
+const fb::Modality* find_modality(const fb::Model& model, fb::ModalityKind kind) {
+  for (const fb::Modality* m : *model.modalities())
+    if (m->kind() == kind) return m;
+  return nullptr;
+}
+
+}  // namespace t2mx::model

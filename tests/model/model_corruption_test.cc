@@ -1,0 +1,295 @@
+// The loader against damaged and inconsistent files: a table of corruptions (each its own
+// expected code and message naming the field), a truncation sweep, a misaligned base, version
+// rules, and seeded random byte flips that must never crash (run under ASan/UBSan and QEMU).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "converter/model_writer/tensor_builders.h"
+#include "runtime/model/model.h"
+#include "tests/model/model_test_support.h"
+
+namespace t2mx::model {
+namespace {
+
+using testing::AlignedBytes;
+
+struct Corruption {
+  const char* name;
+  std::function<void(fb::ModelT&)> edit_model;                 // applied before serializing
+  std::function<void(std::vector<std::uint8_t>&)> edit_bytes;  // applied after
+  StatusCode code;
+  const char* message;  // must appear in the Status message
+};
+
+std::uint32_t read_u32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  std::uint32_t v;
+  std::memcpy(&v, b.data() + at, 4);
+  return v;
+}
+void write_u32(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
+  std::memcpy(b.data() + at, &v, 4);
+}
+
+// Byte offset of the root table's vtable entry for field `index`.
+std::size_t root_vtable_entry(const std::vector<std::uint8_t>& b, int index) {
+  const std::uint32_t root = read_u32(b, 0);
+  std::int32_t to_vtable;
+  std::memcpy(&to_vtable, b.data() + root, 4);
+  return static_cast<std::size_t>(static_cast<std::int64_t>(root) - to_vtable) + 4 + 2 * index;
+}
+
+// Offset of the text tokenizer's vocab vector (its length prefix) in a good file.
+std::size_t vocab_vector_offset(const std::vector<std::uint8_t>& b) {
+  AlignedBytes aligned(b);
+  const auto* vocab = fb::GetModel(aligned.data())->text_encoder()->tokenizer()->vocab();
+  return static_cast<std::size_t>(reinterpret_cast<const std::uint8_t*>(vocab) - aligned.data());
+}
+
+// The same flatbuffer with 8 bytes inserted after the header: every offset stays valid (all
+// are relative, and 8-byte scalars stay 8-aligned) but every weight buffer moves off 64.
+void shift_body_by_8(std::vector<std::uint8_t>& b) {
+  const std::uint32_t root = read_u32(b, 0);
+  b.insert(b.begin() + 8, 8, 0);
+  write_u32(b, 0, root + 8);
+  flatbuffers::GetMutableRoot<flatbuffers::Table>(b.data())->SetField<std::uint64_t>(
+      fb::Model::VT_FILE_SIZE, b.size(), 0);
+}
+
+fb::TransformerBlockT& gpt_block(fb::ModelT& m, int branch, int block) {
+  return *m.gpt->branches[branch]->blocks[block];
+}
+
+const Corruption kCorruptions[] = {
+    {"WrongIdentifier", nullptr, [](auto& b) { std::memcpy(b.data() + 4, "T2MZ", 4); },
+     StatusCode::kInvalidFile, "file identifier: 'T2MZ', expected 'T2MX'"},
+    {"ShorterThanHeader", nullptr, [](auto& b) { b.resize(6); }, StatusCode::kInvalidFile,
+     "file: 6 bytes, shorter than the 8-byte flatbuffer header"},
+    {"FlippedRootOffset", nullptr, [](auto& b) { b[3] ^= 0x40; }, StatusCode::kInvalidFile,
+     "header: root table damaged"},
+    {"BytesAppended", nullptr, [](auto& b) { b.insert(b.end(), 64, 0); }, StatusCode::kInvalidFile,
+     "recorded, but the file has"},
+    {"FutureMajorVersion", [](fb::ModelT& m) { *m.version = fb::SchemaVersion(2, 0); }, nullptr,
+     StatusCode::kUnsupportedVersion, "version: 2.0, this runtime reads 1.x"},
+    {"RequiredFieldRemovedFromRootTable", nullptr,
+     [](auto& b) {
+       const std::size_t entry = root_vtable_entry(b, 7);  // text_encoder
+       b[entry] = 0;
+       b[entry + 1] = 0;
+     },
+     StatusCode::kInvalidFile, "flatbuffers verification failed"},
+    {"VectorLengthPastTheEnd", nullptr,
+     [](auto& b) { write_u32(b, vocab_vector_offset(b), 0x00ffffff); }, StatusCode::kInvalidFile,
+     "flatbuffers verification failed"},
+    {"MisalignedWeightBuffers", nullptr, shift_body_by_8, StatusCode::kInvalidFile,
+     "modalities[0].mean: data at file offset"},
+    {"InconsistentShape",
+     [](fb::ModelT& m) {
+       *gpt_block(m, 1, 0).attn->query->weight =
+           converter::quantize_per_channel(std::vector<float>(32 * 31, 0.5f), {32, 31}, 0);
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.branches[1].blocks[0].attn.query.weight: shape [32,31], expected [32,32]"},
+    {"DataShorterThanShape",
+     [](fb::ModelT& m) { m.gpt->branches[0]->head->weight->data.pop_back(); }, nullptr,
+     StatusCode::kInvalidFile,
+     "gpt.branches[0].head.weight: data has 1055 bytes, shape needs 1056"},
+    {"NanScale",
+     [](fb::ModelT& m) {
+       m.text_encoder->blocks[1]->mlp->fc->weight->scales[3] =
+           std::numeric_limits<float>::quiet_NaN();
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.blocks[1].mlp.fc.weight.scales[3]: nan, expected finite and > 0"},
+    {"NegativeStaticActivationScale",
+     [](fb::ModelT& m) { m.gpt->base_blocks[1]->attn->key->input_quant->scale = -1.0f; }, nullptr,
+     StatusCode::kInvalidFile, "gpt.base_blocks[1].attn.key.input_quant: scale -1"},
+    {"ZeroStd", [](fb::ModelT& m) { std::memset(m.modalities[2]->std->data.data() + 16, 0, 4); },
+     nullptr, StatusCode::kInvalidFile, "modalities[2].std[4]: 0, expected finite and > 0"},
+    {"WrongFeatureDim", [](fb::ModelT& m) { m.modalities[1]->feature_dim = 181; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[1].feature_dim: 181, expected 180 for HAND"},
+    {"SegmentsLeaveAGap", [](fb::ModelT& m) { m.modalities[0]->segments[2]->offset += 1; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[0].segments[2]: 'velocities' starts at 68, expected 67"},
+    {"DecoderDilationMismatch",
+     [](fb::ModelT& m) { m.modalities[0]->decoder->stages[0]->res_blocks[1]->conv1->dilation = 9; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].decoder.stages[0].res_blocks[1].conv1.dilation: 9, expected 3"},
+    {"HeadWithBias",
+     [](fb::ModelT& m) {
+       m.gpt->branches[2]->head->bias =
+           std::make_unique<fb::TensorT>(converter::float_tensor(std::vector<float>(33), {33}));
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.branches[2].head.bias: present, but this layer has no bias"},
+    {"DuplicateBranchName", [](fb::ModelT& m) { m.gpt->branches[2]->name = "body"; }, nullptr,
+     StatusCode::kInvalidFile, "gpt.branches[2].name: 'body' repeats branches[0]"},
+    {"BranchWithoutItsModality", [](fb::ModelT& m) { m.modalities.pop_back(); }, nullptr,
+     StatusCode::kInvalidFile, "gpt.branches[2].modality: FACE, but the file has no such modality"},
+    {"MergeMissingFromVocab", [](fb::ModelT& m) { m.text_encoder->tokenizer->vocab[515] = "zz"; },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.tokenizer.vocab[515]: is not merges[3] joined"},
+    {"Int8LayerWithFloatInput",
+     [](fb::ModelT& m) {
+       m.text_encoder->blocks[0]->attn->query->input_quant->kind = fb::ActivationQuantKind::FLOAT;
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.blocks[0].attn.query.input_quant: FLOAT, but an int8 layer needs"},
+    {"Int32BiasWithDynamicInput",
+     [](fb::ModelT& m) { m.text_encoder->blocks[0]->attn->out->bias->dtype = fb::DType::INT32; },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.blocks[0].attn.out.bias: dtype int32, expected fp32"},
+    {"UnknownDType",
+     [](fb::ModelT& m) { m.gpt->cond_projection->weight->dtype = static_cast<fb::DType>(9); },
+     nullptr, StatusCode::kInvalidFile, "gpt.cond_projection.weight: unknown DType value 9"},
+    {"UnknownDTypeFromNewerMinor",
+     [](fb::ModelT& m) {
+       *m.version = fb::SchemaVersion(1, 3);
+       m.gpt->cond_projection->weight->dtype = static_cast<fb::DType>(9);
+     },
+     nullptr, StatusCode::kUnsupportedVersion,
+     "gpt.cond_projection.weight: DType value 9 is newer than this reader (file minor 3 > 0)"},
+    {"PadTokenNotEndPlusOne", [](fb::ModelT& m) { m.pad_token = 40; }, nullptr,
+     StatusCode::kInvalidFile, "pad_token: 40, expected end_token + 1 = 33"},
+    {"EndTokenNotCodebookSize",
+     [](fb::ModelT& m) {
+       m.end_token = 31;
+       m.pad_token = 32;
+     },
+     nullptr, StatusCode::kInvalidFile, "modalities[0].codebook_size: 32, expected end_token 31"},
+    {"BlockSizeTooSmall", [](fb::ModelT& m) { m.gpt->block_size = 100; }, nullptr,
+     StatusCode::kInvalidFile, "gpt.block_size: 100, expected >= max_tokens + 1 = 129"},
+    {"CodebookShapeDisagreesWithCodeDim", [](fb::ModelT& m) { m.modalities[1]->code_dim = 8; },
+     nullptr, StatusCode::kInvalidFile, "modalities[1].codebook: shape [32,16], expected [32,8]"},
+    {"DownsamplingNotAPowerOfTwo", [](fb::ModelT& m) { m.downsampling = 3; }, nullptr,
+     StatusCode::kInvalidFile, "downsampling: 3, expected a power of two"},
+    {"DecoderStagesDisagreeWithDownsampling", [](fb::ModelT& m) { m.downsampling = 8; }, nullptr,
+     StatusCode::kInvalidFile,
+     "modalities[0].decoder.down_t: 2, expected 2^down_t == downsampling 8"},
+    {"LayerNormOfWrongWidth",
+     [](fb::ModelT& m) {
+       m.gpt->base_blocks[1]->ln2 =
+           converter::make_layer_norm(std::vector<float>(31, 1.0f), std::vector<float>(31, 0.0f));
+     },
+     nullptr, StatusCode::kInvalidFile, "gpt.base_blocks[1].ln2.weight: shape [31], expected [32]"},
+    {"HeadsDoNotDivideWidth", [](fb::ModelT& m) { m.text_encoder->num_heads = 3; }, nullptr,
+     StatusCode::kInvalidFile, "text_encoder.num_heads: 3 does not divide width 32"},
+    {"CanonicalJointOffsetsOfWrongLength",
+     [](fb::ModelT& m) { m.canonical_joint_offsets.assign(10, 0.1f); }, nullptr,
+     StatusCode::kInvalidFile, "canonical_joint_offsets: 10 values, expected 165"},
+    {"SymmetricDecoderWithLookahead",
+     [](fb::ModelT& m) { m.modalities[2]->decoder->lookahead_frames = 2; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[2].decoder.lookahead_frames: 2 with SYMMETRIC padding"},
+    {"ConvPaddingInconsistent",
+     [](fb::ModelT& m) { m.modalities[1]->decoder->conv_out->padding = 0; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[1].decoder.conv_out.padding: 0, expected 1"},
+};
+
+void PrintTo(const Corruption& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class CorruptModel : public ::testing::TestWithParam<Corruption> {};
+
+TEST_P(CorruptModel, IsRejectedWithItsCodeAndFieldName) {
+  const Corruption& c = GetParam();
+  auto model = testing::tiny_model(11);
+  if (c.edit_model) c.edit_model(*model);
+  auto bytes = converter::serialize_model(*model);
+  if (c.edit_bytes) c.edit_bytes(bytes);
+  AlignedBytes aligned(bytes);
+  auto loaded = Model::load_from_bytes(aligned.data(), aligned.size());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().code(), c.code) << loaded.status().message();
+  EXPECT_NE(std::string(loaded.status().message()).find(c.message), std::string::npos)
+      << "message: " << loaded.status().message() << "\nexpected to contain: " << c.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, CorruptModel, ::testing::ValuesIn(kCorruptions),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ModelLoader, UncorruptedFixtureLoads) {
+  const auto bytes = testing::tiny_model_bytes(11);
+  AlignedBytes aligned(bytes);
+  auto loaded = Model::load_from_bytes(aligned.data(), aligned.size());
+  EXPECT_TRUE(loaded.ok()) << loaded.status().message();
+}
+
+TEST(ModelLoader, MisalignedBaseAddressIsRejectedAsABadArgument) {
+  const auto bytes = testing::tiny_model_bytes(1);
+  AlignedBytes shifted(bytes, 1);
+  auto loaded = Model::load_from_bytes(shifted.data(), shifted.size());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(loaded.status().message()).find("not 64-byte aligned"), std::string::npos);
+}
+
+TEST(ModelLoader, NullBytesAreABadArgument) {
+  auto loaded = Model::load_from_bytes(nullptr, 100);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ModelLoader, NewerMinorVersionOfTheSameMajorLoads) {
+  auto model = testing::tiny_model(1);
+  *model->version = fb::SchemaVersion(1, 9);
+  const auto bytes = converter::serialize_model(*model);
+  AlignedBytes aligned(bytes);
+  auto loaded = Model::load_from_bytes(aligned.data(), aligned.size());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded->version().minor(), 9);
+}
+
+TEST(ModelLoader, TruncationAtAnyLengthIsRejected) {
+  const auto bytes = testing::tiny_model_bytes(1);
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n < 256; ++n) lengths.push_back(n);
+  for (std::size_t n = 256; n < bytes.size(); n += bytes.size() / 300) lengths.push_back(n);
+  for (std::size_t n = bytes.size() - 64; n < bytes.size(); ++n) lengths.push_back(n);
+  for (std::size_t n : lengths) {
+    std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+    AlignedBytes aligned(cut);
+    auto loaded = Model::load_from_bytes(aligned.data(), n);
+    ASSERT_FALSE(loaded.ok()) << "truncated to " << n << " of " << bytes.size() << " bytes";
+    EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidFile) << n;
+    EXPECT_GT(std::strlen(loaded.status().message()), 10u) << n;
+  }
+}
+
+TEST(ModelLoader, RandomByteFlipsNeverCrash) {
+  const auto bytes = testing::tiny_model_bytes(1);
+  std::uint64_t state = 0x5eed;
+  auto next = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 33;
+  };
+  int rejected = 0, accepted = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<std::uint8_t> damaged = bytes;
+    const int flips = 1 + static_cast<int>(next() % 4);
+    // Half the trials aim at the first 4 KiB, where the root table and vtables live.
+    const std::size_t range =
+        trial % 2 ? damaged.size() : std::min<std::size_t>(4096, damaged.size());
+    for (int f = 0; f < flips; ++f)
+      damaged[next() % range] ^= static_cast<std::uint8_t>(1u << (next() % 8));
+    AlignedBytes aligned(damaged);
+    auto loaded = Model::load_from_bytes(aligned.data(), aligned.size());
+    if (loaded.ok()) {
+      ++accepted;  // a flip inside weight values is a valid (different) model
+      continue;
+    }
+    ++rejected;
+    const StatusCode code = loaded.status().code();
+    EXPECT_TRUE(code == StatusCode::kInvalidFile || code == StatusCode::kUnsupportedVersion)
+        << loaded.status().message();
+    EXPECT_GT(std::strlen(loaded.status().message()), 10u);
+  }
+  EXPECT_GT(rejected, 20);
+  EXPECT_GT(accepted, 0);
+}
+
+}  // namespace
+}  // namespace t2mx::model
