@@ -10,56 +10,15 @@
 #include "runtime/export/bvh.h"
 #include "runtime/motion/rotation.h"
 #include "runtime/motion/skeleton.h"
+#include "tests/export/fixtures.h"
 #include "tests/export/host_programs.h"
 
 namespace t2mx::exporter {
 namespace {
 
-ExportSkeleton smplx_like_skeleton() {
-  ExportSkeleton s;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
-  for (int j = 0; j < motion::kNumJoints; ++j) {
-    s.names.push_back(motion::kSmplxJointNames[j]);
-    s.parents.push_back(motion::kSmplxParents[j]);
-    std::array<float, 3> p = {u(rng), 0.9f + u(rng), u(rng)};
-    if (j > 0) {
-      const auto& parent = s.rest_positions[static_cast<std::size_t>(motion::kSmplxParents[j])];
-      p = {parent[0] + u(rng) * 0.5f, parent[1] + u(rng), parent[2] + u(rng) * 0.5f};
-    }
-    s.rest_positions.push_back(p);
-  }
-  return s;
-}
-
-ExportAnimation random_animation(const ExportSkeleton& s, int frames) {
-  ExportAnimation a;
-  a.fps = 30.0f;
-  a.num_frames = frames;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
-  std::size_t n = s.names.size();
-  a.local_rotations.resize(static_cast<std::size_t>(frames) * n * 9);
-  a.root_translations.resize(static_cast<std::size_t>(frames) * 3);
-  for (int f = 0; f < frames; ++f) {
-    for (std::size_t j = 0; j < n; ++j) {
-      float aa[3] = {u(rng), u(rng), u(rng)};
-      if (f == 1 && j == 2) {  // gimbal lock of Z/X/Y: x = +90 degrees
-        aa[0] = static_cast<float>(M_PI / 2);
-        aa[1] = aa[2] = 0.0f;
-      }
-      motion::axis_angle_to_matrix(aa,
-                                   &a.local_rotations[(static_cast<std::size_t>(f) * n + j) * 9]);
-    }
-    for (int k = 0; k < 3; ++k)
-      a.root_translations[static_cast<std::size_t>(f) * 3 + static_cast<std::size_t>(k)] = u(rng);
-  }
-  return a;
-}
-
 TEST(Bvh, WrittenFileReadsBackWithTheSameHierarchyChannelsAndValues) {
-  ExportSkeleton skeleton = smplx_like_skeleton();
-  ExportAnimation animation = random_animation(skeleton, 4);
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, 4);
   auto made = make_bvh_motion(skeleton, animation);
   ASSERT_TRUE(made.ok()) << made.status().message();
   std::string path = testing::temp_path("motion.bvh");
@@ -103,8 +62,8 @@ TEST(Bvh, WrittenFileReadsBackWithTheSameHierarchyChannelsAndValues) {
 }
 
 TEST(Bvh, ReadRotationsAndRootPositionsEqualTheAnimation) {
-  ExportSkeleton skeleton = smplx_like_skeleton();
-  ExportAnimation animation = random_animation(skeleton, 3);
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, 3);
   auto made = make_bvh_motion(skeleton, animation);
   ASSERT_TRUE(made.ok());
   std::string text = serialize_bvh(*made);
@@ -135,8 +94,8 @@ TEST(Bvh, ReadRotationsAndRootPositionsEqualTheAnimation) {
 }
 
 TEST(Bvh, CentimetreOptionScalesOffsetsAndPositionsOnly) {
-  ExportSkeleton skeleton = smplx_like_skeleton();
-  ExportAnimation animation = random_animation(skeleton, 1);
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, 1);
   auto m = make_bvh_motion(skeleton, animation);
   auto cm = make_bvh_motion(skeleton, animation, BvhWriteOptions{100.0f, 6});
   ASSERT_TRUE(m.ok() && cm.ok());
@@ -225,9 +184,9 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndToken) {
 }
 
 TEST(Bvh, InvalidSkeletonIsRefusedNamingTheJoint) {
-  ExportSkeleton skeleton = smplx_like_skeleton();
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
   skeleton.parents[5] = 9;  // later than the joint itself
-  ExportAnimation animation = random_animation(smplx_like_skeleton(), 1);
+  ExportAnimation animation = testing::random_animation(testing::smplx_like_skeleton(), 1);
   auto r = make_bvh_motion(skeleton, animation);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(std::string(r.status().message()).find("joint 5 (right_knee): parent 9"),

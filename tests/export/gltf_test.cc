@@ -1,0 +1,217 @@
+// glTF binary: the Khronos validator reports 0 errors for a skinned, animated mesh with
+// morph targets (and for a skeleton alone), and the fields read back out of the file
+// (joint tree, inverse bind matrices, mesh, keys, rotations, root translation, morph
+// weights) equal the inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "runtime/export/gltf.h"
+#include "runtime/motion/rotation.h"
+#include "tests/export/fixtures.h"
+#include "tests/export/host_programs.h"
+
+namespace t2mx::exporter {
+namespace {
+
+// The validator script's output, split into lines of words.
+struct ValidatorReport {
+  int exit_code = -1;
+  std::string raw;
+  std::vector<std::vector<std::string>> lines;
+
+  // Lines whose first word is `key`.
+  std::vector<std::vector<std::string>> all(const std::string& key) const {
+    std::vector<std::vector<std::string>> out;
+    for (const auto& l : lines) {
+      if (!l.empty() && l[0] == key) out.push_back(l);
+    }
+    return out;
+  }
+  int number(const std::string& key) const {
+    auto l = all(key);
+    return l.empty() || l[0].size() < 2 ? -1 : std::atoi(l[0][1].c_str());
+  }
+};
+
+std::string source_dir() {
+  // ctest sets T2MX_SOURCE_DIR; a direct run falls back to where this file was built from.
+  const char* dir = std::getenv("T2MX_SOURCE_DIR");
+  return dir != nullptr ? dir : T2MX_EXPORT_TEST_SOURCE_DIR;
+}
+
+bool validator_available(std::string* why) {
+  if (testing::run_host_command("node --version").exit_code != 0) {
+    *why = "node is not on PATH";
+    return false;
+  }
+  std::string package = source_dir() + "/.tools/node_modules/gltf-validator/index.js";
+  if (testing::run_host_command("test -f " + package).exit_code != 0) {
+    *why = "gltf-validator is not installed at " + package + " (scripts/install-deps.sh)";
+    return false;
+  }
+  return true;
+}
+
+ValidatorReport validate(const std::string& glb_path) {
+  ValidatorReport report;
+  auto run = testing::run_host_command("T2MX_SOURCE_DIR=" + source_dir() + " node " + source_dir() +
+                                       "/tests/export/validate_glb.js " + glb_path);
+  report.exit_code = run.exit_code;
+  report.raw = run.output;
+  std::istringstream in(run.output);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    std::string word;
+    while (words >> word) w.push_back(word);
+    report.lines.push_back(w);
+  }
+  return report;
+}
+
+float f(const std::string& s) {
+  return std::strtof(s.c_str(), nullptr);
+}
+
+TEST(Gltf, SkinnedAnimatedMeshWithMorphTargetsPassesTheValidatorAndReadsBackEqual) {
+  std::string why;
+  if (!validator_available(&why)) GTEST_SKIP() << why;
+  const int frames = 4, targets = 3;
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, frames);
+  ExportMesh mesh = testing::bone_triangle_mesh(skeleton, targets, frames);
+  std::string path = testing::temp_path("avatar.glb");
+  Status written = write_glb_file(path.c_str(), skeleton, animation, &mesh);
+  ASSERT_TRUE(written.is_ok()) << written.message();
+
+  ValidatorReport report = validate(path);
+  ASSERT_EQ(report.exit_code, 0) << report.raw;
+  EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
+  EXPECT_EQ(report.number("numWarnings"), 0) << report.raw;
+
+  auto joints = report.all("joint");
+  ASSERT_EQ(joints.size(), 55u) << report.raw;
+  auto ibms = report.all("ibm");
+  ASSERT_EQ(ibms.size(), 55u);
+  for (std::size_t j = 0; j < 55; ++j) {
+    SCOPED_TRACE(skeleton.names[j]);
+    ASSERT_EQ(joints[j].size(), 6u);
+    EXPECT_EQ(joints[j][2], skeleton.names[j]);
+    int parent = skeleton.parents[j];
+    for (std::size_t k = 0; k < 3; ++k) {
+      float expected =
+          skeleton.rest_positions[j][k] -
+          (parent < 0 ? 0.0f : skeleton.rest_positions[static_cast<std::size_t>(parent)][k]);
+      EXPECT_NEAR(f(joints[j][3 + k]), expected, 1e-6f);
+      EXPECT_NEAR(f(ibms[j][2 + k]), -skeleton.rest_positions[j][k], 1e-6f);
+    }
+  }
+  auto mesh_line = report.all("mesh");
+  ASSERT_EQ(mesh_line.size(), 1u);
+  EXPECT_EQ(mesh_line[0][1], std::to_string(mesh.num_vertices()));
+  EXPECT_EQ(mesh_line[0][2], std::to_string(mesh.indices.size()));
+  ASSERT_EQ(mesh_line[0].size(), 4u + targets);
+  EXPECT_EQ(mesh_line[0][4], "expression0");
+  EXPECT_EQ(mesh_line[0][6], "expression2");
+  for (const auto& p : report.all("position")) {
+    std::size_t i = static_cast<std::size_t>(std::atoi(p[1].c_str()));
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(f(p[2 + k]), mesh.positions[i * 3 + k]);
+  }
+
+  auto keys = report.all("keys");
+  ASSERT_EQ(keys.size(), 1u);
+  EXPECT_EQ(keys[0][1], std::to_string(frames));
+  EXPECT_NEAR(f(keys[0][2]), (frames - 1) / 30.0f, 1e-6f);
+
+  auto rotations = report.all("rotation");
+  ASSERT_EQ(rotations.size(), 55u * frames);
+  for (const auto& r : rotations) {
+    std::size_t node = static_cast<std::size_t>(std::atoi(r[1].c_str()));
+    std::size_t frame = static_cast<std::size_t>(std::atoi(r[2].c_str()));
+    motion::Quat q{f(r[6]), f(r[3]), f(r[4]), f(r[5])};
+    float m[9];
+    motion::quat_to_matrix(q, m);
+    EXPECT_LT(
+        motion::rotation_angle_between(m, &animation.local_rotations[(frame * 55 + node) * 9]),
+        1e-4f)
+        << "node " << node << " frame " << frame;
+  }
+  auto translations = report.all("translation");
+  ASSERT_EQ(translations.size(), static_cast<std::size_t>(frames));
+  for (const auto& t : translations) {
+    EXPECT_EQ(t[1], "0");
+    std::size_t frame = static_cast<std::size_t>(std::atoi(t[2].c_str()));
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(f(t[3 + k]),
+                  skeleton.rest_positions[0][k] + animation.root_translations[frame * 3 + k],
+                  1e-6f);
+    }
+  }
+  auto weights = report.all("weights");
+  ASSERT_EQ(weights.size(), static_cast<std::size_t>(frames));
+  for (const auto& w : weights) {
+    std::size_t frame = static_cast<std::size_t>(std::atoi(w[1].c_str()));
+    ASSERT_EQ(w.size(), 2u + targets);
+    for (std::size_t t = 0; t < static_cast<std::size_t>(targets); ++t) {
+      EXPECT_EQ(f(w[2 + t]), mesh.morph_weights[frame * targets + t]);
+    }
+  }
+}
+
+TEST(Gltf, SkeletonOnlyAnimationPassesTheValidator) {
+  std::string why;
+  if (!validator_available(&why)) GTEST_SKIP() << why;
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, 1);
+  std::string path = testing::temp_path("skeleton.glb");
+  ASSERT_TRUE(write_glb_file(path.c_str(), skeleton, animation, nullptr).is_ok());
+  ValidatorReport report = validate(path);
+  ASSERT_EQ(report.exit_code, 0) << report.raw;
+  EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
+  EXPECT_EQ(report.all("joint").size(), 55u);
+  EXPECT_EQ(report.all("rotation").size(), 55u);
+}
+
+TEST(Gltf, BrokenMeshIsRefusedNamingTheField) {
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  ExportAnimation animation = testing::random_animation(skeleton, 2);
+  ExportMesh mesh = testing::bone_triangle_mesh(skeleton, 2, 2);
+  mesh.weights[4 * 5 + 1] = 0.9f;  // vertex 5 no longer sums to 1
+  auto r = make_glb(skeleton, animation, &mesh);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(std::string(r.status().message()).find("mesh weights: vertex 5"), std::string::npos)
+      << r.status().message();
+  mesh = testing::bone_triangle_mesh(skeleton, 2, 2);
+  mesh.indices[7] = 100000;
+  auto r2 = make_glb(skeleton, animation, &mesh);
+  ASSERT_FALSE(r2.ok());
+  EXPECT_NE(std::string(r2.status().message()).find("mesh indices[7]"), std::string::npos)
+      << r2.status().message();
+  mesh = testing::bone_triangle_mesh(skeleton, 2, 3);  // weights for 3 frames, animation has 2
+  auto r3 = make_glb(skeleton, animation, &mesh);
+  ASSERT_FALSE(r3.ok());
+  EXPECT_NE(std::string(r3.status().message()).find("morph_weights"), std::string::npos)
+      << r3.status().message();
+}
+
+TEST(Gltf, ComputedNormalsAreUnitAndFaceTheWindingSide) {
+  std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5};
+  std::vector<std::uint32_t> indices = {0, 1, 2};
+  std::vector<float> n = compute_vertex_normals(positions, indices);
+  ASSERT_EQ(n.size(), 12u);
+  for (int v = 0; v < 3; ++v) {
+    EXPECT_FLOAT_EQ(n[static_cast<std::size_t>(v) * 3 + 2],
+                    1.0f);  // counter-clockwise in XY faces +Z
+  }
+  EXPECT_FLOAT_EQ(n[10], 1.0f);  // the unused vertex gets +Y
+}
+
+}  // namespace
+}  // namespace t2mx::exporter
