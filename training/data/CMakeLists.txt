@@ -1,0 +1,11 @@
+# training/data: the sample type, dataset readers, preprocessing and the packed dataset.
+# Host-only but torch-free, so it compiles fast and its tests need no LibTorch.
+add_library(t2mx_data STATIC
+  motion_sample.cc)
+target_link_libraries(t2mx_data PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_export)
+t2mx_warnings(t2mx_data)
+
+# The synthetic benchmark generator (its own folder, its own CMakeLists.txt).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
+  add_subdirectory(synth)
+endif()
