@@ -1,0 +1,45 @@
+// gzip reading through zlib's gzFile interface, which also passes plain files through.
+#include "runtime/text/clip_vocabulary_file.h"
+
+#include <zlib.h>
+
+namespace t2mx {
+namespace text {
+
+Result<std::string> read_gzip_file(const char* path) {
+  if (path == nullptr) return Status::error(StatusCode::kInvalidArgument, "path is null");
+  gzFile file = gzopen(path, "rb");
+  if (file == nullptr) {
+    return Status::error(StatusCode::kNotFound, "cannot open '%s'", path);
+  }
+  std::string content;
+  char chunk[1 << 16];
+  for (;;) {
+    const int n = gzread(file, chunk, sizeof(chunk));
+    if (n < 0) {
+      int code = 0;
+      const char* message = gzerror(file, &code);
+      Status status = Status::error(StatusCode::kInvalidFile, "'%s': gzip data is corrupt (%s)",
+                                    path, message != nullptr ? message : "unknown");
+      gzclose(file);
+      return status;
+    }
+    if (n == 0) break;
+    content.append(chunk, static_cast<size_t>(n));
+  }
+  // A stream cut short reads as end of file without an error; gzclose reports it.
+  if (gzclose(file) != Z_OK) {
+    return Status::error(StatusCode::kInvalidFile, "'%s': gzip data is truncated or corrupt", path);
+  }
+  return content;
+}
+
+Result<ClipTokenizer> load_clip_tokenizer(const char* path, const TokenizerOptions& options) {
+  T2MX_ASSIGN_OR_RETURN(const std::string text, read_gzip_file(path));
+  Result<ClipTokenizer> tokenizer = ClipTokenizer::from_merge_text(text, options);
+  if (!tokenizer.ok()) return tokenizer.status().with_context("%s", path);
+  return tokenizer;
+}
+
+}  // namespace text
+}  // namespace t2mx

@@ -1,0 +1,21 @@
+// Reading CLIP's merge list from its gzip file (bpe_simple_vocab_16e6.txt.gz, shipped in
+// assets/clip/) with zlib, for tools and tests; the device gets the merges from the model file
+// and uses ClipTokenizer::from_merges / from_merge_text directly. Library t2mx_text_file.
+#pragma once
+
+#include <string>
+
+#include "runtime/core/result.h"
+#include "runtime/text/clip_tokenizer.h"
+
+namespace t2mx {
+namespace text {
+
+// The whole decompressed content of a gzip file (a plain, uncompressed file reads as is).
+Result<std::string> read_gzip_file(const char* path);
+
+// A tokenizer from CLIP's merge file at `path`: read_gzip_file + from_merge_text.
+Result<ClipTokenizer> load_clip_tokenizer(const char* path, const TokenizerOptions& options = {});
+
+}  // namespace text
+}  // namespace t2mx
