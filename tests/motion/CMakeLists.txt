@@ -4,5 +4,5 @@ target_link_libraries(t2mx_motion_fixtures PUBLIC t2mx_motion)
 t2mx_warnings(t2mx_motion_fixtures)
 
 t2mx_add_test(motion_test
-  SOURCES rotation_test.cc forward_kinematics_test.cc
+  SOURCES rotation_test.cc forward_kinematics_test.cc feature_round_trip_test.cc
   LIBS t2mx_motion_fixtures t2mx_motion)

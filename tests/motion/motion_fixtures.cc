@@ -168,10 +168,13 @@ SmplxFrame motion_frame_at(const MotionRecipe& r, float s, std::uint32_t seed) {
       }
     }
   }
-  euler_to_axis_angle(0.1f * std::sin(0.7f * s) + 0.15f * crouch, 0.08f * std::sin(0.5f * s),
-                      0.05f * std::cos(0.6f * s), body(3));
-  euler_to_axis_angle(0.05f * std::sin(0.9f * s), 0.1f * std::sin(0.5f * s), 0.0f, body(6));
-  euler_to_axis_angle(0.05f, 0.05f * std::cos(0.5f * s), 0.04f * std::sin(0.4f * s), body(9));
+  euler_to_axis_angle(0.1f * std::sin(0.7f * s) + 0.15f * crouch,
+                      r.spine_twist * 0.08f * std::sin(0.5f * s), 0.05f * std::cos(0.6f * s),
+                      body(3));
+  euler_to_axis_angle(0.05f * std::sin(0.9f * s), r.spine_twist * 0.1f * std::sin(0.5f * s), 0.0f,
+                      body(6));
+  euler_to_axis_angle(0.05f, r.spine_twist * 0.05f * std::cos(0.5f * s),
+                      r.spine_twist * 0.04f * std::sin(0.4f * s), body(9));
   euler_to_axis_angle(0.1f * std::sin(0.6f * s), 0.2f * std::sin(0.3f * s), 0.0f, body(12));
   euler_to_axis_angle(-0.1f * std::sin(0.6f * s), 0.3f * std::sin(0.35f * s), 0.05f * std::sin(s),
                       body(15));

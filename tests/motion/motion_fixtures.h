@@ -20,6 +20,7 @@ struct MotionRecipe {
   float arm_swing = 0.5f;    // rad
   float finger_curl = 1.2f;  // rad, peak curl
   float lean = 0.15f;        // rad, pelvis pitch/roll amplitude
+  float spine_twist = 1.0f;  // scale of the spine's yaw twist
   bool face = true;          // jaw and expression motion
 };
 
