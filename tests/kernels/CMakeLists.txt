@@ -5,3 +5,13 @@ t2mx_add_test(kernels_test
   SOURCES reference_kernels_test.cc int8_parity_test.cc int8_operator_errors_test.cc
           thread_pool_test.cc
   LIBS t2mx_kernels t2mx_platform)
+
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  t2mx_add_benchmark(kernels_benchmark
+    SOURCES kernels_benchmark.cc read_bandwidth.cc read_bandwidth_avx2.cc
+    LIBS t2mx_kernels t2mx_platform)
+  if(TARGET kernels_benchmark)
+    set_source_files_properties(read_bandwidth_avx2.cc TARGET_DIRECTORY kernels_benchmark
+      PROPERTIES COMPILE_OPTIONS "-mavx2")
+  endif()
+endif()

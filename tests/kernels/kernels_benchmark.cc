@@ -1,0 +1,259 @@
+// kernels_benchmark: int8 linear layers as token generation and prefill use them, with the
+// figures that say whether they run at the memory's speed. Per case: ms per product, weight
+// GB/s, that as a fraction of the read bandwidth measured in this same process with the
+// same thread count (AVX2 loads over 512 MiB), int8 GOPS, and thread-pool dispatches per
+// product. The LayerSequence cases cycle 1-row products over 128 MiB of layers (more than
+// the last-level cache), XNNPACK's qc8 path against t2mx's own kernel.
+//
+//   build/<dir>/tests/kernels/kernels_benchmark [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "platform/clock.h"
+#include "platform/thread_pool.h"
+#include "runtime/kernels/cpu_features.h"
+#include "runtime/kernels/dispatch.h"
+#include "runtime/kernels/kernels.h"
+#include "runtime/kernels/linear_int8.h"
+#include "tests/kernels/read_bandwidth.h"
+
+namespace t2mx::kernels::bench {
+namespace {
+
+double g_read_bandwidth[3] = {0.0, 0.0, 0.0};  // bytes/s by thread count (1, 2)
+
+// Static per-tensor int8 -> int8 (what XNNPACK's qc8 op does) or dynamic per-row int8 ->
+// fp32 (what the GPT uses; own kernels only).
+enum class Mode { kStaticInt8, kDynamicFp32 };
+
+struct LayerWeights {
+  int in = 0, out = 0;
+  std::vector<std::int8_t> weights;
+  std::vector<float> scales;
+  std::vector<std::int32_t> bias_q;
+  std::vector<float> bias;
+};
+
+LayerWeights make_weights(int in, int out, std::uint32_t seed) {
+  LayerWeights w;
+  w.in = in;
+  w.out = out;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> value(-127, 127);
+  w.weights.resize(static_cast<std::size_t>(in) * out);
+  for (auto& v : w.weights) v = static_cast<std::int8_t>(value(rng));
+  w.scales.assign(out, 0.01f);
+  w.bias_q.assign(out, 100);
+  w.bias.assign(out, 0.5f);
+  return w;
+}
+
+LinearInt8Spec spec_of(const LayerWeights& w, Mode mode) {
+  LinearInt8Spec spec;
+  spec.in_features = w.in;
+  spec.out_features = w.out;
+  spec.weights = w.weights.data();
+  spec.weight_scales = w.scales.data();
+  if (mode == Mode::kStaticInt8) {
+    spec.input = InputQuantization::kStaticPerTensor;
+    spec.input_scale = 0.05f;
+    spec.input_zero_point = 3;
+    spec.bias_q = w.bias_q.data();
+    spec.output = OutputType::kInt8;
+    spec.output_scale = 0.5f;
+  } else {
+    spec.bias = w.bias.data();
+  }
+  return spec;
+}
+
+struct Buffers {
+  std::vector<std::int8_t> x;
+  std::vector<float> row_scales;
+  std::vector<std::int8_t> y8;
+  std::vector<float> y;
+  Buffers(int in, int out, int rows)
+      : x(static_cast<std::size_t>(in) * rows + kInt8InputPaddingBytes, 7),
+        row_scales(rows, 0.02f),
+        y8(static_cast<std::size_t>(out) * rows),
+        y(static_cast<std::size_t>(out) * rows) {}
+};
+
+Status run_once(const LinearInt8& op, Mode mode, Buffers& b, int rows, platform::ThreadPool* pool) {
+  return mode == Mode::kStaticInt8
+             ? op.run(b.x.data(), rows, b.y8.data(), pool)
+             : op.run(b.x.data(), b.row_scales.data(), rows, b.y.data(), pool);
+}
+
+// Figures from this case's own timing of its loop (wall clock), as plain counters.
+void set_counters(benchmark::State& state, std::int64_t elapsed_ns, double weight_bytes, double macs,
+                  double products, std::uint64_t dispatches, int threads) {
+  const double seconds = static_cast<double>(elapsed_ns) * 1e-9;
+  const double done = static_cast<double>(state.iterations()) * products;
+  const double bytes_per_second = done * weight_bytes / products / seconds;
+  state.counters["ms_per_product"] = seconds * 1e3 / done;
+  state.counters["weight_GBps"] = bytes_per_second * 1e-9;
+  state.counters["bw_fraction"] = bytes_per_second / g_read_bandwidth[threads];
+  state.counters["int8_GOPS"] = done * 2.0 * macs / products / seconds * 1e-9;
+  state.counters["dispatches_per_product"] = static_cast<double>(dispatches) / done;
+}
+
+void bm_linear(benchmark::State& state, int in, int out, int rows, int threads, Int8Backend backend,
+               Mode mode) {
+  const LayerWeights w = make_weights(in, out, 1);
+  auto op = LinearInt8::create(spec_of(w, mode), backend);
+  if (!op.ok()) {
+    state.SkipWithError(op.status().message());
+    return;
+  }
+  platform::ThreadPool pool(threads);
+  Buffers b(in, out, rows);
+  const std::uint64_t before = pool.dispatch_count();
+  const std::int64_t start = platform::monotonic_ns();
+  for (auto _ : state) {
+    if (!run_once(*op, mode, b, rows, &pool).is_ok()) state.SkipWithError("run failed");
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, platform::monotonic_ns() - start, static_cast<double>(in) * out,
+               static_cast<double>(in) * out * rows, 1.0, pool.dispatch_count() - before, threads);
+}
+
+// 128 layers of 1 MiB (alternating 512->2048 and 2048->512, an MLP's shapes): 128 MiB.
+constexpr int kSequenceLayers = 128;
+
+struct LayerSequence {
+  std::vector<LayerWeights> weights;
+  std::map<std::pair<int, int>, std::vector<LinearInt8>> ops;  // (backend, mode) -> ops
+};
+
+LayerSequence& sequence() {
+  static LayerSequence* s = [] {
+    auto* seq = new LayerSequence;
+    for (int l = 0; l < kSequenceLayers; ++l) {
+      seq->weights.push_back(l % 2 ? make_weights(2048, 512, l) : make_weights(512, 2048, l));
+    }
+    return seq;
+  }();
+  return *s;
+}
+
+void bm_layer_sequence(benchmark::State& state, int threads, Int8Backend backend, Mode mode) {
+  LayerSequence& seq = sequence();
+  auto& ops = seq.ops[{static_cast<int>(backend), static_cast<int>(mode)}];
+  if (ops.empty()) {
+    for (const LayerWeights& w : seq.weights) {
+      auto op = LinearInt8::create(spec_of(w, mode), backend);
+      if (!op.ok()) {
+        state.SkipWithError(op.status().message());
+        return;
+      }
+      ops.push_back(std::move(op).value());
+    }
+  }
+  platform::ThreadPool pool(threads);
+  Buffers b(2048, 2048, 1);
+  const std::uint64_t before = pool.dispatch_count();
+  const std::int64_t start = platform::monotonic_ns();
+  for (auto _ : state) {
+    for (const LinearInt8& op : ops) {
+      if (!run_once(op, mode, b, 1, &pool).is_ok()) state.SkipWithError("run failed");
+    }
+    benchmark::ClobberMemory();
+  }
+  const double bytes = static_cast<double>(kSequenceLayers) * 512 * 2048;
+  set_counters(state, platform::monotonic_ns() - start, bytes, bytes, kSequenceLayers,
+               pool.dispatch_count() - before, threads);
+}
+
+void bm_read_bandwidth(benchmark::State& state, int threads) {
+  for (auto _ : state) state.SetIterationTime(0.0);
+  state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
+}
+
+const char* mode_name(Mode mode) {
+  return mode == Mode::kStaticInt8 ? "static_i8" : "dynamic_f32";
+}
+
+void register_all() {
+  const Int8Backend own = choose_linear_backend(LinearInt8Spec{});
+  for (int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(("ReadBandwidth/threads:" + std::to_string(threads)).c_str(),
+                                 bm_read_bandwidth, threads)
+        ->Iterations(1)
+        ->UseManualTime();
+  }
+  struct Shape {
+    int in, out;
+  };
+  for (Shape shape : {Shape{512, 2048}, Shape{2048, 512}}) {
+    for (int rows : {1, 64}) {
+      for (int threads : {1, 2}) {
+        struct Variant {
+          Int8Backend backend;
+          Mode mode;
+        };
+        for (Variant v : {Variant{Int8Backend::kXnnpack, Mode::kStaticInt8},
+                          Variant{own, Mode::kStaticInt8}, Variant{own, Mode::kDynamicFp32}}) {
+          const std::string name = std::string("Linear/") + int8_backend_name(v.backend) + "/" +
+                                   mode_name(v.mode) + "/" + std::to_string(shape.in) + "x" +
+                                   std::to_string(shape.out) + "/rows:" + std::to_string(rows) +
+                                   "/threads:" + std::to_string(threads);
+          benchmark::RegisterBenchmark(name.c_str(), bm_linear, shape.in, shape.out, rows, threads,
+                                       v.backend, v.mode)
+              ->UseRealTime()
+              ->Unit(benchmark::kMicrosecond);
+        }
+      }
+    }
+  }
+  for (int threads : {1, 2}) {
+    for (auto [backend, mode] :
+         {std::pair{Int8Backend::kXnnpack, Mode::kStaticInt8}, std::pair{own, Mode::kStaticInt8},
+          std::pair{own, Mode::kDynamicFp32}}) {
+      const std::string name = std::string("LayerSequence128MiB/") + int8_backend_name(backend) +
+                               "/" + mode_name(mode) + "/rows:1/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(name.c_str(), bm_layer_sequence, threads, backend, mode)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace t2mx::kernels::bench
+
+int main(int argc, char** argv) {
+  using namespace t2mx::kernels;
+  benchmark::Initialize(&argc, argv);
+  if (!cpu_features().avx2) {
+    std::fprintf(stderr, "kernels_benchmark: the bandwidth probe needs AVX2\n");
+    return 1;
+  }
+  // Read bandwidth first, in this process, over 512 MiB (beyond any cache).
+  constexpr std::size_t kProbeBytes = std::size_t{512} << 20;
+  auto* probe = static_cast<std::uint8_t*>(std::aligned_alloc(64, kProbeBytes));
+  if (probe == nullptr) return 1;
+  for (std::size_t i = 0; i < kProbeBytes; i += 4096) probe[i] = static_cast<std::uint8_t>(i >> 12);
+  for (std::size_t i = 0; i < kProbeBytes; ++i) probe[i] = static_cast<std::uint8_t>(i);
+  for (int threads : {1, 2}) {
+    t2mx::platform::ThreadPool pool(threads);
+    bench::g_read_bandwidth[threads] = bench::measure_read_bandwidth(probe, kProbeBytes, pool, 5);
+    std::fprintf(stderr, "read bandwidth, %d thread(s): %.1f GB/s\n", threads,
+                 bench::g_read_bandwidth[threads] * 1e-9);
+  }
+  std::free(probe);
+  std::fprintf(stderr, "own int8 backend: %s\n",
+               int8_backend_name(choose_linear_backend(LinearInt8Spec{})));
+  bench::register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
