@@ -6,6 +6,7 @@ add_library(t2mx_export STATIC
   export_inputs.cc
   gltf_writer.cc
   npy.cc
-  npz.cc)
+  npz.cc
+  smplx_motion_files.cc)
 target_link_libraries(t2mx_export PUBLIC t2mx_core t2mx_platform t2mx_motion PRIVATE ZLIB::ZLIB)
 t2mx_runtime_library(t2mx_export)
