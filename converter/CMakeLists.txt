@@ -1,5 +1,11 @@
 # converter: t2mx-convert and the model writer library. The writer and the subcommands here
 # need no LibTorch (built in every configuration); LibTorch subcommands are added in their
-# own files, guarded by NOT T2MX_RUNTIME_ONLY.
+# own files, listed only when NOT T2MX_RUNTIME_ONLY.
 add_subdirectory(model_writer)
+
+add_executable(t2mx-convert
+  convert_main.cc
+  example_command.cc)
+target_link_libraries(t2mx-convert PRIVATE t2mx_cli t2mx_model_writer t2mx_model)
+t2mx_warnings(t2mx-convert)
 add_subdirectory(rig)

@@ -1,0 +1,116 @@
+// `t2mx inspect`'s report, in-process: a good file shows every module, tensor and total; a
+// bad file gives one clear error line and exit status 1.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "tests/model/model_test_support.h"
+#include "tools/t2mx/model_report.h"
+
+namespace t2mx::tools {
+namespace {
+
+std::string read_all(std::FILE* f) {
+  std::rewind(f);
+  std::string s;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
+  return s;
+}
+
+struct Captured {
+  int status;
+  std::string out, err;
+};
+
+Captured inspect(const std::string& path, ReportFormat format) {
+  std::FILE* out = std::tmpfile();
+  std::FILE* err = std::tmpfile();
+  Captured c;
+  c.status = inspect_model_file(path.c_str(), format, out, err);
+  c.out = read_all(out);
+  c.err = read_all(err);
+  std::fclose(out);
+  std::fclose(err);
+  return c;
+}
+
+std::string write_tiny(const char* name) {
+  const std::string path = ::testing::TempDir() + name;
+  EXPECT_TRUE(converter::write_model_file(path, *model::testing::tiny_model(4)).is_ok());
+  return path;
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(InspectReport, TextShowsHeaderProvenanceModulesTensorsAndTotals) {
+  const std::string path = write_tiny("inspect_text.t2mx");
+  const Captured c = inspect(path, ReportFormat::kText);
+  EXPECT_EQ(c.status, 0);
+  EXPECT_TRUE(c.err.empty()) << c.err;
+  EXPECT_TRUE(has(c.out, "identifier T2MX, schema 1.0"));
+  EXPECT_TRUE(has(c.out, "RANDOM (not trained), seed 4"));
+  EXPECT_TRUE(has(c.out, "seeded random weights (t2mx-convert example --config tiny --seed 4)"));
+  EXPECT_TRUE(has(c.out, "fps 30, downsampling 4"));
+  EXPECT_TRUE(has(c.out, "END 32, PAD 33"));
+  EXPECT_TRUE(has(c.out, "branch hand   modality hand, blocks 1, head [33,32]"));
+  EXPECT_TRUE(has(c.out, "feature_dim 260: root[0+4] positions[4+63]"));
+  EXPECT_TRUE(has(c.out, "dilations [9,3,1], padding SYMMETRIC"));
+  // A tensor row: name, dtype, shape, bytes.
+  EXPECT_TRUE(has(c.out, "gpt.branches[2].head.weight"));
+  EXPECT_TRUE(has(c.out, "int8   [33,32]"));
+  EXPECT_TRUE(has(c.out, "text_encoder.positional_embedding"));
+  EXPECT_TRUE(has(c.out, "fp16   [77,32]"));
+  EXPECT_TRUE(has(c.out, "totals per module"));
+  EXPECT_TRUE(has(c.out, "totals per dtype"));
+  std::remove(path.c_str());
+}
+
+TEST(InspectReport, JsonHasTheSameFactsForPrograms) {
+  const std::string path = write_tiny("inspect_json.t2mx");
+  const Captured c = inspect(path, ReportFormat::kJson);
+  EXPECT_EQ(c.status, 0);
+  EXPECT_EQ(c.out.front(), '{');
+  EXPECT_TRUE(has(c.out, "\"version\":{\"major\":1,\"minor\":0}"));
+  EXPECT_TRUE(has(c.out, "\"random_weights\":true"));
+  EXPECT_TRUE(has(c.out,
+                  "{\"name\":\"gpt.branches[2].head.weight\",\"module\":\"gpt\","
+                  "\"dtype\":\"int8\",\"shape\":[33,32],\"bytes\":1056}"));
+  EXPECT_TRUE(has(c.out, "\"totals_per_dtype\":{"));
+  // Balanced braces and brackets (no string in this model contains any).
+  int depth = 0;
+  for (char ch : c.out) {
+    if (ch == '{' || ch == '[') ++depth;
+    if (ch == '}' || ch == ']') --depth;
+    ASSERT_GE(depth, 0);
+  }
+  EXPECT_EQ(depth, 0);
+  std::remove(path.c_str());
+}
+
+TEST(InspectReport, BadFileGivesOneErrorLineAndStatusOne) {
+  const std::string path = ::testing::TempDir() + "inspect_bad.t2mx";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("this is not a model file at all", f);
+  std::fclose(f);
+  const Captured c = inspect(path, ReportFormat::kText);
+  EXPECT_EQ(c.status, 1);
+  EXPECT_TRUE(c.out.empty());
+  EXPECT_TRUE(has(c.err, "t2mx inspect: invalid_file: " + path + ": file identifier: 'a mo'"))
+      << c.err;
+  const Captured json = inspect(path, ReportFormat::kJson);
+  EXPECT_EQ(json.status, 1);
+  EXPECT_TRUE(has(json.out, "\"error\":{\"code\":\"invalid_file\""));
+  const Captured missing = inspect(path + ".missing", ReportFormat::kText);
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_TRUE(has(missing.err, "not_found"));
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace t2mx::tools
