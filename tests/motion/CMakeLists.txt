@@ -4,5 +4,10 @@ target_link_libraries(t2mx_motion_fixtures PUBLIC t2mx_motion)
 t2mx_warnings(t2mx_motion_fixtures)
 
 t2mx_add_test(motion_test
-  SOURCES rotation_test.cc forward_kinematics_test.cc feature_round_trip_test.cc
+  SOURCES rotation_test.cc forward_kinematics_test.cc smplx_sequence_test.cc
+          feature_round_trip_test.cc humanml3d_test.cc mirror_test.cc
+  LIBS t2mx_motion_fixtures t2mx_motion)
+
+t2mx_add_benchmark(motion_benchmark
+  SOURCES motion_benchmark.cc
   LIBS t2mx_motion_fixtures t2mx_motion)
