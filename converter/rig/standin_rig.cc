@@ -19,50 +19,92 @@ constexpr double kPi = 3.14159265358979323846;
 struct Vec3 {
   double x = 0, y = 0, z = 0;
 };
-Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 operator+(Vec3 a, Vec3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+Vec3 operator-(Vec3 a, Vec3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+Vec3 operator*(double s, Vec3 a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+double dot(Vec3 a, Vec3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-Vec3 normalized(Vec3 a) { return (1.0 / std::sqrt(dot(a, a))) * a; }
+Vec3 normalized(Vec3 a) {
+  return (1.0 / std::sqrt(dot(a, a))) * a;
+}
 
 // Rest joints of the left side and the centre line; the right side mirrors x.
 Vec3 left_or_centre_joint(int j) {
   switch (j) {
-    case 0: return {0, 0.93, 0};           // pelvis
-    case 1: return {0.085, 0.86, 0};       // left_hip
-    case 3: return {0, 1.04, -0.01};       // spine1
-    case 4: return {0.095, 0.49, 0.01};    // left_knee
-    case 6: return {0, 1.17, -0.005};      // spine2
-    case 7: return {0.10, 0.08, -0.03};    // left_ankle
-    case 9: return {0, 1.25, 0};           // spine3
-    case 10: return {0.11, 0.025, 0.09};   // left_foot
-    case 12: return {0, 1.47, -0.02};      // neck
-    case 13: return {0.07, 1.40, -0.01};   // left_collar
-    case 15: return {0, 1.58, 0.01};       // head
-    case 16: return {0.18, 1.41, -0.02};   // left_shoulder
-    case 18: return {0.44, 1.41, -0.03};   // left_elbow
-    case 20: return {0.69, 1.41, -0.02};   // left_wrist
-    case 22: return {0, 1.565, 0.03};      // jaw
-    case 23: return {0.032, 1.645, 0.092};  // left_eye
-    case 25: return {0.785, 1.41, 0.02};   // left_index1..3
-    case 26: return {0.820, 1.41, 0.02};
-    case 27: return {0.845, 1.41, 0.02};
-    case 28: return {0.790, 1.41, 0.0};    // left_middle1..3
-    case 29: return {0.830, 1.41, 0.0};
-    case 30: return {0.858, 1.41, 0.0};
-    case 31: return {0.770, 1.405, -0.04};  // left_pinky1..3
-    case 32: return {0.795, 1.405, -0.04};
-    case 33: return {0.813, 1.405, -0.04};
-    case 34: return {0.780, 1.408, -0.02};  // left_ring1..3
-    case 35: return {0.815, 1.408, -0.02};
-    case 36: return {0.840, 1.408, -0.02};
-    case 37: return {0.720, 1.395, 0.03};   // left_thumb1..3
-    case 38: return {0.745, 1.390, 0.055};
-    case 39: return {0.770, 1.385, 0.072};
-    default: return {};
+    case 0:
+      return {0, 0.93, 0};  // pelvis
+    case 1:
+      return {0.085, 0.86, 0};  // left_hip
+    case 3:
+      return {0, 1.04, -0.01};  // spine1
+    case 4:
+      return {0.095, 0.49, 0.01};  // left_knee
+    case 6:
+      return {0, 1.17, -0.005};  // spine2
+    case 7:
+      return {0.10, 0.08, -0.03};  // left_ankle
+    case 9:
+      return {0, 1.25, 0};  // spine3
+    case 10:
+      return {0.11, 0.025, 0.09};  // left_foot
+    case 12:
+      return {0, 1.47, -0.02};  // neck
+    case 13:
+      return {0.07, 1.40, -0.01};  // left_collar
+    case 15:
+      return {0, 1.58, 0.01};  // head
+    case 16:
+      return {0.18, 1.41, -0.02};  // left_shoulder
+    case 18:
+      return {0.44, 1.41, -0.03};  // left_elbow
+    case 20:
+      return {0.69, 1.41, -0.02};  // left_wrist
+    case 22:
+      return {0, 1.565, 0.03};  // jaw
+    case 23:
+      return {0.032, 1.645, 0.092};  // left_eye
+    case 25:
+      return {0.785, 1.41, 0.02};  // left_index1..3
+    case 26:
+      return {0.820, 1.41, 0.02};
+    case 27:
+      return {0.845, 1.41, 0.02};
+    case 28:
+      return {0.790, 1.41, 0.0};  // left_middle1..3
+    case 29:
+      return {0.830, 1.41, 0.0};
+    case 30:
+      return {0.858, 1.41, 0.0};
+    case 31:
+      return {0.770, 1.405, -0.04};  // left_pinky1..3
+    case 32:
+      return {0.795, 1.405, -0.04};
+    case 33:
+      return {0.813, 1.405, -0.04};
+    case 34:
+      return {0.780, 1.408, -0.02};  // left_ring1..3
+    case 35:
+      return {0.815, 1.408, -0.02};
+    case 36:
+      return {0.840, 1.408, -0.02};
+    case 37:
+      return {0.720, 1.395, 0.03};  // left_thumb1..3
+    case 38:
+      return {0.745, 1.390, 0.055};
+    case 39:
+      return {0.770, 1.385, 0.072};
+    default:
+      return {};
   }
 }
 
@@ -145,8 +187,8 @@ std::uint32_t add_capsule(MeshBuilder& mesh, int part_index, const Part& part) {
                      1.0 + std::sin(phi) * part.cap_b / std::sqrt(dot(axis, axis))});
   }
   const double length = std::sqrt(dot(axis, axis));
-  const std::uint32_t pole_a = mesh.add(part.a - part.cap_a * d, part_index,
-                                        -part.cap_a / length, Vec3{});
+  const std::uint32_t pole_a =
+      mesh.add(part.a - part.cap_a * d, part_index, -part.cap_a / length, Vec3{});
   std::vector<std::uint32_t> ring_start;
   for (const Ring& ring : rings) {
     ring_start.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
@@ -157,8 +199,8 @@ std::uint32_t add_capsule(MeshBuilder& mesh, int part_index, const Part& part) {
       mesh.add(ring.centre + radial, part_index, ring.t, radial);
     }
   }
-  const std::uint32_t pole_b = mesh.add(part.b + part.cap_b * d, part_index,
-                                        1.0 + part.cap_b / length, Vec3{});
+  const std::uint32_t pole_b =
+      mesh.add(part.b + part.cap_b * d, part_index, 1.0 + part.cap_b / length, Vec3{});
   const auto n = static_cast<std::uint32_t>(part.around);
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t next = (k + 1) % n;
@@ -175,8 +217,8 @@ std::uint32_t add_capsule(MeshBuilder& mesh, int part_index, const Part& part) {
 }
 
 // A UV sphere (for the eyes); returns the index of its first vertex.
-std::uint32_t add_sphere(MeshBuilder& mesh, int part_index, Vec3 centre, double radius,
-                         int around, int rings, std::uint32_t* count) {
+std::uint32_t add_sphere(MeshBuilder& mesh, int part_index, Vec3 centre, double radius, int around,
+                         int rings, std::uint32_t* count) {
   const std::uint32_t first = mesh.add(centre + Vec3{0, -radius, 0}, part_index, 0, {});
   std::vector<std::uint32_t> ring_start;
   for (int r = 1; r <= rings; ++r) {
@@ -184,7 +226,7 @@ std::uint32_t add_sphere(MeshBuilder& mesh, int part_index, Vec3 centre, double 
     ring_start.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
     for (int k = 0; k < around; ++k) {
       const double theta = 2.0 * kPi * k / around;
-      // Rings around +Y; theta runs clockwise seen from above so faces point outwards.
+      // Rings around +Y: theta = 0 at +Z, pi / 2 at +X.
       const Vec3 offset{radius * std::cos(phi) * std::sin(theta), radius * std::sin(phi),
                         radius * std::cos(phi) * std::cos(theta)};
       mesh.add(centre + offset, part_index, 0, offset);
@@ -194,14 +236,14 @@ std::uint32_t add_sphere(MeshBuilder& mesh, int part_index, Vec3 centre, double 
   const auto n = static_cast<std::uint32_t>(around);
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t next = (k + 1) % n;
-    mesh.triangle(first, ring_start.front() + k, ring_start.front() + next);
+    mesh.triangle(first, ring_start.front() + next, ring_start.front() + k);
     for (std::size_t r = 0; r + 1 < ring_start.size(); ++r) {
       const std::uint32_t p00 = ring_start[r] + k, p01 = ring_start[r] + next;
       const std::uint32_t p10 = ring_start[r + 1] + k, p11 = ring_start[r + 1] + next;
-      mesh.triangle(p00, p11, p01);
-      mesh.triangle(p00, p10, p11);
+      mesh.triangle(p00, p01, p11);
+      mesh.triangle(p00, p11, p10);
     }
-    mesh.triangle(ring_start.back() + next, ring_start.back() + k, last);
+    mesh.triangle(ring_start.back() + k, ring_start.back() + next, last);
   }
   *count = static_cast<std::uint32_t>(mesh.positions.size()) - first;
   return first;
@@ -243,8 +285,8 @@ std::vector<Part> standin_parts() {
     to_joint(1 + o, 4 + o, 0.075, 0.075, 0.7, 0.06, 12, 6);
     to_joint(4 + o, 7 + o, 0.052, 0.052, 0.7, 0.03, 12, 6);
     to_joint(7 + o, 10 + o, 0.042, 0.032, 0.95, 0.03, 12, 4);
-    bone(10 + o, -1, rest_joint(10 + o) + Vec3{0, -0.005, 0.06}, 0.04, 0.02, 0.8, 0.02, 0.025,
-         12, 3, 3);
+    bone(10 + o, -1, rest_joint(10 + o) + Vec3{0, -0.005, 0.06}, 0.04, 0.02, 0.8, 0.02, 0.025, 12,
+         3, 3);
     // Collar, arm, forearm, palm.
     to_joint(13 + o, 16 + o, 0.05, 0.045, 1.0, 0.03, 12, 4);
     to_joint(16 + o, 18 + o, 0.048, 0.048, 0.82, 0.04, 12, 6);
@@ -262,8 +304,8 @@ std::vector<Part> standin_parts() {
       for (int segment = 0; segment < 3; ++segment) {
         const int joint = first + finger * 3 + segment;
         if (segment < 2) {
-          bone(joint, joint + 1, rest_joint(joint + 1), radius, radius * 0.9, 0.92, 0.006, 0.006,
-               6, 3, 2);
+          bone(joint, joint + 1, rest_joint(joint + 1), radius, radius * 0.9, 0.92, 0.006, 0.006, 6,
+               3, 2);
         } else {
           const Vec3 direction = normalized(rest_joint(joint) - rest_joint(joint - 1));
           const double tip = thumb ? 0.024 : (finger == 2 ? 0.018 : 0.022);
@@ -304,9 +346,9 @@ rig::RigSource make_standin_rig() {
       "free to redistribute with t2mx";
   source.num_vertices = num_vertices;
   for (const Vec3& p : mesh.positions) {
-    source.template_vertices.insert(source.template_vertices.end(),
-                                    {static_cast<float>(p.x), static_cast<float>(p.y),
-                                     static_cast<float>(p.z)});
+    source.template_vertices.insert(
+        source.template_vertices.end(),
+        {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
   }
   source.joint_names.assign(motion::kSmplxJointNames, motion::kSmplxJointNames + kJoints);
   source.faces = mesh.faces;
@@ -371,8 +413,7 @@ rig::RigSource make_standin_rig() {
   constexpr int kExpression = 5;
   const Vec3 mouth_corner[2] = {{0.028, 1.565, 0.094}, {-0.028, 1.565, 0.094}};
   const Vec3 brow[2] = {{0.033, 1.668, 0.094}, {-0.033, 1.668, 0.094}};
-  std::vector<float> expressiondirs(static_cast<std::size_t>(num_vertices) * 3 * kExpression,
-                                    0.0f);
+  std::vector<float> expressiondirs(static_cast<std::size_t>(num_vertices) * 3 * kExpression, 0.0f);
   for (std::uint32_t v = 0; v < num_vertices; ++v) {
     const Vec3 p = mesh.positions[v];
     const VertexInfo& info = mesh.info[v];
@@ -397,14 +438,14 @@ rig::RigSource make_standin_rig() {
     for (int s = 0; s < 2; ++s) {
       const double corner = gaussian(p, mouth_corner[s], 0.012);
       const double outwards = s == 0 ? 1.0 : -1.0;
-      add(0, corner * Vec3{0.004 * outwards, 0.01, -0.003});  // smile: corners up and back
-      add(1, corner * Vec3{0.0, -0.009, 0.0});                // frown: corners down
+      add(0, corner * Vec3{0.004 * outwards, 0.01, -0.003});       // smile: corners up and back
+      add(1, corner * Vec3{0.0, -0.009, 0.0});                     // frown: corners down
       add(3, gaussian(p, brow[s], 0.016) * Vec3{0, 0.01, 0.002});  // brows_up
     }
     if (p.y < 1.56) add(2, smoothstep(1.56, 1.50, p.y) * Vec3{0, -0.012, 0});  // lower face
   }
-  source.expression = rig::blend_shapes_from_smplx(expressiondirs.data(), num_vertices,
-                                                   kExpression, 0, kExpression);
+  source.expression = rig::blend_shapes_from_smplx(expressiondirs.data(), num_vertices, kExpression,
+                                                   0, kExpression);
   source.expression.component_names = {"smile", "frown", "jaw_open", "brows_up", "eyes_closed"};
   return source;
 }

@@ -7,3 +7,10 @@ t2mx_warnings(t2mx_rig_test_support)
 t2mx_add_test(rig_test
   SOURCES rig_driver_test.cc rig_file_test.cc
   LIBS t2mx_rig_test_support)
+
+# The stand-in rig generator lives in the converter (built in every configuration).
+if(TARGET t2mx_rig_convert)
+  t2mx_add_test(standin_rig_test
+    SOURCES standin_rig_test.cc
+    LIBS t2mx_rig_test_support t2mx_rig_convert)
+endif()
