@@ -1,0 +1,153 @@
+// The model part of the C API (runtime/include/t2mx/t2mx.h): open/close and info getters
+// over t2mx::model::Model. No exception can escape (the runtime is built without them);
+// the handle is allocated with nothrow new.
+#include <cstdio>
+#include <cstring>
+#include <new>
+
+#include "runtime/core/status.h"
+#include "runtime/include/t2mx/t2mx.h"
+#include "runtime/model/model.h"
+#include "runtime/model/model_version.h"
+
+struct t2mx_model {
+  t2mx::model::Model model;
+};
+
+namespace {
+
+// The status codes are the same numbers on both sides (checked here at compile time).
+static_assert(static_cast<int>(t2mx::StatusCode::kInvalidArgument) == T2MX_INVALID_ARGUMENT);
+static_assert(static_cast<int>(t2mx::StatusCode::kFailedPrecondition) == T2MX_FAILED_PRECONDITION);
+static_assert(static_cast<int>(t2mx::StatusCode::kOutOfRange) == T2MX_OUT_OF_RANGE);
+static_assert(static_cast<int>(t2mx::StatusCode::kNotFound) == T2MX_NOT_FOUND);
+static_assert(static_cast<int>(t2mx::StatusCode::kIoError) == T2MX_IO_ERROR);
+static_assert(static_cast<int>(t2mx::StatusCode::kOutOfMemory) == T2MX_OUT_OF_MEMORY);
+static_assert(static_cast<int>(t2mx::StatusCode::kArenaExhausted) == T2MX_ARENA_EXHAUSTED);
+static_assert(static_cast<int>(t2mx::StatusCode::kInvalidFile) == T2MX_INVALID_FILE);
+static_assert(static_cast<int>(t2mx::StatusCode::kUnsupportedVersion) == T2MX_UNSUPPORTED_VERSION);
+static_assert(static_cast<int>(t2mx::StatusCode::kInternal) == T2MX_INTERNAL);
+static_assert(T2MX_ERROR_MESSAGE_CAPACITY >= t2mx::Status::kMessageCapacity);
+
+t2mx_status_code report(const t2mx::Status& status, t2mx_error* error) {
+  const auto code = static_cast<t2mx_status_code>(status.code());
+  if (error != nullptr) {
+    error->code = code;
+    std::snprintf(error->message, sizeof error->message, "%s", status.message());
+  }
+  return code;
+}
+
+t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded, t2mx_model** model,
+                             t2mx_error* error) {
+  if (!loaded.ok()) return report(loaded.status(), error);
+  auto* handle = new (std::nothrow) t2mx_model{std::move(loaded).value()};
+  if (handle == nullptr)
+    return report(t2mx::Status::error(t2mx::StatusCode::kOutOfMemory, "model: handle allocation"),
+                  error);
+  *model = handle;
+  if (error != nullptr) {
+    error->code = T2MX_OK;
+    error->message[0] = '\0';
+  }
+  return T2MX_OK;
+}
+
+const char* modality_name(t2mx::fb::ModalityKind kind) {
+  switch (kind) {
+    case t2mx::fb::ModalityKind::BODY:
+      return "body";
+    case t2mx::fb::ModalityKind::HAND:
+      return "hand";
+    case t2mx::fb::ModalityKind::FACE:
+      return "face";
+  }
+  return nullptr;
+}
+
+const t2mx::fb::Modality* modality_at(const t2mx_model* model, uint32_t index) {
+  if (model == nullptr || index >= model->model.file().modalities()->size()) return nullptr;
+  return model->model.file().modalities()->Get(index);
+}
+
+const t2mx::fb::GptBranch* branch_at(const t2mx_model* model, uint32_t index) {
+  if (model == nullptr || index >= model->model.gpt().branches()->size()) return nullptr;
+  return model->model.gpt().branches()->Get(index);
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* t2mx_version(void) {
+  return t2mx::model::t2mx_version_string();
+}
+uint32_t t2mx_schema_major(void) {
+  return t2mx::model::kSchemaMajor;
+}
+uint32_t t2mx_schema_minor(void) {
+  return t2mx::model::kSchemaMinor;
+}
+
+const char* t2mx_status_code_name(t2mx_status_code code) {
+  return t2mx::status_code_name(static_cast<t2mx::StatusCode>(code));
+}
+
+t2mx_status_code t2mx_model_open(const char* path, t2mx_model** model, t2mx_error* error) {
+  if (model == nullptr)
+    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "model: null"), error);
+  *model = nullptr;
+  if (path == nullptr)
+    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "path: null"), error);
+  return finish_open(t2mx::model::Model::load(path), model, error);
+}
+
+t2mx_status_code t2mx_model_open_bytes(const void* data, size_t size, t2mx_model** model,
+                                       t2mx_error* error) {
+  if (model == nullptr)
+    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "model: null"), error);
+  *model = nullptr;
+  return finish_open(
+      t2mx::model::Model::load_from_bytes(static_cast<const std::uint8_t*>(data), size), model,
+      error);
+}
+
+void t2mx_model_close(t2mx_model* model) {
+  delete model;
+}
+
+uint32_t t2mx_model_fps(const t2mx_model* model) {
+  return model ? model->model.file().fps() : 0;
+}
+uint32_t t2mx_model_downsampling(const t2mx_model* model) {
+  return model ? model->model.file().downsampling() : 0;
+}
+uint32_t t2mx_model_max_tokens(const t2mx_model* model) {
+  return model ? model->model.file().max_tokens() : 0;
+}
+
+uint32_t t2mx_model_num_modalities(const t2mx_model* model) {
+  return model ? model->model.file().modalities()->size() : 0;
+}
+const char* t2mx_model_modality_name(const t2mx_model* model, uint32_t index) {
+  const auto* m = modality_at(model, index);
+  return m ? modality_name(m->kind()) : nullptr;
+}
+uint32_t t2mx_model_modality_feature_dim(const t2mx_model* model, uint32_t index) {
+  const auto* m = modality_at(model, index);
+  return m ? m->feature_dim() : 0;
+}
+
+uint32_t t2mx_model_num_branches(const t2mx_model* model) {
+  return model ? model->model.gpt().branches()->size() : 0;
+}
+const char* t2mx_model_branch_name(const t2mx_model* model, uint32_t index) {
+  const auto* b = branch_at(model, index);
+  return b ? b->name()->c_str() : nullptr;
+}
+const char* t2mx_model_branch_modality(const t2mx_model* model, uint32_t index) {
+  const auto* b = branch_at(model, index);
+  return b ? modality_name(b->modality()) : nullptr;
+}
+
+}  // extern "C"
