@@ -8,9 +8,10 @@ t2mx_add_test(rig_test
   SOURCES rig_driver_test.cc rig_file_test.cc
   LIBS t2mx_rig_test_support)
 
-# The stand-in rig generator lives in the converter (built in every configuration).
+# The stand-in rig generator and the SMPL-X importer live in the converter (built in every
+# configuration).
 if(TARGET t2mx_rig_convert)
-  t2mx_add_test(standin_rig_test
-    SOURCES standin_rig_test.cc
+  t2mx_add_test(rig_convert_test
+    SOURCES standin_rig_test.cc smplx_import_test.cc
     LIBS t2mx_rig_test_support t2mx_rig_convert)
 endif()
