@@ -2,6 +2,8 @@
 // with Gram-Schmidt recovery, quaternions and slerp.
 #include "runtime/motion/rotation.h"
 
+#include "runtime/motion/body_feature.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -218,6 +220,24 @@ TEST(Rotation, RotationBetweenHandlesParallelAndAntiparallel) {
     const float n =
         std::sqrt(to_raw[0] * to_raw[0] + to_raw[1] * to_raw[1] + to_raw[2] * to_raw[2]);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(out[i], to_raw[i] / n, 1e-6f);
+  }
+}
+
+TEST(Heading, YawOfTheRootSurvivesLyingDownAndCartwheels) {
+  // heading_yaw lives with the body feature; checked here beside the other rotation facts.
+  for (float yaw : {0.0f, 0.8f, -2.5f, 3.1f}) {
+    float ry[9];
+    yaw_to_matrix(yaw, ry);
+    for (int axis = 0; axis < 3; ++axis) {
+      // Upright, pitched 90 degrees (lying on the back), rolled 90 degrees (cartwheel).
+      float aa[3] = {0.0f, 0.0f, 0.0f};
+      if (axis == 1) aa[0] = -kPi / 2;
+      if (axis == 2) aa[2] = kPi / 2;
+      float tilt[9], r[9];
+      axis_angle_to_matrix(aa, tilt);
+      multiply(ry, tilt, r);
+      EXPECT_NEAR(heading_yaw(r), yaw, 1e-5f) << yaw << " axis " << axis;
+    }
   }
 }
 
