@@ -1,7 +1,16 @@
 # training/data: the sample type, dataset readers, preprocessing and the packed dataset.
 # Host-only but torch-free, so it compiles fast and its tests need no LibTorch.
 add_library(t2mx_data STATIC
-  motion_sample.cc)
+  motion_sample.cc
+  readers/text_file.cc
+  readers/modality_detection.cc
+  readers/npz_fields.cc
+  readers/motionx_reader.cc
+  readers/amass_reader.cc
+  readers/face_reader.cc
+  readers/humanml3d_reader.cc
+  readers/mixamo_joint_map.cc
+  readers/bvh_reader.cc)
 target_link_libraries(t2mx_data PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_export)
 t2mx_warnings(t2mx_data)
 

@@ -1,0 +1,27 @@
+// Motion-X: one `.npy` per sequence, (T, 322) float at 30 fps, SMPL-X parameters per frame in
+// the layout of REFERENCE.md (root_orient 0:3, pose_body 3:66, pose_hand 66:156 left then right,
+// pose_jaw 156:159, face_expr 159:209, face_shape 209:309 (not used), trans 309:312,
+// betas 312:322), with a text file (one description per line; text after '#' is ignored).
+// Motion-X's world is taken as Y up, as its released SMPL-X parameters are.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runtime/core/status.h"
+#include "training/data/motion_sample.h"
+#include "training/data/readers/reader_context.h"
+
+namespace t2mx::data {
+
+inline constexpr int kMotionXDim = 322;
+inline constexpr float kMotionXFps = 30.0f;
+
+// Reads `path` into one sample with id `id` and `texts`; modalities by movement
+// (modality_detection.h). Errors (kInvalidFile) name the file and the field: not a 2-d array,
+// width not 322, fewer than 2 frames, non-numeric dtype, non-finite values.
+Status read_motionx_file(const std::string& path, const std::string& id,
+                         const std::vector<std::string>& texts, const ReaderContext& context,
+                         std::vector<MotionSample>* out);
+
+}  // namespace t2mx::data
