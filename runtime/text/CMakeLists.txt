@@ -6,6 +6,7 @@ add_library(t2mx_text STATIC
   html_unescape.cc
   unicode_classes.cc
   clip_text_cleaning.cc
+  ftfy_character_fixes.cc
   clip_pre_tokenizer.cc
   bpe_merge_table.cc
   encode_workspace.cc

@@ -1,7 +1,7 @@
 // The text clean-up CLIP's tokenizer does before splitting, over code points in caller buffers
 // (no heap): NFC, white-space clean-up and Python's str.lower(). html_unescape.h has the HTML
-// step. ftfy's other repairs (mojibake, curly quotes, ligatures, ...) are not done; see
-// runtime/text/README.md.
+// step, ftfy_character_fixes.h ftfy's table-driven repairs; ftfy's mojibake repair is not done
+// (runtime/text/README.md).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // ClipTokenizer: tables at creation (string -> id map only while building), then encode as a
-// straight pipeline over the workspace's buffers: UTF-8 -> code points -> unescape twice -> NFC
-// -> white space -> lower -> words -> bytes -> BPE -> ids.
+// straight pipeline over the workspace's buffers: UTF-8 -> code points -> unescape twice ->
+// ftfy's character fixes -> NFC -> white space -> lower -> words -> bytes -> BPE -> ids.
 #include "runtime/text/clip_tokenizer.h"
 
 #include <string>
@@ -9,6 +9,7 @@
 #include "runtime/text/byte_alphabet.h"
 #include "runtime/text/clip_pre_tokenizer.h"
 #include "runtime/text/clip_text_cleaning.h"
+#include "runtime/text/ftfy_character_fixes.h"
 #include "runtime/text/html_unescape.h"
 #include "runtime/text/utf8.h"
 
@@ -229,20 +230,23 @@ Status ClipTokenizer::encode(std::string_view text, EncodeWorkspace& ws, int32_t
       utf8_prefix_within(bytes, text.size(), static_cast<size_t>(ws.max_input_bytes_));
   result->input_truncated = used < text.size();
 
-  // CLIP's basic_clean (less ftfy's repairs) and whitespace_clean, then lower().
+  // CLIP's basic_clean (html.unescape twice; ftfy's character fixes and NFC) and
+  // whitespace_clean, then lower().
   const Utf8DecodeResult decoded = decode_utf8(bytes, used, ws.decoded_, ws.max_input_bytes_);
   result->invalid_utf8_replaced = decoded.replaced;
   const HtmlUnescapeResult once =
       html_unescape(ws.decoded_, decoded.code_points, ws.unescaped_, ws.max_input_bytes_);
   const HtmlUnescapeResult twice =
       html_unescape(ws.unescaped_, once.code_points, ws.decoded_, ws.max_input_bytes_);
+  const CleaningResult fixed = apply_ftfy_character_fixes(ws.decoded_, twice.code_points,
+                                                          ws.unescaped_, ws.max_input_bytes_);
   const CleaningResult nfc =
-      normalize_nfc(ws.decoded_, twice.code_points, ws.normalized_, ws.text_capacity_);
+      normalize_nfc(ws.unescaped_, fixed.code_points, ws.normalized_, ws.text_capacity_);
   const int32_t cleaned = collapse_white_space(ws.normalized_, nfc.code_points);
   const CleaningResult lowered =
       python_lower(ws.normalized_, cleaned, ws.lowered_, ws.text_capacity_);
-  if (decoded.output_full || once.output_full || twice.output_full || nfc.output_full ||
-      lowered.output_full) {
+  if (decoded.output_full || once.output_full || twice.output_full || fixed.output_full ||
+      nfc.output_full || lowered.output_full) {
     result->input_truncated = true;  // cannot happen within the stated sizes; kept honest
   }
 

@@ -1,7 +1,8 @@
 // ClipTokenizer: OpenAI CLIP's byte-level BPE tokenizer (simple_tokenizer.py), giving CLIP's
-// ids: HTML unescaped twice, NFC, white space collapsed, Python's lower(), CLIP's word split,
-// UTF-8 bytes through the byte alphabet, BPE with "</w>" on each word's last symbol. Not done:
-// ftfy's repairs of mojibake and other damaged text (runtime/text/README.md lists the gaps).
+// ids: HTML unescaped twice, ftfy's character fixes (curly quotes, ligatures, widths, control
+// characters), NFC, white space collapsed, Python's lower(), CLIP's word split, UTF-8 bytes
+// through the byte alphabet, BPE with "</w>" on each word's last symbol. Not done: ftfy's
+// mojibake repair (runtime/text/README.md lists every known gap).
 //
 // Ownership: a tokenizer owns its tables (built once, at creation, which allocates) and keeps no
 // pointer to the merge list it was made from. encode() with an EncodeWorkspace is const and

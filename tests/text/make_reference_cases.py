@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Makes data/reference_cases.jsonl: more texts with the ids CLIP's tokenizer gives them
-(texts chosen so that ftfy.fix_text, left out below, would not change them).
+"""Makes data/reference_cases.jsonl: more texts with the ids CLIP's tokenizer gives them.
 
 The ids come from CLIP's simple_tokenizer algorithm written out here in Python with the same
-libraries CLIP uses (the `regex` module, html, unicodedata), less ftfy.fix_text, whose share of
-the work the C++ tokenizer takes as documented in runtime/text/README.md: html.unescape twice,
-then NFC. Before writing anything the script checks that it reproduces every line of
-data/clip_tokenizer_cases.jsonl (ids from CLIP's own tokenizer), so it is a faithful reference.
+libraries CLIP uses (the `regex` module, html, unicodedata). ftfy is not packaged for this
+machine, so ftfy.fix_text's share is written out too, as the C++ tokenizer takes it
+(runtime/text/README.md): html.unescape twice, ftfy 6's table-driven character fixes (terminal
+escapes, C1 controls, Latin ligatures, character width, curly quotes, control characters), then
+NFC; the texts avoid mojibake, which ftfy would repair and neither side does. Before writing
+anything the script checks that it reproduces every line of data/clip_tokenizer_cases.jsonl
+(ids from CLIP's own tokenizer).
 
     python3 tests/text/make_reference_cases.py   # needs `regex` (pip or python3-regex)
 
@@ -43,6 +45,28 @@ def byte_alphabet():
     return {b: chr(c) for b, c in zip(order, chars)}
 
 
+LIGATURES = {"Ĳ": "IJ", "ĳ": "ij", "ﬀ": "ff", "ﬁ": "fi", "ﬂ": "fl", "ﬃ": "ffi", "ﬄ": "ffl",
+             "ﬅ": "ſt", "ﬆ": "st"}
+CONTROL = set(range(0x00, 0x09)) | {0x0B} | set(range(0x0E, 0x20)) | {0x7F} | set(
+    range(0x206A, 0x2070)) | {0xFEFF} | set(range(0xFFF9, 0xFFFD)) | set(
+        range(0x1D173, 0x1D17B)) | set(range(0xE0000, 0xE0080))
+
+
+def ftfy_character_fixes(text):
+    text = regex.sub(r"\x1b\[((?:\d|;)*)([a-zA-Z])", "", text)
+    text = regex.sub(r"[\x80-\x9f]", lambda m: bytes([ord(m.group(0))]).decode(
+        "windows-1252", errors="strict") if ord(m.group(0)) not in (0x81, 0x8D, 0x8F, 0x90, 0x9D)
+                     else m.group(0), text)
+    text = "".join(LIGATURES.get(c, c) for c in text)
+    width = {0x3000: " "}
+    for i in range(0xFF01, 0xFFF0):
+        if unicodedata.normalize("NFKC", chr(i)) != chr(i):
+            width[i] = unicodedata.normalize("NFKC", chr(i))
+    text = text.translate(width)
+    text = regex.sub("[\u02bc\u2018-\u201b]", "'", regex.sub("[\u201c-\u201f]", '"', text))
+    return "".join(c for c in text if ord(c) not in CONTROL)
+
+
 class Reference:
     def __init__(self):
         lines = gzip.open(MERGES).read().decode("utf-8").split("\n")[1:48894 + 1]
@@ -76,7 +100,8 @@ class Reference:
         return symbols
 
     def encode(self, text):
-        text = unicodedata.normalize("NFC", html.unescape(html.unescape(text)))
+        text = ftfy_character_fixes(html.unescape(html.unescape(text)))
+        text = unicodedata.normalize("NFC", text)
         text = regex.sub(r"\s+", " ", text).strip().lower()
         ids = []
         for word in PATTERN.findall(text):
@@ -99,6 +124,11 @@ EXTRA_TEXTS = [
     "cafe\u0301 nai\u0308ve A\u030angstro\u0308m",
     "STRASSE straße ΟΔΟΣ ΚΑΙ ΣΟΦΟΣ. Σ İSTANBUL ǅemal",
     "Москва, Київ; Ελληνικά; עברית; العربية; हिन्दी; 日本語のテキスト; 한국어",
+    # ftfy's character fixes
+    "the person\u2019s \u201cjump\u201d \u2018high\u2019 \u201a\u201b\u201e\u201f \u02bcok",
+    "\ufb01ne \ufb02ow \ufb03 \ufb05 \u0133 \uff26\uff55\uff4c\uff4c\uff57\uff49\uff44\uff54\uff48 \uff11\uff12\uff01 \uff76\uff9e \uffe3",
+    "c1 \x91quoted\x92 \x85 \x80 \x81 ctl \x00a\x0bb\x1cc\x7fd\ufeffe\u206af bell\x07",
+    "\x1b[36;44mcolour\x1b[0m plain \x1b[x",
     # emoji and symbols
     "😀😃 person 👋🏽 waving, family 👨‍👩‍👧, flag 🇯🇵, heart ❤️, 100% 🔥",
     "♥ ★ → ∞ ≠ © ® ™ € £ ¥",

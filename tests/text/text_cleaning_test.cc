@@ -10,6 +10,7 @@
 #include "runtime/text/byte_alphabet.h"
 #include "runtime/text/clip_pre_tokenizer.h"
 #include "runtime/text/clip_text_cleaning.h"
+#include "runtime/text/ftfy_character_fixes.h"
 #include "runtime/text/html_unescape.h"
 #include "runtime/text/unicode_classes.h"
 #include "runtime/text/utf8.h"
@@ -50,6 +51,15 @@ std::string nfc(const std::string& s) {
   std::vector<int32_t> out(in.size() * kMaxCanonicalExpansion + 1);
   const CleaningResult r = normalize_nfc(in.data(), static_cast<int32_t>(in.size()), out.data(),
                                          static_cast<int32_t>(out.size()));
+  out.resize(static_cast<size_t>(r.code_points));
+  return encode(out);
+}
+
+std::string ftfy_fixes(const std::string& s) {
+  const std::vector<int32_t> in = decode(s);
+  std::vector<int32_t> out(s.size() + 1);
+  const CleaningResult r = apply_ftfy_character_fixes(in.data(), static_cast<int32_t>(in.size()),
+                                                      out.data(), static_cast<int32_t>(out.size()));
   out.resize(static_cast<size_t>(r.code_points));
   return encode(out);
 }
@@ -134,6 +144,26 @@ TEST(HtmlUnescape, MatchesPythonsHtmlUnescape) {
   EXPECT_EQ(unescape("&lt;3"), "<3");
   EXPECT_EQ(unescape("a&amp;b&c"), "a&b&c");
   EXPECT_EQ(unescape("&NotNestedGreaterGreater;"), "\xE2\xAA\xA2\xCC\xB8");  // two code points
+}
+
+TEST(FtfyCharacterFixes, StraightenQuotesSplitLigaturesNormaliseWidthAndDropControls) {
+  EXPECT_EQ(ftfy_fixes("it\xE2\x80\x99s \xE2\x80\x9Cok\xE2\x80\x9D \xCA\xBC"), "it's \"ok\" '");
+  EXPECT_EQ(ftfy_fixes("\xEF\xAC\x81ne \xEF\xAC\x83x \xEF\xAC\x85"), "fine ffix \xC5\xBFt");
+  EXPECT_EQ(ftfy_fixes("\xEF\xBC\xA1\xEF\xBC\x91\xEF\xBC\x81\xE3\x80\x80x"),
+            "A1! x");                                     // Ａ１！ + U+3000
+  EXPECT_EQ(ftfy_fixes("\xEF\xBD\xB6"), "\xE3\x82\xAB");  // halfwidth ｶ -> カ
+  EXPECT_EQ(ftfy_fixes("\xC2\x91"
+                       "a\xC2\x92 \xC2\x85 \xC2\x81"),
+            "'a' \xE2\x80\xA6 \xC2\x81");  // C1 as cp1252
+  EXPECT_EQ(ftfy_fixes(std::string("a\x00"
+                                   "b\x0B"
+                                   "c\x1C"
+                                   "d\x7F"
+                                   "e\xEF\xBB\xBF"
+                                   "f\t\n",
+                                   15)),
+            "abcdef\t\n");
+  EXPECT_EQ(ftfy_fixes("\x1B[1;31mred\x1B[0m \x1B[ x"), "red [ x");  // a lone ESC is a control
 }
 
 TEST(Nfc, ComposesReordersAndLeavesCompatibilityFormsAlone) {
