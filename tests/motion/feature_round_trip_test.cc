@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/motion/body_feature.h"
@@ -435,6 +437,27 @@ TEST(MotionAssembler, NonFiniteFeatureIsRejectedNamingTheBlockAndKeepsState) {
   EXPECT_EQ(assembler.next_root_z(), 0.0f);
   EXPECT_TRUE(assembler.assemble_frame(body.data(), nullptr, nullptr, &f).is_ok());
   EXPECT_NEAR(assembler.next_root_z(), 0.1f, 1e-7f);
+}
+
+TEST(MotionAssembler, ArbitraryFiniteFeaturesGiveFiniteParameters) {
+  // A model can predict anything: zeros (degenerate 6D and positions) and random values must
+  // still give finite SMPL-X parameters.
+  const Skeleton skeleton = testing::make_test_skeleton();
+  MotionAssembler assembler(skeleton);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> value(-2.0f, 2.0f);
+  std::vector<float> body(kBodyFeatureDim), hand(kHandFeatureDim), face(kFaceFeatureDim);
+  for (int trial = 0; trial < 50; ++trial) {
+    for (float& v : body) v = trial == 0 ? 0.0f : value(rng);
+    for (float& v : hand) v = trial == 0 ? 0.0f : value(rng);
+    for (float& v : face) v = trial == 0 ? 0.0f : value(rng);
+    SmplxFrame f;
+    ASSERT_TRUE(assembler.assemble_frame(body.data(), hand.data(), face.data(), &f).is_ok());
+    const float* values = reinterpret_cast<const float*>(&f);
+    for (size_t i = 0; i < sizeof(SmplxFrame) / sizeof(float); ++i) {
+      ASSERT_TRUE(std::isfinite(values[i])) << "trial " << trial << " float " << i;
+    }
+  }
 }
 
 TEST(FeatureEncoder, RejectsWrongFrameRateAndTooFewFramesByName) {
