@@ -10,8 +10,15 @@ add_library(t2mx_data STATIC
   readers/face_reader.cc
   readers/humanml3d_reader.cc
   readers/mixamo_joint_map.cc
-  readers/bvh_reader.cc)
-target_link_libraries(t2mx_data PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_export)
+  readers/bvh_reader.cc
+  preprocess/frame_rate.cc
+  preprocess/jitter.cc
+  preprocess/mirror_sample.cc
+  preprocess/split.cc
+  preprocess/normalization_stats.cc
+  packed/packed_dataset.cc
+  packed/packed_writer.cc)
+target_link_libraries(t2mx_data PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_export PRIVATE ZLIB::ZLIB)
 t2mx_warnings(t2mx_data)
 
 # The synthetic benchmark generator (its own folder, its own CMakeLists.txt).

@@ -1,0 +1,300 @@
+// Packed dataset writer (see packed_writer.h).
+#include "training/data/packed/packed_writer.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstddef>
+#include <cstring>
+#include <limits>
+
+#include "platform/file_mapping.h"
+#include "runtime/motion/feature_encoder.h"
+#include "training/data/preprocess/normalization_stats.h"
+#include "training/data/preprocess/split.h"
+
+namespace t2mx::data {
+namespace {
+
+constexpr int kDims[3] = {motion::kBodyFeatureDim, motion::kHandFeatureDim,
+                          motion::kFaceFeatureDim};
+constexpr const char* kBlockNames[3] = {"body", "hand", "face"};
+
+std::uint64_t align_up(std::uint64_t x) {
+  return (x + kPackedAlignment - 1) / kPackedAlignment * kPackedAlignment;
+}
+
+Status write_bytes(std::FILE* f, const void* data, std::size_t size, const std::string& path) {
+  if (size != 0 && std::fwrite(data, 1, size, f) != size) {
+    return Status::error(StatusCode::kIoError, "%s: write failed: %s", path.c_str(),
+                         std::strerror(errno));
+  }
+  return Status::ok();
+}
+
+Status pad_to(std::FILE* f, std::uint64_t* position, std::uint64_t target,
+              const std::string& path) {
+  static const char zeros[kPackedAlignment] = {};
+  T2MX_RETURN_IF_ERROR(write_bytes(f, zeros, target - *position, path));
+  *position = target;
+  return Status::ok();
+}
+
+}  // namespace
+
+PackedDatasetWriter::PackedDatasetWriter(std::string path, const motion::Skeleton* canonical)
+    : path_(std::move(path)), canonical_(canonical) {}
+
+PackedDatasetWriter::~PackedDatasetWriter() {
+  remove_temp_files();
+}
+
+void PackedDatasetWriter::remove_temp_files() {
+  for (int b = 0; b < 3; ++b) {
+    if (blocks_[b] != nullptr) std::fclose(blocks_[b]);
+    blocks_[b] = nullptr;
+    if (!block_paths_[b].empty()) std::remove(block_paths_[b].c_str());
+    block_paths_[b].clear();
+  }
+}
+
+Result<std::unique_ptr<PackedDatasetWriter>> PackedDatasetWriter::create(
+    const std::string& path, const motion::Skeleton* canonical) {
+  if (canonical == nullptr) {
+    return Status::error(StatusCode::kInvalidArgument, "PackedDatasetWriter: canonical is null");
+  }
+  std::unique_ptr<PackedDatasetWriter> w(new PackedDatasetWriter(path, canonical));
+  for (int b = 0; b < 3; ++b) {
+    w->block_paths_[b] = path + ".tmp." + kBlockNames[b];
+    w->blocks_[b] = std::fopen(w->block_paths_[b].c_str(), "w+b");
+    if (w->blocks_[b] == nullptr) {
+      const Status s = Status::error(StatusCode::kIoError, "%s: cannot create: %s",
+                                     w->block_paths_[b].c_str(), std::strerror(errno));
+      w->block_paths_[b].clear();
+      return s;
+    }
+  }
+  return w;
+}
+
+Status PackedDatasetWriter::append_rows(int block, const float* rows, std::uint64_t count) {
+  T2MX_RETURN_IF_ERROR(
+      write_bytes(blocks_[block], rows, count * kDims[block] * sizeof(float), block_paths_[block]));
+  block_rows_[block] += count;
+  return Status::ok();
+}
+
+Status PackedDatasetWriter::add(const MotionSample& sample) {
+  if (finished_) {
+    return Status::error(StatusCode::kFailedPrecondition, "PackedDatasetWriter: already finished");
+  }
+  Status valid = validate_sample(sample);
+  if (!valid.is_ok()) return valid.with_context("sample '%s'", sample.id.c_str());
+
+  int frames = 0;
+  std::vector<float> body;
+  std::vector<float> hand;
+  std::vector<float> face;
+  const ModalitySet& m = sample.modalities;
+  if (sample.form == MotionForm::kSmplx) {
+    frames = motion::feature_frame_count(static_cast<int>(sample.smplx.frames.size()));
+    if (frames < 1) {
+      return Status::error(StatusCode::kInvalidArgument, "sample '%s': %zu frames, need >= 2",
+                           sample.id.c_str(), sample.smplx.frames.size());
+    }
+    if (m.body) body.resize(static_cast<size_t>(frames) * motion::kBodyFeatureDim);
+    if (m.hand) hand.resize(static_cast<size_t>(frames) * motion::kHandFeatureDim);
+    if (m.face) face.resize(static_cast<size_t>(frames) * motion::kFaceFeatureDim);
+    Status encoded = motion::encode_features(
+        sample.smplx.view(), *canonical_, {}, m.body ? body.data() : nullptr,
+        m.hand ? hand.data() : nullptr, m.face ? face.data() : nullptr);
+    if (!encoded.is_ok()) return encoded.with_context("sample '%s'", sample.id.c_str());
+  } else {
+    frames = sample.num_body_frames;
+    if (frames < 1) {
+      return Status::error(StatusCode::kInvalidArgument, "sample '%s': no body feature frames",
+                           sample.id.c_str());
+    }
+  }
+  const std::string& id = sample.id;
+  const std::string& source = sample.source;
+  std::size_t strings_size = id.size() + source.size() + 2;
+  for (const std::string& t : sample.texts) strings_size += t.size() + 1;
+  for (const LabelSpan& l : sample.labels) strings_size += l.label.size() + 1;
+  if (strings_size > std::numeric_limits<std::uint32_t>::max()) {
+    return Status::error(StatusCode::kOutOfRange, "sample '%s': texts too long", id.c_str());
+  }
+
+  PackedIndexRecord r{};
+  r.body_row = r.hand_row = r.face_row = kNoRows;
+  const float* rows[3] = {
+      sample.form == MotionForm::kSmplx ? body.data() : sample.body_features.data(), hand.data(),
+      face.data()};
+  const bool present[3] = {m.body, m.hand, m.face};
+  std::uint64_t* row_fields[3] = {&r.body_row, &r.hand_row, &r.face_row};
+  for (int b = 0; b < 3; ++b) {
+    if (!present[b]) continue;
+    *row_fields[b] = block_rows_[b];
+    T2MX_RETURN_IF_ERROR(append_rows(b, rows[b], static_cast<std::uint64_t>(frames)));
+  }
+  r.num_frames = static_cast<std::uint32_t>(frames);
+  r.modalities = static_cast<std::uint8_t>((m.body ? kMaskBody : 0) | (m.hand ? kMaskHand : 0) |
+                                           (m.face ? kMaskFace : 0));
+  r.form = static_cast<std::uint8_t>(sample.form);
+  r.quality = static_cast<std::uint8_t>(sample.quality);
+  r.split = static_cast<std::uint8_t>(sample.split);
+  r.mirrored = sample.mirrored ? 1 : 0;
+  r.num_texts = static_cast<std::uint32_t>(sample.texts.size());
+  r.strings_offset = strings_.size();
+  r.strings_size = static_cast<std::uint32_t>(strings_size);
+  r.first_label = static_cast<std::uint32_t>(labels_.size());
+  r.num_labels = static_cast<std::uint32_t>(sample.labels.size());
+  r.motion_frames = static_cast<std::uint32_t>(
+      sample.form == MotionForm::kSmplx ? sample.smplx.frames.size() : frames + 1);
+  auto put = [this](const std::string& s) { strings_.append(s.c_str(), s.size() + 1); };
+  put(id);
+  put(source);
+  for (const std::string& t : sample.texts) put(t);
+  for (const LabelSpan& l : sample.labels) {
+    put(l.label);
+    PackedLabelRecord lr{};
+    lr.track = static_cast<std::uint8_t>(l.track);
+    lr.begin_frame = static_cast<std::uint32_t>(l.begin_frame);
+    lr.end_frame = static_cast<std::uint32_t>(l.end_frame);
+    labels_.push_back(lr);
+  }
+  records_.push_back(r);
+  split_keys_.push_back(source + "/" + id);
+  return Status::ok();
+}
+
+Status PackedDatasetWriter::finish(std::uint64_t seed) {
+  if (finished_) {
+    return Status::error(StatusCode::kFailedPrecondition, "PackedDatasetWriter: already finished");
+  }
+  finished_ = true;
+  std::vector<Split> given;
+  for (const PackedIndexRecord& r : records_) given.push_back(static_cast<Split>(r.split));
+  const std::vector<Split> splits = assign_splits(split_keys_, given, seed);
+  for (size_t i = 0; i < records_.size(); ++i) {
+    records_[i].split = static_cast<std::uint8_t>(splits[i]);
+  }
+  for (int b = 0; b < 3; ++b) {
+    if (std::fflush(blocks_[b]) != 0) {
+      return Status::error(StatusCode::kIoError, "%s: flush failed: %s", block_paths_[b].c_str(),
+                           std::strerror(errno));
+    }
+  }
+
+  // Statistics over the train split (all samples when a modality has no train frame).
+  std::vector<std::uint8_t> stats;
+  std::uint64_t stats_size = packed_stats_size(kDims[0], kDims[1], kDims[2]);
+  for (int b = 0; b < 3; ++b) {
+    StatsAccumulator train(kDims[b]);
+    StatsAccumulator all(kDims[b]);
+    if (block_rows_[b] > 0) {
+      T2MX_ASSIGN_OR_RETURN(platform::MappedFile map,
+                            platform::MappedFile::open(block_paths_[b].c_str()));
+      const float* data = reinterpret_cast<const float*>(map.data());
+      for (const PackedIndexRecord& r : records_) {
+        const std::uint64_t row = b == 0 ? r.body_row : b == 1 ? r.hand_row : r.face_row;
+        if (row == kNoRows) continue;
+        const float* rows = data + row * kDims[b];
+        all.add(rows, r.num_frames);
+        if (r.split == static_cast<std::uint8_t>(Split::kTrain)) train.add(rows, r.num_frames);
+      }
+    }
+    const ModalityStats s = (train.frames() > 0 ? train : all).finish();
+    const std::size_t at = stats.size();
+    stats.resize(at + sizeof(std::uint64_t) + 2 * kDims[b] * sizeof(float));
+    std::memcpy(&stats[at], &s.frames, sizeof(std::uint64_t));
+    std::memcpy(&stats[at + 8], s.mean.data(), kDims[b] * sizeof(float));
+    std::memcpy(&stats[at + 8 + kDims[b] * sizeof(float)], s.std.data(), kDims[b] * sizeof(float));
+  }
+
+  PackedHeader h{};
+  std::memcpy(h.magic, kPackedMagic, sizeof(h.magic));
+  h.version = kPackedVersion;
+  h.header_size = kPackedHeaderSize;
+  h.num_samples = records_.size();
+  h.num_labels = labels_.size();
+  h.body_dim = kDims[0];
+  h.hand_dim = kDims[1];
+  h.face_dim = kDims[2];
+  h.fps = 30;
+  h.split_seed = seed;
+  h.body_rows = block_rows_[0];
+  h.hand_rows = block_rows_[1];
+  h.face_rows = block_rows_[2];
+  const std::uint64_t sizes[kNumPackedSections] = {records_.size() * sizeof(PackedIndexRecord),
+                                                   labels_.size() * sizeof(PackedLabelRecord),
+                                                   strings_.size(),
+                                                   stats_size,
+                                                   block_rows_[0] * kDims[0] * sizeof(float),
+                                                   block_rows_[1] * kDims[1] * sizeof(float),
+                                                   block_rows_[2] * kDims[2] * sizeof(float)};
+  std::uint64_t end = kPackedHeaderSize;
+  for (int s = 0; s < kNumPackedSections; ++s) {
+    h.sections[s].offset = align_up(end);
+    h.sections[s].size = sizes[s];
+    end = h.sections[s].offset + sizes[s];
+  }
+  h.file_size = end;
+  h.header_crc32 =
+      static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(&h),
+                                       static_cast<uInt>(offsetof(PackedHeader, header_crc32))));
+
+  const std::string temp = path_ + ".tmp";
+  std::FILE* out = std::fopen(temp.c_str(), "wb");
+  if (out == nullptr) {
+    return Status::error(StatusCode::kIoError, "%s: cannot create: %s", temp.c_str(),
+                         std::strerror(errno));
+  }
+  Status status = [&]() -> Status {
+    std::uint64_t position = 0;
+    T2MX_RETURN_IF_ERROR(write_bytes(out, &h, sizeof(h), temp));
+    position = sizeof(h);
+    const void* small[4] = {records_.data(), labels_.data(), strings_.data(), stats.data()};
+    for (int s = 0; s < 4; ++s) {
+      T2MX_RETURN_IF_ERROR(pad_to(out, &position, h.sections[s].offset, temp));
+      T2MX_RETURN_IF_ERROR(write_bytes(out, small[s], sizes[s], temp));
+      position += sizes[s];
+    }
+    std::vector<char> buffer(1 << 20);
+    for (int b = 0; b < 3; ++b) {
+      T2MX_RETURN_IF_ERROR(pad_to(out, &position, h.sections[kSectionBody + b].offset, temp));
+      std::rewind(blocks_[b]);
+      std::uint64_t left = sizes[kSectionBody + b];
+      while (left > 0) {
+        const std::size_t chunk =
+            static_cast<std::size_t>(std::min<std::uint64_t>(left, buffer.size()));
+        if (std::fread(buffer.data(), 1, chunk, blocks_[b]) != chunk) {
+          return Status::error(StatusCode::kIoError, "%s: read back failed",
+                               block_paths_[b].c_str());
+        }
+        T2MX_RETURN_IF_ERROR(write_bytes(out, buffer.data(), chunk, temp));
+        left -= chunk;
+      }
+      position += sizes[kSectionBody + b];
+    }
+    if (std::fflush(out) != 0) {
+      return Status::error(StatusCode::kIoError, "%s: flush failed: %s", temp.c_str(),
+                           std::strerror(errno));
+    }
+    return Status::ok();
+  }();
+  if (std::fclose(out) != 0 && status.is_ok()) {
+    status = Status::error(StatusCode::kIoError, "%s: close failed: %s", temp.c_str(),
+                           std::strerror(errno));
+  }
+  remove_temp_files();
+  if (status.is_ok() && std::rename(temp.c_str(), path_.c_str()) != 0) {
+    status = Status::error(StatusCode::kIoError, "%s: rename to %s failed: %s", temp.c_str(),
+                           path_.c_str(), std::strerror(errno));
+  }
+  if (!status.is_ok()) std::remove(temp.c_str());
+  return status;
+}
+
+}  // namespace t2mx::data
