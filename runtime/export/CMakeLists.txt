@@ -10,3 +10,10 @@ add_library(t2mx_export STATIC
   smplx_motion_files.cc)
 target_link_libraries(t2mx_export PUBLIC t2mx_core t2mx_platform t2mx_motion PRIVATE ZLIB::ZLIB)
 t2mx_runtime_library(t2mx_export)
+
+# Adapters from the rig and SMPL-X sequence to the exporters (t2mx export, tests).
+if(TARGET t2mx_rig)
+  add_library(t2mx_export_rig STATIC motion_export.cc)
+  target_link_libraries(t2mx_export_rig PUBLIC t2mx_export t2mx_rig t2mx_motion)
+  t2mx_runtime_library(t2mx_export_rig)
+endif()

@@ -6,75 +6,17 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "runtime/export/gltf.h"
 #include "runtime/motion/rotation.h"
 #include "tests/export/fixtures.h"
+#include "tests/export/gltf_validator.h"
 #include "tests/export/host_programs.h"
 
 namespace t2mx::exporter {
 namespace {
-
-// The validator script's output, split into lines of words.
-struct ValidatorReport {
-  int exit_code = -1;
-  std::string raw;
-  std::vector<std::vector<std::string>> lines;
-
-  // Lines whose first word is `key`.
-  std::vector<std::vector<std::string>> all(const std::string& key) const {
-    std::vector<std::vector<std::string>> out;
-    for (const auto& l : lines) {
-      if (!l.empty() && l[0] == key) out.push_back(l);
-    }
-    return out;
-  }
-  int number(const std::string& key) const {
-    auto l = all(key);
-    return l.empty() || l[0].size() < 2 ? -1 : std::atoi(l[0][1].c_str());
-  }
-};
-
-std::string source_dir() {
-  // ctest sets T2MX_SOURCE_DIR; a direct run falls back to where this file was built from.
-  const char* dir = std::getenv("T2MX_SOURCE_DIR");
-  return dir != nullptr ? dir : T2MX_EXPORT_TEST_SOURCE_DIR;
-}
-
-bool validator_available(std::string* why) {
-  if (testing::run_host_command("node --version").exit_code != 0) {
-    *why = "node is not on PATH";
-    return false;
-  }
-  std::string package = source_dir() + "/.tools/node_modules/gltf-validator/index.js";
-  if (testing::run_host_command("test -f " + package).exit_code != 0) {
-    *why = "gltf-validator is not installed at " + package + " (scripts/install-deps.sh)";
-    return false;
-  }
-  return true;
-}
-
-ValidatorReport validate(const std::string& glb_path) {
-  ValidatorReport report;
-  auto run = testing::run_host_command("T2MX_SOURCE_DIR=" + source_dir() + " node " + source_dir() +
-                                       "/tests/export/validate_glb.js " + glb_path);
-  report.exit_code = run.exit_code;
-  report.raw = run.output;
-  std::istringstream in(run.output);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    std::string word;
-    while (words >> word) w.push_back(word);
-    report.lines.push_back(w);
-  }
-  return report;
-}
 
 float f(const std::string& s) {
   return std::strtof(s.c_str(), nullptr);
@@ -82,7 +24,7 @@ float f(const std::string& s) {
 
 TEST(Gltf, SkinnedAnimatedMeshWithMorphTargetsPassesTheValidatorAndReadsBackEqual) {
   std::string why;
-  if (!validator_available(&why)) GTEST_SKIP() << why;
+  if (!testing::validator_available(&why)) GTEST_SKIP() << why;
   const int frames = 4, targets = 3;
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   ExportAnimation animation = testing::random_animation(skeleton, frames);
@@ -91,7 +33,7 @@ TEST(Gltf, SkinnedAnimatedMeshWithMorphTargetsPassesTheValidatorAndReadsBackEqua
   Status written = write_glb_file(path.c_str(), skeleton, animation, &mesh);
   ASSERT_TRUE(written.is_ok()) << written.message();
 
-  ValidatorReport report = validate(path);
+  testing::ValidatorReport report = testing::validate_glb(path);
   ASSERT_EQ(report.exit_code, 0) << report.raw;
   EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
   EXPECT_EQ(report.number("numWarnings"), 0) << report.raw;
@@ -167,12 +109,12 @@ TEST(Gltf, SkinnedAnimatedMeshWithMorphTargetsPassesTheValidatorAndReadsBackEqua
 
 TEST(Gltf, SkeletonOnlyAnimationPassesTheValidator) {
   std::string why;
-  if (!validator_available(&why)) GTEST_SKIP() << why;
+  if (!testing::validator_available(&why)) GTEST_SKIP() << why;
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   ExportAnimation animation = testing::random_animation(skeleton, 1);
   std::string path = testing::temp_path("skeleton.glb");
   ASSERT_TRUE(write_glb_file(path.c_str(), skeleton, animation, nullptr).is_ok());
-  ValidatorReport report = validate(path);
+  testing::ValidatorReport report = testing::validate_glb(path);
   ASSERT_EQ(report.exit_code, 0) << report.raw;
   EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
   EXPECT_EQ(report.all("joint").size(), 55u);

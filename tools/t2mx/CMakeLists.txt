@@ -4,8 +4,15 @@ add_library(t2mx_model_report STATIC model_report.cc)
 target_link_libraries(t2mx_model_report PUBLIC t2mx_model)
 t2mx_warnings(t2mx_model_report)
 
+# t2mx export (a library so tests run it in-process).
+add_library(t2mx_export_command STATIC export_command.cc)
+target_link_libraries(t2mx_export_command PUBLIC t2mx_export_rig)
+target_compile_definitions(t2mx_export_command PRIVATE
+  T2MX_STANDIN_RIG_PATH="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+t2mx_warnings(t2mx_export_command)
+
 add_executable(t2mx
   main.cc
   inspect_command.cc)
-target_link_libraries(t2mx PRIVATE t2mx_cli t2mx_model_report)
+target_link_libraries(t2mx PRIVATE t2mx_cli t2mx_model_report t2mx_export_command)
 t2mx_warnings(t2mx)

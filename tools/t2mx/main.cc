@@ -7,6 +7,7 @@
 
 namespace t2mx::tools {
 int run_inspect(int argc, char** argv);
+int run_export(int argc, char** argv);
 }  // namespace t2mx::tools
 
 namespace {
@@ -14,6 +15,8 @@ namespace {
 const t2mx::cli::Subcommand kSubcommands[] = {
     {"inspect", "verify a .t2mx model and show its modules, tensors and totals",
      t2mx::tools::run_inspect},
+    {"export", "convert a SMPL-X motion file to .glb, .bvh, .npz or .npy on a rig",
+     t2mx::tools::run_export},
 };
 
 }  // namespace

@@ -1,0 +1,252 @@
+// Rig + SMPL-X sequence -> exporters, and `t2mx export` run in-process: the shaped skeleton
+// and mesh follow the rig; every output format is written and reads back (the glb passes the
+// validator); good inputs of each layout exit 0, bad ones exit 1 with the reason on stderr,
+// usage errors exit 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "runtime/export/bvh.h"
+#include "runtime/export/motion_export.h"
+#include "runtime/export/npy.h"
+#include "runtime/export/smplx_motion_files.h"
+#include "runtime/motion/rotation.h"
+#include "runtime/rig/rig.h"
+#include "tests/export/fixtures.h"
+#include "tests/export/gltf_validator.h"
+#include "tests/export/host_programs.h"
+#include "tests/export/test_rig.h"
+#include "tools/t2mx/export_command.h"
+
+namespace t2mx::exporter {
+namespace {
+
+using motion::SmplxSequence;
+
+struct RigFixture {
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  std::string path = testing::temp_path("rig.t2mxrig");
+};
+
+SmplxSequence small_sequence(int frames) {
+  SmplxSequence s;
+  s.num_expression = 3;
+  s.betas = {1.0f, 2.0f};
+  for (int f = 0; f < frames; ++f) {
+    motion::SmplxFrame fr;
+    fr.global_orient[1] = 0.1f * static_cast<float>(f);
+    fr.translation[0] = 0.05f * static_cast<float>(f);
+    fr.body_pose[3][0] = 0.4f;  // left knee
+    fr.jaw_pose[0] = 0.2f;
+    fr.left_hand_pose[2][2] = 0.3f;
+    fr.expression[0] = 0.5f;
+    fr.expression[2] = -0.25f * static_cast<float>(f);
+    s.frames.push_back(fr);
+  }
+  return s;
+}
+
+struct CommandRun {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string read_all(std::FILE* f) {
+  std::string s;
+  std::rewind(f);
+  char buffer[1024];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), f)) > 0) s.append(buffer, n);
+  std::fclose(f);
+  return s;
+}
+
+CommandRun run_export_command(std::vector<std::string> args) {
+  args.insert(args.begin(), "export");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  std::FILE* out = std::tmpfile();
+  std::FILE* err = std::tmpfile();
+  int code = tools::export_command(static_cast<int>(argv.size()), argv.data(), out, err);
+  return CommandRun{code, read_all(out), read_all(err)};
+}
+
+TEST(MotionExport, SkeletonAndMeshFollowTheRigShapeSkinAndExpression) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  auto rig = rig::Rig::open(fx.path.c_str());
+  ASSERT_TRUE(rig.ok()) << rig.status().message();
+  SmplxSequence s = small_sequence(2);
+
+  ExportSkeleton skeleton = skeleton_from_rig(*rig, s.betas);
+  ASSERT_EQ(skeleton.num_joints(), 55);
+  EXPECT_EQ(skeleton.names[18], "left_elbow");
+  for (std::size_t j : {0u, 7u, 40u}) {
+    const auto& p = fx.skeleton.rest_positions[j];
+    // betas (1, 2): +5 cm up, x stretched by 2 %.
+    EXPECT_NEAR(skeleton.rest_positions[j][0], p[0] * 1.02f, 1e-6f);
+    EXPECT_NEAR(skeleton.rest_positions[j][1], p[1] + 0.05f, 1e-6f);
+    EXPECT_NEAR(skeleton.rest_positions[j][2], p[2], 1e-6f);
+  }
+  float pelvis[3];
+  pelvis_rest_from_rig(*rig, s.betas, pelvis);
+  EXPECT_NEAR(pelvis[1], fx.skeleton.rest_positions[0][1] + 0.05f, 1e-6f);
+
+  auto mesh = mesh_from_rig(*rig, s);
+  ASSERT_TRUE(mesh.ok()) << mesh.status().message();
+  EXPECT_EQ(mesh->num_vertices(), 110u);
+  EXPECT_EQ(mesh->indices.size(), 54u * 3);
+  EXPECT_NEAR(mesh->positions[3 * 10 + 1], skeleton.rest_positions[5][1], 1e-6f);
+  // Vertex 1 had five influences: the four largest, renormalised (0.4 .. 0.12 over 0.92).
+  EXPECT_EQ(std::vector<std::uint16_t>(mesh->joints.begin() + 4, mesh->joints.begin() + 8),
+            (std::vector<std::uint16_t>{0, 1, 2, 3}));
+  EXPECT_NEAR(mesh->weights[4], 0.4f / 0.92f, 1e-6f);
+  EXPECT_NEAR(mesh->weights[7], 0.12f / 0.92f, 1e-6f);
+  ASSERT_EQ(mesh->morph_targets.size(), 3u);
+  EXPECT_EQ(mesh->morph_targets[0].name, "smile");
+  EXPECT_EQ(mesh->morph_targets[2].name, "open");
+  EXPECT_FLOAT_EQ(mesh->morph_targets[1].deltas[45 * 3 + 1], -0.006f);  // support vertex 3 = 45
+  EXPECT_FLOAT_EQ(mesh->morph_targets[1].deltas[0], 0.0f);              // outside the support
+  ASSERT_EQ(mesh->morph_weights.size(), 6u);
+  EXPECT_FLOAT_EQ(mesh->morph_weights[3 + 2], -0.25f);
+
+  auto animation = animation_from_sequence(s);
+  ASSERT_TRUE(animation.ok());
+  EXPECT_FLOAT_EQ(animation->root_translations[3], 0.05f);
+  float expected[9];
+  const float knee[3] = {0.4f, 0.0f, 0.0f};
+  motion::axis_angle_to_matrix(knee, expected);
+  for (int e = 0; e < 9; ++e)
+    EXPECT_FLOAT_EQ(animation->local_rotations[(55 + 4) * 9 + static_cast<std::size_t>(e)],
+                    expected[e]);
+}
+
+TEST(MotionExport, EveryFormatIsWrittenAndReadsBack) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  auto rig = rig::Rig::open(fx.path.c_str());
+  ASSERT_TRUE(rig.ok());
+  SmplxSequence s = small_sequence(3);
+
+  std::string bvh = testing::temp_path("m.bvh");
+  ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kBvh, bvh).is_ok());
+  auto b = read_bvh_file(bvh.c_str());
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_EQ(b->joints.size(), 55u);
+  EXPECT_EQ(b->num_frames, 3);
+  float pelvis[3];
+  pelvis_rest_from_rig(*rig, s.betas, pelvis);
+  float t[3];
+  bvh_local_translation(*b, 2, 0, t);
+  EXPECT_NEAR(t[0], pelvis[0] + 0.1f, 1e-5f);
+
+  for (ExportFormat format : {ExportFormat::kAmass, ExportFormat::kT2mx, ExportFormat::kMotionX}) {
+    std::string path = testing::temp_path(format == ExportFormat::kMotionX ? "m.npy" : "m.npz");
+    ASSERT_TRUE(export_motion(s, &*rig, format, path).is_ok());
+    auto back = read_smplx_motion_file(path.c_str(), pelvis);
+    ASSERT_TRUE(back.ok()) << back.status().message();
+    ASSERT_EQ(back->frames.size(), 3u);
+    EXPECT_NEAR(back->frames[2].translation[0], 0.1f, 1e-5f);
+    EXPECT_NEAR(back->frames[1].body_pose[3][0], 0.4f, 1e-5f);
+    EXPECT_NEAR(back->frames[2].expression[2], -0.5f, 1e-6f);
+  }
+
+  std::string why;
+  if (!testing::validator_available(&why)) GTEST_SKIP() << why;
+  std::string glb = testing::temp_path("m.glb");
+  ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kGlb, glb).is_ok());
+  testing::ValidatorReport report = testing::validate_glb(glb);
+  ASSERT_EQ(report.exit_code, 0) << report.raw;
+  EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
+  auto mesh = report.all("mesh");
+  ASSERT_EQ(mesh.size(), 1u);
+  EXPECT_EQ(mesh[0],
+            (std::vector<std::string>{"mesh", "110", "162", "3", "smile", "frown", "open"}));
+  EXPECT_EQ(report.all("weights").size(), 3u);
+}
+
+TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  SmplxSequence s = small_sequence(2);
+  auto rig = rig::Rig::open(fx.path.c_str());
+  ASSERT_TRUE(rig.ok());
+  float pelvis[3];
+  pelvis_rest_from_rig(*rig, s.betas, pelvis);
+  const float zero[3] = {0, 0, 0};
+  std::string ours = testing::temp_path("in_ours.npz");
+  std::string amass = testing::temp_path("in_amass.npz");
+  std::string motionx = testing::temp_path("in_motionx.npy");
+  ASSERT_TRUE(write_smplx_motion_file(ours.c_str(), s, SmplxFileLayout::kT2mx, zero).is_ok());
+  ASSERT_TRUE(write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, pelvis).is_ok());
+  ASSERT_TRUE(write_smplx_motion_file(motionx.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  for (const std::string& input : {ours, amass, motionx}) {
+    for (const char* ext : {".bvh", ".glb", ".npz", ".npy"}) {
+      SCOPED_TRACE(input + " -> " + ext);
+      std::string output = testing::temp_path(std::string("out") + ext);
+      std::remove(output.c_str());
+      CommandRun run = run_export_command({input, "-o", output, "--rig", fx.path});
+      EXPECT_EQ(run.exit_code, 0) << run.err;
+      EXPECT_NE(run.out.find("2 frames at 30 fps"), std::string::npos) << run.out;
+      std::FILE* f = std::fopen(output.c_str(), "rb");
+      ASSERT_NE(f, nullptr);
+      std::fclose(f);
+    }
+  }
+  // The AMASS output of an AMASS input keeps the motion (Z up -> Y up -> Z up about the pelvis).
+  std::string out = testing::temp_path("roundtrip.npz");
+  ASSERT_EQ(
+      run_export_command({amass, "-o", out, "--rig", fx.path, "--gender", "female"}).exit_code, 0);
+  auto back = read_smplx_motion_file(out.c_str(), pelvis);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(back->frames[1].translation[k], s.frames[1].translation[k], 1e-5f);
+  EXPECT_NEAR(back->frames[1].global_orient[1], 0.1f, 1e-5f);
+  auto archive = read_npz_file(out.c_str());
+  ASSERT_TRUE(archive.ok());
+  EXPECT_EQ(archive->find("gender")->string_at(0).value(), "female");
+}
+
+TEST(ExportCommand, BadInputsExitOneAndUsageErrorsExitTwo) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  std::string garbage = testing::temp_path("garbage.npz");
+  ASSERT_TRUE(write_binary_file(garbage.c_str(), std::vector<std::uint8_t>(100, 'x')).is_ok());
+  std::string out = testing::temp_path("out.glb");
+
+  CommandRun bad = run_export_command({garbage, "-o", out, "--rig", fx.path});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("end-of-central-directory"), std::string::npos) << bad.err;
+
+  CommandRun missing =
+      run_export_command({testing::temp_path("nothing.npz"), "-o", out, "--rig", fx.path});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("cannot open"), std::string::npos) << missing.err;
+
+  std::string wrong_shape = testing::temp_path("wrong.npy");
+  ASSERT_TRUE(
+      write_npy_file(wrong_shape.c_str(), make_float32_array({2, 7}, std::vector<float>(14, 0.0f)))
+          .is_ok());
+  CommandRun shape = run_export_command({wrong_shape, "-o", out, "--rig", fx.path});
+  EXPECT_EQ(shape.exit_code, 1);
+  EXPECT_NE(shape.err.find("expected (frames, 322)"), std::string::npos) << shape.err;
+
+  CommandRun bad_rig = run_export_command({garbage, "-o", out, "--rig", garbage});
+  EXPECT_EQ(bad_rig.exit_code, 1);
+  EXPECT_NE(bad_rig.err.find("rig:"), std::string::npos) << bad_rig.err;
+
+  EXPECT_EQ(run_export_command({garbage, "-o", testing::temp_path("out.fbx")}).exit_code, 2);
+  EXPECT_EQ(run_export_command({garbage}).exit_code, 2);
+  EXPECT_EQ(run_export_command({}).exit_code, 2);
+  EXPECT_EQ(run_export_command({garbage, "-o"}).exit_code, 2);
+  EXPECT_EQ(run_export_command({garbage, "-o", out, "--frobnicate"}).exit_code, 2);
+  CommandRun help = run_export_command({"--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("usage: t2mx export MOTION"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace t2mx::exporter

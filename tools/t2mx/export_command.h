@@ -1,0 +1,22 @@
+// `t2mx export MOTION -o OUT.glb|OUT.bvh|OUT.npz|OUT.npy [--rig RIG.t2mxrig]`: converts an
+// SMPL-X motion file (t2mx npz, AMASS npz, Motion-X 322-dim npy) into any export format on a
+// rig (the stand-in rig by default). A library so tests run it in-process (also under QEMU).
+#pragma once
+
+#include <cstdio>
+
+namespace t2mx::tools {
+
+// The rig used without --rig: $T2MX_RIG when set, else the stand-in rig of the source tree
+// the tool was built from (<source>/assets/standin.t2mxrig).
+const char* default_rig_path();
+
+// Runs the subcommand (argv[0] == "export"). Normal output goes to `out`, errors to `err`.
+// Returns 0 on success, 1 when an input is bad or unreadable or the output cannot be written,
+// 2 on a usage error.
+int export_command(int argc, char** argv, std::FILE* out, std::FILE* err);
+
+// export_command on stdout/stderr: the entry in t2mx's subcommand table.
+int run_export(int argc, char** argv);
+
+}  // namespace t2mx::tools
