@@ -1,4 +1,5 @@
-// Time to encode one typical motion prompt into CLIP's 77-token context (shipped vocabulary).
+// Time to encode one typical motion prompt into CLIP's 77-token context (shipped vocabulary),
+// and to build the tokenizer from the shipped file.
 // Run: build/<dir>/tests/text/text_benchmark (T2MX_SOURCE_DIR=<repo> when run elsewhere).
 #include <benchmark/benchmark.h>
 
@@ -36,6 +37,21 @@ void BM_EncodeContextTypicalSentence(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
 }
 BENCHMARK(BM_EncodeContextTypicalSentence)->Unit(benchmark::kMicrosecond);
+
+// Building the tokenizer from the shipped gzip file (decompress, parse, tables), once per model.
+void BM_LoadShippedTokenizer(benchmark::State& state) {
+  const std::string path = std::string(source_dir()) + "/assets/clip/bpe_simple_vocab_16e6.txt.gz";
+  for (auto _ : state) {
+    t2mx::Result<t2mx::text::ClipTokenizer> tokenizer =
+        t2mx::text::load_clip_tokenizer(path.c_str());
+    if (!tokenizer.ok()) {
+      state.SkipWithError(tokenizer.status().message());
+      return;
+    }
+    benchmark::DoNotOptimize(tokenizer->vocab_size());
+  }
+}
+BENCHMARK(BM_LoadShippedTokenizer)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
