@@ -296,3 +296,62 @@ TEST(ClipTokenizer, EncodeMakesNoHeapAllocation) {
 }  // namespace
 }  // namespace text
 }  // namespace t2mx
+
+namespace t2mx {
+namespace text {
+namespace {
+
+TEST(ClipTokenizer, RandomBytesGiveValidIdsWithinCapacityAndNeverFail) {
+  ClipTokenizer& tokenizer = test::shipped_clip_tokenizer();
+  uint32_t state = 12345;
+  auto next = [&state] {
+    state = state * 1664525u + 1013904223u;  // fixed LCG: the same inputs on every run
+    return state >> 8;
+  };
+  const char* const pieces[] = {"&amp;",    "&#x", "<|endoftext|>", "\xCE\xA3",
+                                "\xC4\xB0", "'s",  "\xE2\x80\x99",  "\xEF\xAC\x81",
+                                "\x1B[",    " ",   "\xCD\x85"};
+  int32_t ids[96];
+  for (int round = 0; round < 300; ++round) {
+    std::string text;
+    const uint32_t length = next() % 300;
+    while (text.size() < length) {
+      if (next() % 4 == 0) {
+        text += pieces[next() % (sizeof(pieces) / sizeof(pieces[0]))];
+      } else {
+        text += static_cast<char>(next() & 0xFF);
+      }
+    }
+    EncodeResult result;
+    const int32_t capacity = static_cast<int32_t>(next() % 96);
+    ASSERT_TRUE(tokenizer.encode(text, ids, capacity, &result).is_ok());
+    ASSERT_LE(result.token_count, capacity);
+    for (int32_t i = 0; i < result.token_count; ++i) {
+      ASSERT_GE(ids[i], 0);
+      ASSERT_LT(ids[i], tokenizer.vocab_size());
+    }
+    ASSERT_TRUE(tokenizer.decode(ids, static_cast<size_t>(result.token_count)).ok());
+  }
+}
+
+TEST(ClipTokenizer, LongestWordOfRandomLettersEncodesAndDecodesBack) {
+  // 4096 letters with few repeated pairs: the most merge rounds one word can need.
+  std::string word;
+  uint32_t state = 7;
+  while (word.size() < static_cast<size_t>(kDefaultMaxInputBytes)) {
+    state = state * 1664525u + 1013904223u;
+    word += static_cast<char>('a' + (state >> 16) % 26);
+  }
+  EncodeResult result;
+  const std::vector<int32_t> ids =
+      encode_with_specials(test::shipped_clip_tokenizer(), word, &result);
+  EXPECT_FALSE(result.input_truncated);
+  Result<std::string> decoded =
+      test::shipped_clip_tokenizer().decode(ids.data() + 1, ids.size() - 2);
+  ASSERT_TRUE(decoded.ok());
+  EXPECT_EQ(decoded.value(), word + " ");
+}
+
+}  // namespace
+}  // namespace text
+}  // namespace t2mx
