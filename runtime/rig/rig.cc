@@ -137,7 +137,6 @@ Status Rig::bind(const std::uint8_t* data) {
   joint_regressor_ = view_of(file_->joint_regressor(), motion::kNumJoints);
 
   num_correctives_ = 0;
-  max_corrective_support_ = 0;
   if (const fb::PoseCorrectives* correctives = file_->pose_correctives()) {
     correctives_fp16_ = correctives->value_type() == fb::ValueType::Float16;
     if (correctives->joints() != nullptr) {
@@ -148,8 +147,6 @@ Status Rig::bind(const std::uint8_t* data) {
         view.vertices = joint->vertices()->data();
         view.values_f32 = correctives_fp16_ ? nullptr : joint->values_f32()->data();
         view.values_f16 = correctives_fp16_ ? joint->values_f16()->data() : nullptr;
-        if (view.num_vertices > max_corrective_support_)
-          max_corrective_support_ = view.num_vertices;
       }
     }
   }

@@ -31,6 +31,13 @@ constexpr std::uint32_t kRigSchemaVersion = 1;
 constexpr int kCorrectiveFeaturesPerJoint = 9;
 // Offsets c*9+e for 3 coordinates x 9 rotation entries.
 constexpr int kCorrectiveValuesPerVertex = 27;
+// Vertices per block of stored corrective values (schemas/t2mx_rig.fbs).
+constexpr std::uint32_t kCorrectiveBlock = 16;
+// Floats (or halves) a joint corrective over `support` vertices stores.
+constexpr std::size_t corrective_value_count(std::uint32_t support) {
+  return std::size_t{(support + kCorrectiveBlock - 1) / kCorrectiveBlock} *
+         kCorrectiveValuesPerVertex * kCorrectiveBlock;
+}
 // Tolerances the loader applies (documented in the schema).
 constexpr float kSkinWeightSumTolerance = 1e-4f;
 constexpr float kRegressorSumTolerance = 1e-3f;
@@ -56,7 +63,8 @@ struct SparseRowsView {
 };
 
 // The pose correctives of one joint. Exactly one of values_f32 / values_f16 is set; values are
-// planar: value[c][e][i] at (c * 9 + e) * num_vertices + i.
+// blocked by kCorrectiveBlock vertices: value[c][e][i] at ((i / 16) * 27 + c * 9 + e) * 16 + i % 16
+// (zero past num_vertices in the last block).
 struct JointCorrectiveView {
   int joint = 0;
   std::uint32_t num_vertices = 0;
@@ -96,8 +104,6 @@ class Rig {
   int num_joint_correctives() const { return num_correctives_; }
   const JointCorrectiveView& joint_corrective(int index) const { return correctives_[index]; }
   bool correctives_are_fp16() const { return correctives_fp16_; }
-  // Largest support of any joint corrective (what a driver's scratch must hold per chunk).
-  std::uint32_t max_corrective_support() const { return max_corrective_support_; }
 
   // (55, 3) joint rest positions of the template (J_regressor * template), metres.
   const float* template_joints() const { return template_joints_.get(); }
@@ -126,7 +132,6 @@ class Rig {
   JointCorrectiveView correctives_[motion::kNumJoints - 1];
   int num_correctives_ = 0;
   bool correctives_fp16_ = false;
-  std::uint32_t max_corrective_support_ = 0;
   std::unique_ptr<float[]> template_joints_;
   std::unique_ptr<float[]> joint_shape_dirs_;
   std::unique_ptr<float[]> joint_expression_dirs_;

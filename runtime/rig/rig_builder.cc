@@ -40,20 +40,36 @@ flatbuffers::Offset<fb::BlendShapes> build_blend_shapes(flatbuffers::FlatBufferB
   return fb::CreateBlendShapes(builder, source.num_components, names, vertices, deltas);
 }
 
+// Planar (3, 9, S) values -> the file's blocks of 16 vertices (zero-padded). A source whose
+// value count is not 27 * S is passed through as it is, so the loader reports it.
+std::vector<float> blocked_corrective_values(const JointCorrectiveSource& joint) {
+  const std::size_t support = joint.vertices.size();
+  if (joint.values.size() != support * kCorrectiveValuesPerVertex) return joint.values;
+  std::vector<float> blocked(corrective_value_count(static_cast<std::uint32_t>(support)), 0.0f);
+  for (int ce = 0; ce < kCorrectiveValuesPerVertex; ++ce) {
+    for (std::size_t i = 0; i < support; ++i) {
+      blocked[((i / kCorrectiveBlock) * kCorrectiveValuesPerVertex + ce) * kCorrectiveBlock +
+              i % kCorrectiveBlock] = joint.values[ce * support + i];
+    }
+  }
+  return blocked;
+}
+
 flatbuffers::Offset<fb::PoseCorrectives> build_correctives(flatbuffers::FlatBufferBuilder& builder,
                                                            const RigSource& source) {
   if (source.correctives.empty()) return 0;
   std::vector<flatbuffers::Offset<fb::JointCorrective>> joints;
   for (const JointCorrectiveSource& joint : source.correctives) {
     const auto vertices = builder.CreateVector(joint.vertices);
+    const std::vector<float> blocked = blocked_corrective_values(joint);
     flatbuffers::Offset<flatbuffers::Vector<float>> f32 = 0;
     flatbuffers::Offset<flatbuffers::Vector<std::uint16_t>> f16 = 0;
     if (source.correctives_fp16) {
-      std::vector<std::uint16_t> halves(joint.values.size());
-      for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = float_to_half(joint.values[i]);
+      std::vector<std::uint16_t> halves(blocked.size());
+      for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = float_to_half(blocked[i]);
       f16 = aligned_vector(builder, halves);
     } else {
-      f32 = aligned_vector(builder, joint.values);
+      f32 = aligned_vector(builder, blocked);
     }
     joints.push_back(fb::CreateJointCorrective(builder, static_cast<std::uint8_t>(joint.joint),
                                                vertices, f32, f16));

@@ -31,7 +31,9 @@ struct BlendShapesSource {
 struct JointCorrectiveSource {
   int joint = 0;                        // 1..54
   std::vector<std::uint32_t> vertices;  // support
-  std::vector<float> values;            // planar (3, 9, support), fp32 here
+  // Planar (3, 9, support): value[c][e][i] at (c * 9 + e) * support + i, fp32; the writer
+  // reorders them into the file's blocks of 16 vertices.
+  std::vector<float> values;
 };
 
 struct RigSource {

@@ -173,8 +173,7 @@ Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint3
       return invalid(name, "must not be empty");
     }
     T2MX_RETURN_IF_ERROR(check_increasing_indices(joint->vertices(), num_vertices, name));
-    const std::uint64_t expected =
-        static_cast<std::uint64_t>(joint->vertices()->size()) * kCorrectiveValuesPerVertex;
+    const std::uint64_t expected = corrective_value_count(joint->vertices()->size());
     const auto* f32 = joint->values_f32();
     const auto* f16 = joint->values_f16();
     const std::uint64_t got32 = f32 == nullptr ? 0 : f32->size();
@@ -182,10 +181,11 @@ Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint3
     std::snprintf(name, sizeof name, "pose_correctives.joints[%u].%s", n,
                   fp16 ? "values_f16" : "values_f32");
     if ((fp16 ? got16 : got32) != expected || (fp16 ? got32 : got16) != 0) {
-      return Status::error(StatusCode::kInvalidFile,
-                           "rig field '%s': expected %llu values (27 per vertex), and none in "
-                           "the other value type",
-                           name, static_cast<unsigned long long>(expected));
+      return Status::error(
+          StatusCode::kInvalidFile,
+          "rig field '%s': expected %llu values (27 per vertex, blocks of 16), and none in "
+          "the other value type",
+          name, static_cast<unsigned long long>(expected));
     }
     if (fp16) {
       T2MX_RETURN_IF_ERROR(check_aligned(f16, name));

@@ -1,9 +1,13 @@
 // Per-frame kernels of the rig (see skinning_kernels.h). The loops are written for the
-// auto-vectoriser: planar corrective values are read with unit stride across vertices, and the
-// scatter into the vertex array happens once per chunk.
+// auto-vectoriser: corrective values are read front to back in blocks of 16 vertices, SIMD
+// across the vertices of a block, and scattered into the mesh once per block.
 #include "runtime/rig/skinning_kernels.h"
 
 #include "runtime/rig/half.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
 #define T2MX_RIG_MULTIVERSION \
@@ -35,51 +39,99 @@ inline float load_value(const std::uint16_t* values, std::uint32_t i) {
   return load_half(values, i);
 }
 
-// One chunk [begin, begin + count) of a joint's support: offsets into scratch, then scatter.
+// One joint's correctives: per block of 16 vertices, 27 rows of 16 values, in file order. The
+// lane loops have a constant trip count, so they become whole SIMD registers.
 template <typename Value>
-inline void corrective_chunk(const Value* __restrict values, std::uint32_t stride,
-                             const std::uint32_t* __restrict support, std::uint32_t begin,
-                             std::uint32_t count, const float* feature, float* __restrict scratch,
-                             float* __restrict vertices) {
-  for (int c = 0; c < 3; ++c) {
-    float* __restrict offset = scratch + c * kCorrectiveChunk;
-    for (std::uint32_t i = 0; i < count; ++i) offset[i] = 0.0f;
-    for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) {
-      const float weight = feature[e];
-      const Value* __restrict plane = values + (c * kCorrectiveFeaturesPerJoint + e) * stride;
-      for (std::uint32_t i = 0; i < count; ++i) offset[i] += weight * load_value(plane, begin + i);
+inline void corrective_blocks(const JointCorrectiveView& view, const Value* __restrict values,
+                              const float* feature, float* __restrict vertices) {
+  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const Value* __restrict block =
+        values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
+    float offset[3][kCorrectiveBlock];
+    for (int c = 0; c < 3; ++c) {
+      for (std::uint32_t lane = 0; lane < kCorrectiveBlock; ++lane) offset[c][lane] = 0.0f;
+      for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) {
+        const float weight = feature[e];
+        const Value* __restrict row =
+            block + (c * kCorrectiveFeaturesPerJoint + e) * kCorrectiveBlock;
+        for (std::uint32_t lane = 0; lane < kCorrectiveBlock; ++lane) {
+          offset[c][lane] += weight * load_value(row, lane);
+        }
+      }
+    }
+    const std::uint32_t first = b * kCorrectiveBlock;
+    const std::uint32_t left = view.num_vertices - first;
+    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    for (std::uint32_t lane = 0; lane < count; ++lane) {
+      float* vertex = vertices + std::size_t{view.vertices[first + lane]} * 3;
+      vertex[0] += offset[0][lane];
+      vertex[1] += offset[1][lane];
+      vertex[2] += offset[2][lane];
     }
   }
-  for (std::uint32_t i = 0; i < count; ++i) {
-    float* vertex = vertices + support[begin + i] * 3;
-    vertex[0] += scratch[i];
-    vertex[1] += scratch[kCorrectiveChunk + i];
-    vertex[2] += scratch[2 * kCorrectiveChunk + i];
-  }
+}
+
+T2MX_RIG_MULTIVERSION
+void corrective_f32(const JointCorrectiveView& view, const float* feature, float* vertices) {
+  corrective_blocks(view, view.values_f32, feature, vertices);
+}
+
+T2MX_RIG_MULTIVERSION
+void corrective_f16(const JointCorrectiveView& view, const float* feature, float* vertices) {
+  corrective_blocks(view, view.values_f16, feature, vertices);
+}
+
+#if defined(__x86_64__)
+// x86 with AVX2, FMA and F16C (any x86-64-v3 CPU): the block loop with intrinsics, halves
+// converted in hardware, 8 per instruction (the portable bit arithmetic costs about ten
+// instructions per value). Chosen at run time when the CPU has them.
+__attribute__((target("avx2,fma,f16c"))) inline __m256 load8(const float* row) {
+  return _mm256_load_ps(row);
+}
+__attribute__((target("avx2,fma,f16c"))) inline __m256 load8(const std::uint16_t* row) {
+  return _mm256_cvtph_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(row)));
 }
 
 template <typename Value>
-inline void corrective(const Value* values, const JointCorrectiveView& view, const float* feature,
-                       float* scratch, float* vertices) {
-  for (std::uint32_t begin = 0; begin < view.num_vertices; begin += kCorrectiveChunk) {
-    const std::uint32_t left = view.num_vertices - begin;
-    const std::uint32_t count = left < kCorrectiveChunk ? left : kCorrectiveChunk;
-    corrective_chunk(values, view.num_vertices, view.vertices, begin, count, feature, scratch,
-                     vertices);
+__attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrectiveView& view,
+                                                              const Value* values,
+                                                              const float* feature,
+                                                              float* vertices) {
+  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  __m256 weight[kCorrectiveFeaturesPerJoint];
+  for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) weight[e] = _mm256_set1_ps(feature[e]);
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const Value* block = values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
+    alignas(32) float offset[3][kCorrectiveBlock];
+    for (int c = 0; c < 3; ++c) {
+      __m256 low = _mm256_setzero_ps(), high = _mm256_setzero_ps();
+      for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) {
+        const Value* row = block + (c * kCorrectiveFeaturesPerJoint + e) * kCorrectiveBlock;
+        low = _mm256_fmadd_ps(weight[e], load8(row), low);
+        high = _mm256_fmadd_ps(weight[e], load8(row + 8), high);
+      }
+      _mm256_store_ps(offset[c], low);
+      _mm256_store_ps(offset[c] + 8, high);
+    }
+    const std::uint32_t first = b * kCorrectiveBlock;
+    const std::uint32_t left = view.num_vertices - first;
+    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    for (std::uint32_t lane = 0; lane < count; ++lane) {
+      float* vertex = vertices + std::size_t{view.vertices[first + lane]} * 3;
+      vertex[0] += offset[0][lane];
+      vertex[1] += offset[1][lane];
+      vertex[2] += offset[2][lane];
+    }
   }
 }
 
-T2MX_RIG_MULTIVERSION
-void corrective_f32(const JointCorrectiveView& view, const float* feature, float* scratch,
-                    float* vertices) {
-  corrective(view.values_f32, view, feature, scratch, vertices);
+bool cpu_has_avx2_f16c() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                          __builtin_cpu_supports("f16c");
+  return has;
 }
-
-T2MX_RIG_MULTIVERSION
-void corrective_f16(const JointCorrectiveView& view, const float* feature, float* scratch,
-                    float* vertices) {
-  corrective(view.values_f16, view, feature, scratch, vertices);
-}
+#endif
 
 T2MX_RIG_MULTIVERSION
 void add_dense_component(float weight, const float* __restrict deltas, std::uint32_t count,
@@ -120,12 +172,27 @@ bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJ
 }
 
 void add_joint_corrective(const JointCorrectiveView& corrective,
-                          const float feature[kCorrectiveFeaturesPerJoint], float* scratch,
-                          float* vertices) {
+                          const float feature[kCorrectiveFeaturesPerJoint], float* vertices) {
+#if defined(__x86_64__)
+  if (cpu_has_avx2_f16c()) {
+    if (corrective.values_f16 != nullptr) {
+      corrective_avx2(corrective, corrective.values_f16, feature, vertices);
+    } else {
+      corrective_avx2(corrective, corrective.values_f32, feature, vertices);
+    }
+    return;
+  }
+#endif
+  add_joint_corrective_portable(corrective, feature, vertices);
+}
+
+void add_joint_corrective_portable(const JointCorrectiveView& corrective,
+                                   const float feature[kCorrectiveFeaturesPerJoint],
+                                   float* vertices) {
   if (corrective.values_f16 != nullptr) {
-    corrective_f16(corrective, feature, scratch, vertices);
+    corrective_f16(corrective, feature, vertices);
   } else {
-    corrective_f32(corrective, feature, scratch, vertices);
+    corrective_f32(corrective, feature, vertices);
   }
 }
 

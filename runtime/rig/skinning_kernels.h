@@ -12,10 +12,6 @@
 
 namespace t2mx::rig {
 
-// Vertices a pose-corrective pass handles at once: its 3 x kCorrectiveChunk float scratch
-// stays in L1 while the 27 value planes stream by.
-constexpr std::uint32_t kCorrectiveChunk = 256;
-
 // vertices[support[i]] += sum_k coefficients[k] * deltas[k][i] for the first `num_coefficients`
 // components (<= basis.num_components). Zero coefficients cost nothing.
 void add_blend_shapes(const BlendShapeView& basis, const float* coefficients,
@@ -25,11 +21,15 @@ void add_blend_shapes(const BlendShapeView& basis, const float* coefficients,
 // Returns false when R is exactly the identity (the corrective adds nothing).
 bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJoint]);
 
-// vertices[support[i]] += value[c][e][i] * feature[e] for one joint's correctives.
-// `scratch` holds 3 * kCorrectiveChunk floats.
+// vertices[support[i]][c] += sum_e value[c][e][i] * feature[e] for one joint's correctives,
+// reading its blocked values once, front to back.
 void add_joint_corrective(const JointCorrectiveView& corrective,
-                          const float feature[kCorrectiveFeaturesPerJoint], float* scratch,
-                          float* vertices);
+                          const float feature[kCorrectiveFeaturesPerJoint], float* vertices);
+// The same with the portable loops only (what add_joint_corrective runs where no x86 AVX2/F16C
+// path applies); exposed so the tests can hold the fast path to it.
+void add_joint_corrective_portable(const JointCorrectiveView& corrective,
+                                   const float feature[kCorrectiveFeaturesPerJoint],
+                                   float* vertices);
 
 // out[v] = (sum_j w_vj A_j) [rest[v]; 1] for every vertex: `transforms` are the 55 row-major
 // 4x4 skinning transforms (motion::skinning_transforms), weights the rig's CSR skin weights.

@@ -5,7 +5,7 @@ target_link_libraries(t2mx_rig_test_support PUBLIC t2mx_rig_builder Eigen3::Eige
 t2mx_warnings(t2mx_rig_test_support)
 
 t2mx_add_test(rig_test
-  SOURCES rig_driver_test.cc rig_file_test.cc
+  SOURCES rig_driver_test.cc rig_file_test.cc allocation_counter.cc
   LIBS t2mx_rig_test_support)
 
 # The stand-in rig generator and the SMPL-X importer live in the converter (built in every
@@ -15,3 +15,7 @@ if(TARGET t2mx_rig_convert)
     SOURCES standin_rig_test.cc smplx_import_test.cc
     LIBS t2mx_rig_test_support t2mx_rig_convert)
 endif()
+
+t2mx_add_benchmark(rig_benchmark
+  SOURCES rig_benchmark.cc
+  LIBS t2mx_rig_builder)

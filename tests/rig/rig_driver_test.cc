@@ -5,30 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
-#include <new>
 
+#include "runtime/rig/skinning_kernels.h"
+#include "tests/rig/allocation_counter.h"
 #include "tests/rig/random_rig.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counts every heap allocation of the test program (the per-frame test reads the counter).
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace t2mx::rig {
 namespace {
@@ -248,14 +231,48 @@ TEST(RigDriver, PosingAFrameDoesNotAllocate) {
   frame.expression = expression.data();
   frame.num_expression = 4;
   RigJoints joints;
-  const long before = g_allocations.load();
+  const long before = testing::heap_allocations();
   const Status shaped = subject.driver->set_shape(betas.data(), 6);
   const Status posed =
       subject.driver->pose(frame, &joints, subject.vertices.data(), subject.vertices.size());
-  const long after = g_allocations.load();
+  const long after = testing::heap_allocations();
   ASSERT_TRUE(shaped.is_ok());
   ASSERT_TRUE(posed.is_ok());
   EXPECT_EQ(after, before);
+  // The counter does see allocations (so the check above can fail).
+  std::vector<float> probe(RigDriver::vertex_floats(*loaded.rig, {}));
+  volatile float* touched = probe.data();
+  touched[0] = 1.0f;
+  EXPECT_GT(testing::heap_allocations(), after);
+}
+
+}  // namespace
+}  // namespace t2mx::rig
+
+namespace t2mx::rig {
+namespace {
+
+TEST(SkinningKernels, FastCorrectivePathMatchesThePortableLoops) {
+  for (const bool fp16 : {false, true}) {
+    testing::RandomRigOptions options;
+    options.num_vertices = 100;  // supports of every size, partial last blocks included
+    options.correctives_fp16 = fp16;
+    const testing::RandomRig random = testing::make_random_rig(options);
+    testing::LoadedRig loaded = testing::load_rig(random.source);
+    ASSERT_NE(loaded.rig, nullptr);
+    const float feature[9] = {0.3f, -0.2f, 0.1f, 0.05f, -0.4f, 0.2f, -0.1f, 0.15f, -0.25f};
+    std::vector<float> fast(300, 0.0f), portable(300, 0.0f);
+    for (int n = 0; n < loaded.rig->num_joint_correctives(); ++n) {
+      add_joint_corrective(loaded.rig->joint_corrective(n), feature, fast.data());
+      add_joint_corrective_portable(loaded.rig->joint_corrective(n), feature, portable.data());
+    }
+    float largest = 0.0f;
+    for (std::size_t i = 0; i < fast.size(); ++i) {
+      EXPECT_NEAR(fast[i], portable[i], 1e-6f) << i;
+      largest = std::fmax(largest, std::fabs(fast[i]));
+    }
+    EXPECT_GT(largest, 1e-3f);
+  }
 }
 
 }  // namespace
