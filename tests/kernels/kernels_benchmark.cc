@@ -3,7 +3,9 @@
 // GB/s, that as a fraction of the read bandwidth measured in this same process with the
 // same thread count (AVX2 loads over 512 MiB), int8 GOPS, and thread-pool dispatches per
 // product. The LayerSequence cases cycle 1-row products over 128 MiB of layers (more than
-// the last-level cache), XNNPACK's qc8 path against t2mx's own kernel.
+// the last-level cache), XNNPACK's qc8 path against t2mx's own kernel; SequenceInterleaved
+// runs those and a bandwidth pass in turn within each iteration, so its ratios hold on a
+// shared machine whose speed changes from second to second.
 //
 //   build/<dir>/tests/kernels/kernels_benchmark [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
@@ -29,6 +31,8 @@ namespace t2mx::kernels::bench {
 namespace {
 
 double g_read_bandwidth[3] = {0.0, 0.0, 0.0};  // bytes/s by thread count (1, 2)
+const std::uint8_t* g_probe = nullptr;         // the bandwidth probe's buffer
+constexpr std::size_t kProbeBytes = std::size_t{512} << 20;
 
 // Static per-tensor int8 -> int8 (what XNNPACK's qc8 op does) or dynamic per-row int8 ->
 // fp32 (what the GPT uses; own kernels only).
@@ -94,8 +98,8 @@ Status run_once(const LinearInt8& op, Mode mode, Buffers& b, int rows, platform:
 }
 
 // Figures from this case's own timing of its loop (wall clock), as plain counters.
-void set_counters(benchmark::State& state, std::int64_t elapsed_ns, double weight_bytes, double macs,
-                  double products, std::uint64_t dispatches, int threads) {
+void set_counters(benchmark::State& state, std::int64_t elapsed_ns, double weight_bytes,
+                  double macs, double products, std::uint64_t dispatches, int threads) {
   const double seconds = static_cast<double>(elapsed_ns) * 1e-9;
   const double done = static_cast<double>(state.iterations()) * products;
   const double bytes_per_second = done * weight_bytes / products / seconds;
@@ -145,7 +149,10 @@ LayerSequence& sequence() {
   return *s;
 }
 
-void bm_layer_sequence(benchmark::State& state, int threads, Int8Backend backend, Mode mode) {
+// The operators of the sequence for one backend and mode, made on first use; null (and the
+// state told why) when the backend cannot make them.
+const std::vector<LinearInt8>* sequence_ops(benchmark::State& state, Int8Backend backend,
+                                            Mode mode) {
   LayerSequence& seq = sequence();
   auto& ops = seq.ops[{static_cast<int>(backend), static_cast<int>(mode)}];
   if (ops.empty()) {
@@ -153,11 +160,19 @@ void bm_layer_sequence(benchmark::State& state, int threads, Int8Backend backend
       auto op = LinearInt8::create(spec_of(w, mode), backend);
       if (!op.ok()) {
         state.SkipWithError(op.status().message());
-        return;
+        ops.clear();
+        return nullptr;
       }
       ops.push_back(std::move(op).value());
     }
   }
+  return &ops;
+}
+
+void bm_layer_sequence(benchmark::State& state, int threads, Int8Backend backend, Mode mode) {
+  const std::vector<LinearInt8>* sequence_of = sequence_ops(state, backend, mode);
+  if (sequence_of == nullptr) return;
+  const std::vector<LinearInt8>& ops = *sequence_of;
   platform::ThreadPool pool(threads);
   Buffers b(2048, 2048, 1);
   const std::uint64_t before = pool.dispatch_count();
@@ -171,6 +186,59 @@ void bm_layer_sequence(benchmark::State& state, int threads, Int8Backend backend
   const double bytes = static_cast<double>(kSequenceLayers) * 512 * 2048;
   set_counters(state, platform::monotonic_ns() - start, bytes, bytes, kSequenceLayers,
                pool.dispatch_count() - before, threads);
+}
+
+// The comparison that matters, robust to a shared, noisy machine: each iteration reads
+// the 512 MiB probe once and runs the 128-layer sequence once per variant (order rotated),
+// all on the same pool, so every figure comes from the same stretch of time.
+void bm_sequence_interleaved(benchmark::State& state, int threads) {
+  const Int8Backend own = choose_linear_backend(LinearInt8Spec{});
+  struct Variant {
+    const char* name;
+    Int8Backend backend;
+    Mode mode;
+    const std::vector<LinearInt8>* ops = nullptr;
+    double seconds = 0.0;
+    std::uint64_t dispatches = 0;
+  };
+  Variant variants[] = {{"xnnpack_static_i8", Int8Backend::kXnnpack, Mode::kStaticInt8},
+                        {"own_static_i8", own, Mode::kStaticInt8},
+                        {"own_dynamic_f32", own, Mode::kDynamicFp32}};
+  for (Variant& v : variants) {
+    v.ops = sequence_ops(state, v.backend, v.mode);
+    if (v.ops == nullptr) return;
+  }
+  platform::ThreadPool pool(threads);
+  Buffers b(2048, 2048, 1);
+  double probe_seconds = 0.0;
+  std::size_t round = 0;
+  for (auto _ : state) {
+    probe_seconds += read_pass_seconds(g_probe, kProbeBytes, pool);
+    for (std::size_t k = 0; k < 3; ++k) {
+      Variant& v = variants[(round + k) % 3];
+      const std::uint64_t before = pool.dispatch_count();
+      const std::int64_t start = platform::monotonic_ns();
+      for (const LinearInt8& op : *v.ops) {
+        if (!run_once(op, v.mode, b, 1, &pool).is_ok()) state.SkipWithError("run failed");
+      }
+      v.seconds += static_cast<double>(platform::monotonic_ns() - start) * 1e-9;
+      v.dispatches += pool.dispatch_count() - before;
+    }
+    ++round;
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  const double read_bps = iterations * static_cast<double>(kProbeBytes) / probe_seconds;
+  const double bytes = static_cast<double>(kSequenceLayers) * 512 * 2048;
+  state.counters["read_GBps"] = read_bps * 1e-9;
+  for (const Variant& v : variants) {
+    const double bps = iterations * bytes / v.seconds;
+    const std::string name = v.name;
+    state.counters[name + "_GBps"] = bps * 1e-9;
+    state.counters[name + "_bw_fraction"] = bps / read_bps;
+    state.counters[name + "_ms_per_product"] = v.seconds * 1e3 / (iterations * kSequenceLayers);
+    state.counters[name + "_dispatches_per_product"] =
+        static_cast<double>(v.dispatches) / (iterations * kSequenceLayers);
+  }
 }
 
 void bm_read_bandwidth(benchmark::State& state, int threads) {
@@ -225,6 +293,14 @@ void register_all() {
           ->Unit(benchmark::kMillisecond);
     }
   }
+  for (int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(
+        ("SequenceInterleaved128MiB/rows:1/threads:" + std::to_string(threads)).c_str(),
+        bm_sequence_interleaved, threads)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(2.0);
+  }
 }
 
 }  // namespace
@@ -238,7 +314,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   // Read bandwidth first, in this process, over 512 MiB (beyond any cache).
-  constexpr std::size_t kProbeBytes = std::size_t{512} << 20;
+  using bench::kProbeBytes;
   auto* probe = static_cast<std::uint8_t*>(std::aligned_alloc(64, kProbeBytes));
   if (probe == nullptr) return 1;
   for (std::size_t i = 0; i < kProbeBytes; i += 4096) probe[i] = static_cast<std::uint8_t>(i >> 12);
@@ -249,11 +325,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "read bandwidth, %d thread(s): %.1f GB/s\n", threads,
                  bench::g_read_bandwidth[threads] * 1e-9);
   }
-  std::free(probe);
+  bench::g_probe = probe;  // kept for the interleaved case; freed at exit
   std::fprintf(stderr, "own int8 backend: %s\n",
                int8_backend_name(choose_linear_backend(LinearInt8Spec{})));
   bench::register_all();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  std::free(probe);
   return 0;
 }

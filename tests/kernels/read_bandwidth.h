@@ -14,6 +14,9 @@ namespace t2mx::kernels::bench {
 // the sum keeps the loads from being optimised away. The CPU must have AVX2.
 std::uint64_t sum_bytes_avx2(const void* data, std::size_t bytes);
 
+// Seconds for one read of the buffer, split into one contiguous range per thread of `pool`.
+double read_pass_seconds(const std::uint8_t* buffer, std::size_t bytes, platform::ThreadPool& pool);
+
 // Best-of-`passes` read bandwidth in bytes per second over a buffer of `bytes`, split into
 // one contiguous range per thread of `pool`.
 double measure_read_bandwidth(const std::uint8_t* buffer, std::size_t bytes,

@@ -46,7 +46,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
     int k = 0;
     for (; k + kSplit <= g.groups; k += kSplit) {
       for (int s = 0; s < kSplit; ++s) {
-        const __m512i wv = _mm512_load_si512(w + static_cast<std::size_t>(k + s) * 64);
+        const std::int8_t* line = w + static_cast<std::size_t>(k + s) * 64;
+        const __m512i wv = _mm512_load_si512(line);
         for (int r = 0; r < NR; ++r) {
           acc[r][s] =
               _mm512_dpbusd_epi32(acc[r][s], broadcast_flipped(x[r] + 4 * (k + s), flip), wv);
