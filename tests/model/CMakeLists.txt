@@ -12,3 +12,7 @@ if(TARGET t2mx AND TARGET t2mx-convert)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_example_inspect.cmake)
 endif()
+
+t2mx_add_benchmark(model_load_benchmark
+  SOURCES model_load_benchmark.cc
+  LIBS t2mx_model t2mx_model_writer)
