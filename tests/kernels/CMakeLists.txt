@@ -15,3 +15,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
       PROPERTIES COMPILE_OPTIONS "-mavx2")
   endif()
 endif()
+
+# Kept apart: it links the allocation counter (which interposes malloc) into its own binary.
+t2mx_add_test(kernels_no_allocation_test
+  SOURCES no_heap_allocation_test.cc
+  LIBS t2mx_kernels t2mx_platform t2mx_test_support)
