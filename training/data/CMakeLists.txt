@@ -17,7 +17,11 @@ add_library(t2mx_data STATIC
   preprocess/split.cc
   preprocess/normalization_stats.cc
   packed/packed_dataset.cc
-  packed/packed_writer.cc)
+  packed/packed_writer.cc
+  import/source_format.cc
+  import/dataset_import.cc
+  report/dataset_report.cc
+  preprocess/jitter_sweep.cc)
 target_link_libraries(t2mx_data PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_export PRIVATE ZLIB::ZLIB)
 t2mx_warnings(t2mx_data)
 

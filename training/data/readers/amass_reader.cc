@@ -24,7 +24,12 @@ Status read_amass_file(const std::string& path, const std::string& id,
                        const std::vector<std::string>& texts, const ReaderContext& context,
                        std::vector<MotionSample>* out) {
   T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, exporter::read_npz_file(path.c_str()));
+  return read_amass_archive(npz, path, id, texts, context, out);
+}
 
+Status read_amass_archive(const exporter::NpzArchive& npz, const std::string& path,
+                          const std::string& id, const std::vector<std::string>& texts,
+                          const ReaderContext& context, std::vector<MotionSample>* out) {
   double fps = 0.0;
   const char* rate_key =
       npz.find("mocap_framerate") != nullptr ? "mocap_framerate" : "mocap_frame_rate";

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "runtime/core/status.h"
+#include "runtime/export/npz.h"
 #include "training/data/motion_sample.h"
 #include "training/data/readers/reader_context.h"
 
@@ -20,6 +21,11 @@ namespace t2mx::data {
 
 // Errors (kInvalidFile) name the file and the key: missing or misshapen arrays, a missing or
 // non-positive frame rate, row counts that disagree, fewer than 2 frames, non-finite values.
+// The same for an archive already read (format detection reads it once). `path` names it.
+Status read_amass_archive(const exporter::NpzArchive& npz, const std::string& path,
+                          const std::string& id, const std::vector<std::string>& texts,
+                          const ReaderContext& context, std::vector<MotionSample>* out);
+
 Status read_amass_file(const std::string& path, const std::string& id,
                        const std::vector<std::string>& texts, const ReaderContext& context,
                        std::vector<MotionSample>* out);

@@ -10,6 +10,17 @@ Status read_face_file(const std::string& path, const std::string& id,
                       const std::vector<std::string>& texts, const ReaderContext& context,
                       std::vector<MotionSample>* out) {
   T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, exporter::read_npz_file(path.c_str()));
+  return read_face_archive(npz, path, id, texts, context, out);
+}
+
+bool is_face_archive(const exporter::NpzArchive& npz) {
+  return npz.find("jaw_pose") != nullptr && npz.find("expression") != nullptr &&
+         npz.find("poses") == nullptr && npz.find("pose_body") == nullptr;
+}
+
+Status read_face_archive(const exporter::NpzArchive& npz, const std::string& path,
+                         const std::string& id, const std::vector<std::string>& texts,
+                         const ReaderContext& context, std::vector<MotionSample>* out) {
   int frames = 0;
   T2MX_ASSIGN_OR_RETURN(std::vector<float> jaw, npz_matrix(npz, path, "jaw_pose", 3, &frames));
   int rows = 0;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "runtime/core/status.h"
+#include "runtime/export/npz.h"
 #include "training/data/motion_sample.h"
 #include "training/data/readers/reader_context.h"
 
@@ -20,6 +21,15 @@ namespace t2mx::data {
 
 // Errors (kInvalidFile) name the file and key: missing jaw_pose / expression / fps, shapes,
 // row counts that disagree, fps <= 0, fewer than 2 frames, non-finite values, a non-string label.
+// The same for an archive already read. `path` names it.
+Status read_face_archive(const exporter::NpzArchive& npz, const std::string& path,
+                         const std::string& id, const std::vector<std::string>& texts,
+                         const ReaderContext& context, std::vector<MotionSample>* out);
+
+// True when the archive looks like this format: `jaw_pose` and `expression` and no body pose
+// (`poses` / `pose_body`).
+bool is_face_archive(const exporter::NpzArchive& npz);
+
 Status read_face_file(const std::string& path, const std::string& id,
                       const std::vector<std::string>& texts, const ReaderContext& context,
                       std::vector<MotionSample>* out);

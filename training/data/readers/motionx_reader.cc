@@ -12,10 +12,17 @@ Status read_motionx_file(const std::string& path, const std::string& id,
                          const std::vector<std::string>& texts, const ReaderContext& context,
                          std::vector<MotionSample>* out) {
   T2MX_ASSIGN_OR_RETURN(exporter::NpyArray array, exporter::read_npy_file(path.c_str()));
+  return read_motionx_array(array, path, id, texts, context, out);
+}
+
+Status read_motionx_array(const exporter::NpyArray& array, const std::string& path,
+                          const std::string& id, const std::vector<std::string>& texts,
+                          const ReaderContext& context, std::vector<MotionSample>* out) {
   if (array.shape.size() != 2 || array.shape[1] != kMotionXDim) {
-    return Status::error(StatusCode::kInvalidFile, "%s: shape must be (T, 322), got %zu-d %s",
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: shape must be (T, 322), got a %zu-d array with %lld columns",
                          path.c_str(), array.shape.size(),
-                         array.shape.size() == 2 ? "with another width" : "array");
+                         array.shape.size() == 2 ? static_cast<long long>(array.shape[1]) : -1ll);
   }
   const int frames = static_cast<int>(array.shape[0]);
   if (frames < 2) {

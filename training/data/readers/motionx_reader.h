@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runtime/core/status.h"
+#include "runtime/export/npy.h"
 #include "training/data/motion_sample.h"
 #include "training/data/readers/reader_context.h"
 
@@ -20,6 +21,11 @@ inline constexpr float kMotionXFps = 30.0f;
 // Reads `path` into one sample with id `id` and `texts`; modalities by movement
 // (modality_detection.h). Errors (kInvalidFile) name the file and the field: not a 2-d array,
 // width not 322, fewer than 2 frames, non-numeric dtype, non-finite values.
+// The same for an array already read. `path` names it.
+Status read_motionx_array(const exporter::NpyArray& array, const std::string& path,
+                          const std::string& id, const std::vector<std::string>& texts,
+                          const ReaderContext& context, std::vector<MotionSample>* out);
+
 Status read_motionx_file(const std::string& path, const std::string& id,
                          const std::vector<std::string>& texts, const ReaderContext& context,
                          std::vector<MotionSample>* out);

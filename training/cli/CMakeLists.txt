@@ -1,0 +1,14 @@
+# training/cli: the t2mx-train executable (a table of subcommands, one file each).
+add_executable(t2mx-train
+  train_main.cc
+  data_command.cc
+  data_import_command.cc
+  data_stats_command.cc
+  data_jitter_command.cc
+  arguments.cc
+  progress_bar.cc
+  canonical_skeleton.cc)
+target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli)
+target_compile_definitions(t2mx-train PRIVATE
+  T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+t2mx_warnings(t2mx-train)

@@ -1,0 +1,67 @@
+// Command-line reading for t2mx-train (see arguments.h).
+#include "training/cli/arguments.h"
+
+#include <cstdlib>
+#include <cstring>
+
+namespace t2mx::train_cli {
+
+std::string Arguments::get(const std::string& name, const std::string& fallback) const {
+  const auto it = values.find(name);
+  return it == values.end() ? fallback : it->second;
+}
+
+bool parse_arguments(int argc, char** argv, const std::vector<OptionSpec>& specs, Arguments* out,
+                     std::string* error) {
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.size() < 2 || arg[0] != '-') {
+      out->positional.push_back(arg);
+      continue;
+    }
+    std::string value;
+    bool inline_value = false;
+    const size_t equals = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && equals != std::string::npos) {
+      value = arg.substr(equals + 1);
+      arg = arg.substr(0, equals);
+      inline_value = true;
+    }
+    const OptionSpec* spec = nullptr;
+    for (const OptionSpec& s : specs) {
+      if (arg == s.name || (s.alias != nullptr && arg == s.alias)) spec = &s;
+    }
+    if (spec == nullptr) {
+      *error = "unknown option '" + arg + "'";
+      return false;
+    }
+    if (spec->takes_value && !inline_value) {
+      if (i + 1 >= argc) {
+        *error = std::string("option '") + spec->name + "' needs a value";
+        return false;
+      }
+      value = argv[++i];
+    } else if (!spec->takes_value && inline_value) {
+      *error = std::string("option '") + spec->name + "' takes no value";
+      return false;
+    }
+    out->values[spec->name] = value;
+  }
+  return true;
+}
+
+bool parse_uint64(const std::string& text, unsigned long long* value) {
+  if (text.empty() || text[0] == '-') return false;
+  char* end = nullptr;
+  *value = std::strtoull(text.c_str(), &end, 10);
+  return end == text.c_str() + text.size();
+}
+
+bool parse_float(const std::string& text, float* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *value = std::strtof(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
+}  // namespace t2mx::train_cli

@@ -1,0 +1,24 @@
+// `t2mx-train`: the host training tool. One entry per subcommand; each lives in its own file
+// (`int run_<name>(int argc, char** argv)` in t2mx::train_cli), declared below and listed in
+// kSubcommands.
+#include <iterator>
+
+#include "tools/cli/subcommand.h"
+
+namespace t2mx::train_cli {
+int run_data(int argc, char** argv);
+}  // namespace t2mx::train_cli
+
+namespace {
+
+const t2mx::cli::Subcommand kSubcommands[] = {
+    {"data", "import, inspect and generate training data (import, stats, jitter, synth)",
+     t2mx::train_cli::run_data},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return t2mx::cli::run_subcommands("t2mx-train", "train T2M-X models on the host", kSubcommands,
+                                    std::size(kSubcommands), argc, argv);
+}
