@@ -1,7 +1,12 @@
 # training/: host tools (data pipeline, models, t2mx-train). Built only without
-# T2MX_RUNTIME_ONLY. Each component folder is added when it has a CMakeLists.txt.
-foreach(component data models cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+# T2MX_RUNTIME_ONLY. Every component folder with a CMakeLists.txt is added (targets may link
+# each other in any order; CMake resolves them at generate time).
+file(GLOB _training_components LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _training_components)
+foreach(component ${_training_components})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${component}
+     AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()
