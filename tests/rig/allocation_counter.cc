@@ -1,4 +1,6 @@
-// Replaces the global operator new/delete with counting malloc/free (see allocation_counter.h).
+// Replaces the global scalar operator new/delete with counting malloc/free (see
+// allocation_counter.h). The array forms are left alone: libstdc++'s call the scalar ones,
+// and under AddressSanitizer its own array forms must stay paired with each other.
 #include "tests/rig/allocation_counter.h"
 
 #include <atomic>
@@ -14,19 +16,10 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
 void operator delete(void* p) noexcept {
   std::free(p);
 }
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
 void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
 
