@@ -4,6 +4,7 @@
 #include <initializer_list>
 
 #include "runtime/kernels/cpu_features.h"
+#include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/quantize_rows.h"
 
 namespace t2mx::kernels {
@@ -16,12 +17,14 @@ void int8_gemm_avx2(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutpu
 void int8_gemm_avx512vnni(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutput&, int, int,
                           int, int);
 void quantize_rows_avx2(const float* x, int rows, int cols, std::int8_t* q, float* scales);
+void gelu_erf_avx2(const float* x, int count, float* y);
 }  // namespace x86
 #elif defined(__aarch64__)
 namespace arm {
 void int8_gemm_neon_dotprod(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutput&, int,
                             int, int, int);
 void quantize_rows_neon(const float* x, int rows, int cols, std::int8_t* q, float* scales);
+void gelu_erf_neon(const float* x, int count, float* y);
 }  // namespace arm
 #endif
 
@@ -105,6 +108,23 @@ QuantizeRowsKernel quantize_rows_kernel() {
   return &arm::quantize_rows_neon;  // baseline NEON: every AArch64 CPU has it
 #endif
   return &reference::quantize_rows;
+}
+
+namespace {
+
+void gelu_erf_reference(const float* x, int count, float* y) {
+  reference::gelu(x, count, GeluApproximation::kErf, y);
+}
+
+}  // namespace
+
+GeluKernel gelu_erf_kernel() {
+#if defined(__x86_64__)
+  if (cpu_features().avx2) return &x86::gelu_erf_avx2;
+#elif defined(__aarch64__)
+  return &arm::gelu_erf_neon;
+#endif
+  return &gelu_erf_reference;
 }
 
 }  // namespace t2mx::kernels

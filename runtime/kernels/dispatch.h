@@ -45,4 +45,8 @@ using QuantizeRowsKernel = void (*)(const float* x, int rows, int cols, std::int
                                     float* scales);
 QuantizeRowsKernel quantize_rows_kernel();
 
+// GELU, erf form (reference::gelu with kErf, to a few ulp of erf), the fastest available.
+using GeluKernel = void (*)(const float* x, int count, float* y);
+GeluKernel gelu_erf_kernel();
+
 }  // namespace t2mx::kernels

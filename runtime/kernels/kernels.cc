@@ -1,6 +1,6 @@
-// Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). Only
-// quantize_rows has SIMD versions so far; the others run the reference loops, which the
-// compiler vectorizes (they are a small part of a step next to the int8 layers).
+// Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). quantize_rows
+// and GELU (erf) have SIMD versions; the others run the reference loops (a small part of a
+// step next to the int8 layers).
 #include "runtime/kernels/kernels.h"
 
 #include "runtime/kernels/dispatch.h"
@@ -69,7 +69,11 @@ Status layer_norm(const float* x, int rows, int cols, const float* gamma, const 
 Status gelu(const float* x, int count, GeluApproximation approximation, float* y) {
   T2MX_RETURN_IF_ERROR(check_buffers("gelu", x, y));
   T2MX_RETURN_IF_ERROR(check_positive("gelu", "count", count));
-  reference::gelu(x, count, approximation, y);
+  if (approximation == GeluApproximation::kErf) {
+    gelu_erf_kernel()(x, count, y);
+  } else {
+    reference::gelu(x, count, approximation, y);
+  }
   return Status::ok();
 }
 

@@ -21,7 +21,9 @@ Status quantize_rows(const float* x, int rows, int cols, std::int8_t* q, float* 
 Status layer_norm(const float* x, int rows, int cols, const float* gamma, const float* beta,
                   float eps, float* y);
 
-// reference/activations.h. In place allowed (x == y).
+// reference/activations.h. In place allowed (x == y). kErf runs a SIMD rational erf where
+// the CPU has one (x86/gelu_avx2.cc, arm/gelu_neon.cc): within 1e-6 (1 + |x|) of the
+// reference, which calls libm's erff.
 Status gelu(const float* x, int count, GeluApproximation approximation, float* y);
 Status relu(const float* x, int count, float* y);
 Status relu(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_t* y);

@@ -15,6 +15,7 @@
 #include "runtime/kernels/dispatch.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/kernels/linear_int8.h"
+#include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/linear_int8.h"
 #include "runtime/kernels/reference/quantize_rows.h"
 
@@ -249,6 +250,21 @@ TEST(QuantizeRowsParity, DispatchedKernelMatchesReferenceExactly) {
     for (int r = 0; r < rows; ++r) ASSERT_EQ(s[r], s_ref[r]) << "cols " << cols;
     for (std::size_t i = 0; i < q.size(); ++i)
       ASSERT_EQ(q[i], q_ref[i]) << "cols " << cols << " at " << i;
+  }
+}
+
+TEST(GeluParity, DispatchedErfGeluMatchesReferenceClosely) {
+  std::vector<float> x;
+  for (float v = -12.0f; v <= 12.0f; v += 0.0137f) x.push_back(v);
+  for (float v : {0.0f, -0.0f, 1e-30f, -1e-30f, 3.9f, 4.0f, 4.1f, -5.7f, 60.0f, -60.0f})
+    x.push_back(v);
+  x.push_back(0.25f);  // odd count: exercises the tail
+  std::vector<float> y(x.size()), expected(x.size());
+  ASSERT_TRUE(
+      gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, y.data()).is_ok());
+  reference::gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, expected.data());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_NEAR(y[i], expected[i], 1e-6f * (1.0f + std::fabs(x[i]))) << "x = " << x[i];
   }
 }
 

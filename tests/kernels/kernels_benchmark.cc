@@ -25,6 +25,7 @@
 #include "runtime/kernels/dispatch.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/kernels/linear_int8.h"
+#include "runtime/kernels/reference/activations.h"
 #include "tests/kernels/read_bandwidth.h"
 
 namespace t2mx::kernels::bench {
@@ -241,6 +242,20 @@ void bm_sequence_interleaved(benchmark::State& state, int threads) {
   }
 }
 
+// GELU over one MLP activation of the GPT (4 x 1024): libm erff against the SIMD kernel.
+void bm_gelu(benchmark::State& state, bool reference_only) {
+  std::vector<float> x(4096), y(4096);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(i % 97) * 0.1f - 4.8f;
+  for (auto _ : state) {
+    if (reference_only) {
+      reference::gelu(x.data(), 4096, GeluApproximation::kErf, y.data());
+    } else if (!gelu(x.data(), 4096, GeluApproximation::kErf, y.data()).is_ok()) {
+      state.SkipWithError("gelu failed");
+    }
+    benchmark::ClobberMemory();
+  }
+}
+
 void bm_read_bandwidth(benchmark::State& state, int threads) {
   for (auto _ : state) state.SetIterationTime(0.0);
   state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
@@ -258,6 +273,10 @@ void register_all() {
         ->Iterations(1)
         ->UseManualTime();
   }
+  benchmark::RegisterBenchmark("Gelu4096/reference_erff", bm_gelu, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Gelu4096/dispatched", bm_gelu, false)
+      ->Unit(benchmark::kMicrosecond);
   struct Shape {
     int in, out;
   };
