@@ -35,10 +35,16 @@ enum Joint : int {
 };
 
 // The right joint of a left joint (pairs are adjacent in SMPL-X's body order).
-int right_of(int left) { return left + 1; }
+int right_of(int left) {
+  return left + 1;
+}
 
-bool has_left(Side side) { return side == Side::kLeft || side == Side::kBoth; }
-bool has_right(Side side) { return side == Side::kRight || side == Side::kBoth; }
+bool has_left(Side side) {
+  return side == Side::kLeft || side == Side::kBoth;
+}
+bool has_right(Side side) {
+  return side == Side::kRight || side == Side::kBoth;
+}
 
 void add(BodyPose& p, int joint, float x, float y, float z, float weight = 1.0f) {
   p.joint[joint][0] += weight * x;
@@ -116,7 +122,9 @@ void add_arms_overhead(BodyPose& p, Side side, float w) {
   add_side(p, kLeftElbow, side, 0, 0.2f, 0, w);
 }
 
-float amplitude(float intensity) { return 0.6f + 0.4f * intensity; }
+float amplitude(float intensity) {
+  return 0.6f + 0.4f * intensity;
+}
 
 struct JumpTiming {
   float takeoff, flight, landing, end, v0;
@@ -246,15 +254,15 @@ ActionFrame action_frame(const SynthLabel& label, float t, float duration) {
   const float towards = side == Side::kLeft ? 1.0f : -1.0f;
   switch (action) {
     case BodyAction::kWalkForward:
-      locomotion(f, t, duration, 0.85f + 0.3f * var, 0.4f * (0.85f + 0.15f * a), 0.9f, 0.35f,
-                 0.15f, 0.03f, 1.0f);
+      locomotion(f, t, duration, 0.85f + 0.3f * var, 0.4f * (0.85f + 0.15f * a), 0.9f, 0.35f, 0.15f,
+                 0.03f, 1.0f);
       break;
     case BodyAction::kWalkBackward:
       locomotion(f, t, duration, 0.8f + 0.25f * var, 0.3f, 0.75f, 0.2f, 0.1f, -0.03f, -1.0f);
       break;
     case BodyAction::kRun:
-      locomotion(f, t, duration, 1.3f + 0.25f * var, 0.6f * (0.85f + 0.15f * a), 1.5f, 0.6f,
-                 1.1f, 0.12f, 1.0f);
+      locomotion(f, t, duration, 1.3f + 0.25f * var, 0.6f * (0.85f + 0.15f * a), 1.5f, 0.6f, 1.1f,
+                 0.12f, 1.0f);
       break;
     case BodyAction::kWalkInCircle: {
       locomotion(f, t, duration, 0.85f + 0.2f * var, 0.35f, 0.85f, 0.3f, 0.15f, 0.03f, 1.0f);
@@ -293,10 +301,8 @@ ActionFrame action_frame(const SynthLabel& label, float t, float duration) {
                                      {j.landing, 0.2f},
                                      {j.landing + 0.2f, 0.0f}});
       const float swing_back = keyed(t, {{0.0f, 0.0f}, {0.45f, 1.0f}, {j.takeoff, 0.0f}});
-      const float swing_up = keyed(t, {{0.45f, 0.0f},
-                                       {j.takeoff, 1.0f},
-                                       {j.landing, 0.6f},
-                                       {j.landing + 0.3f, 0.0f}});
+      const float swing_up =
+          keyed(t, {{0.45f, 0.0f}, {j.takeoff, 1.0f}, {j.landing, 0.6f}, {j.landing + 0.3f, 0.0f}});
       add_crouch(p, crouch);
       add_side(p, kLeftAnkle, Side::kBoth, 0.45f * extend, 0, 0);
       add_side(p, kLeftShoulder, Side::kBoth, 0, 0.5f * swing_back, 0);
@@ -340,10 +346,10 @@ ActionFrame action_frame(const SynthLabel& label, float t, float duration) {
       break;
     }
     case BodyAction::kKick: {
-      const float hip = keyed(u, {{0, 0}, {0.3f, -0.9f}, {0.45f, -1.35f}, {0.6f, -0.9f},
-                                  {0.8f, -0.2f}, {1, 0}});
-      const float knee = keyed(u, {{0, 0}, {0.3f, 1.4f}, {0.45f, 0.1f}, {0.6f, 1.2f},
-                                   {0.8f, 0.2f}, {1, 0}});
+      const float hip =
+          keyed(u, {{0, 0}, {0.3f, -0.9f}, {0.45f, -1.35f}, {0.6f, -0.9f}, {0.8f, -0.2f}, {1, 0}});
+      const float knee =
+          keyed(u, {{0, 0}, {0.3f, 1.4f}, {0.45f, 0.1f}, {0.6f, 1.2f}, {0.8f, 0.2f}, {1, 0}});
       const float ankle = keyed(u, {{0.3f, 0}, {0.45f, 0.5f}, {0.6f, 0.1f}, {1, 0}});
       const float w = keyed(u, {{0, 0}, {0.3f, 1}, {0.7f, 1}, {1, 0}});
       const Side stance = side == Side::kLeft ? Side::kRight : Side::kLeft;

@@ -140,7 +140,8 @@ HandPose gesture_hand(const SynthLabel& label, bool left, float t, float duratio
 HandPose blend_hands(const HandPose& a, const HandPose& b, float w) {
   HandPose out;
   for (int j = 0; j < motion::kJointsPerHand; ++j) {
-    for (int k = 0; k < 3; ++k) out.joint[j][k] = a.joint[j][k] + w * (b.joint[j][k] - a.joint[j][k]);
+    for (int k = 0; k < 3; ++k)
+      out.joint[j][k] = a.joint[j][k] + w * (b.joint[j][k] - a.joint[j][k]);
   }
   return out;
 }

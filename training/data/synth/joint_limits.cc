@@ -95,8 +95,8 @@ struct LimitTable {
       const int mirror = motion::mirror_joint(j);
       // A right-side joint is the joint whose mirror has the smaller index on the left, except
       // the hands, where the right hand comes after the left.
-      const bool right = (j >= kRightHandFirstJoint) ||
-                         (j < kLeftHandFirstJoint && mirror != j && mirror < j);
+      const bool right =
+          (j >= kRightHandFirstJoint) || (j < kLeftHandFirstJoint && mirror != j && mirror < j);
       const int left = right ? mirror : j;
       const Box box = left_box(left);
       JointLimit& limit = limits[j];
@@ -106,8 +106,8 @@ struct LimitTable {
         float direction[3] = {0.7f, -0.14f, 0.7f};  // thumb along +x and +z, slightly down
         normalise(direction);
         // Make the direction exactly orthogonal to the flexion axis.
-        const float d = direction[0] * axes[0][0] + direction[1] * axes[0][1] +
-                        direction[2] * axes[0][2];
+        const float d =
+            direction[0] * axes[0][0] + direction[1] * axes[0][1] + direction[2] * axes[0][2];
         for (int k = 0; k < 3; ++k) direction[k] -= d * axes[0][k];
         normalise(direction);
         for (int k = 0; k < 3; ++k) axes[1][k] = direction[k];
@@ -160,7 +160,9 @@ void thumb_flexion_axis(bool left, float axis[3]) {
   }
 }
 
-const JointLimit& joint_limit(int joint) { return table().limits[joint]; }
+const JointLimit& joint_limit(int joint) {
+  return table().limits[joint];
+}
 
 bool within_limit(int joint, const float r[3], float slack) {
   const JointLimit& limit = joint_limit(joint);

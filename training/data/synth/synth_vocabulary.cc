@@ -28,8 +28,12 @@ const Entry kBody[kNumBodyActions] = {
     {"wave", {"waves {arm}", "waves with {arm}", "waves hello with {arm}"}},
     {"raise_arm", {"raises {arm}", "lifts {arm} up", "puts {arm} up in the air"}},
     {"clap", {"claps", "applauds", "claps a few times"}},
-    {"pick_up", {"picks something up", "picks up an object", "bends down to pick something up"}},
-    {"throw", {"throws something", "throws an object", "makes a throwing motion"}},
+    {"pick_up",
+     {"picks something up with {arm}", "picks up an object with {arm}",
+      "bends down and reaches with {arm} to pick something up"}},
+    {"throw",
+     {"throws something with {arm}", "throws an object with {arm}",
+      "makes a throwing motion with {arm}"}},
     {"stretch", {"stretches", "stretches upwards", "does a stretch"}},
     {"dance", {"dances", "does a few dance steps", "dances in place"}},
     {"cheer", {"cheers", "celebrates", "cheers with joy"}},
@@ -37,13 +41,17 @@ const Entry kBody[kNumBodyActions] = {
 };
 
 const Entry kHand[kNumHandGestures] = {
-    {"fist", {"makes a fist with {hand}", "clenches {hand} into a fist", "balls {hand} into a fist"}},
+    {"fist",
+     {"makes a fist with {hand}", "clenches {hand} into a fist", "balls {hand} into a fist"}},
     {"open_palm", {"opens {hand}", "holds {hand} open", "shows an open palm with {hand}"}},
-    {"point", {"points with {hand}", "points the index finger of {hand}", "points ahead with {hand}"}},
+    {"point",
+     {"points with {hand}", "points the index finger of {hand}", "points ahead with {hand}"}},
     {"thumbs_up",
-     {"gives a thumbs up with {hand}", "shows a thumbs up with {hand}", "raises a thumb on {hand}"}},
+     {"gives a thumbs up with {hand}", "shows a thumbs up with {hand}",
+      "raises a thumb on {hand}"}},
     {"peace_sign",
-     {"makes a peace sign with {hand}", "shows a v sign with {hand}", "forms a peace sign with {hand}"}},
+     {"makes a peace sign with {hand}", "shows a v sign with {hand}",
+      "forms a peace sign with {hand}"}},
     {"grasp", {"grasps with {hand}", "grips with {hand}", "closes {hand} in a grip"}},
     {"count_fingers",
      {"counts on the fingers of {hand}", "counts with {hand}", "counts off fingers on {hand}"}},
@@ -136,7 +144,9 @@ bool body_action_has_side(BodyAction action) {
   }
 }
 
-bool body_action_allows_both(BodyAction action) { return action == BodyAction::kRaiseArm; }
+bool body_action_allows_both(BodyAction action) {
+  return action == BodyAction::kRaiseArm;
+}
 
 const char* body_action_phrase(BodyAction action, int index) {
   return kBody[static_cast<int>(action)].phrases[index];

@@ -35,7 +35,7 @@ enum class BodyAction : std::uint8_t {
   kSquat,
   kSitDown,
   kStandUp,
-  kKick,      // side: kLeft / kRight (the kicking leg)
+  kKick,  // side: kLeft / kRight (the kicking leg)
   kBow,
   kWave,      // side: kLeft / kRight (the waving arm)
   kRaiseArm,  // side: kLeft / kRight / kBoth
