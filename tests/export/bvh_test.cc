@@ -183,6 +183,21 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndToken) {
   }
 }
 
+TEST(Bvh, EveryTruncationIsAnErrorNeverACrash) {
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  auto made = make_bvh_motion(skeleton, testing::random_animation(skeleton, 2));
+  ASSERT_TRUE(made.ok());
+  std::string text = serialize_bvh(*made, 3);
+  int ok = 0;
+  const std::size_t step = text.size() / 150 + 1;  // ~150 cuts, cheap under QEMU too
+  for (std::size_t cut = 0; cut < text.size(); cut += step) {
+    auto r = parse_bvh(text.data(), cut, "cut.bvh");
+    ok += r.ok();
+  }
+  // Cutting inside the last value still parses (a shorter number); anything earlier cannot.
+  EXPECT_LE(ok, 2);
+}
+
 TEST(Bvh, InvalidSkeletonIsRefusedNamingTheJoint) {
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   skeleton.parents[5] = 9;  // later than the joint itself

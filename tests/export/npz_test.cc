@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -287,6 +288,34 @@ TEST(Npz, CorruptArchivesAreRejectedNamingTheEntryAndField) {
         << "message: " << r.status().message();
     EXPECT_NE(std::string(r.status().message()).find("bad.npz"), std::string::npos)
         << "message: " << r.status().message();
+  }
+}
+
+TEST(Npz, RandomByteDamageIsAnErrorOrAValidArchiveNeverACrash) {
+  NpzArchive archive;
+  archive.set("poses", patterned(DType::kFloat32, {4, 6}));
+  archive.set("gender", make_string_scalar("male"));
+  archive.set("ids", patterned(DType::kInt64, {3, 2}));
+  std::mt19937 rng(3);
+  for (NpzCompression compression : {NpzCompression::kStored, NpzCompression::kDeflate}) {
+    auto zip = serialize_npz(archive, compression);
+    ASSERT_TRUE(zip.ok());
+    int errors = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      Bytes damaged = *zip;
+      std::uniform_int_distribution<std::size_t> where(0, damaged.size() - 1);
+      int flips = 1 + trial % 4;
+      for (int k = 0; k < flips; ++k)
+        damaged[where(rng)] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+      if (trial % 5 == 0) damaged.resize(where(rng));  // and sometimes cut short
+      auto r = parse_npz(damaged.data(), damaged.size(), "damaged.npz");
+      if (!r.ok()) {
+        ++errors;
+        EXPECT_NE(std::string(r.status().message()).find("damaged.npz"), std::string::npos);
+      }
+    }
+    // CRC-32 catches nearly every flip inside data; most trials must fail.
+    EXPECT_GT(errors, 300);
   }
 }
 
