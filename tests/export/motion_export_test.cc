@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -208,6 +209,35 @@ TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
   auto archive = read_npz_file(out.c_str());
   ASSERT_TRUE(archive.ok());
   EXPECT_EQ(archive->find("gender")->string_at(0).value(), "female");
+}
+
+TEST(ExportCommand, TheStandInRigIsTheDefaultAndGivesAValidGlb) {
+  ::unsetenv("T2MX_RIG");
+  const std::string rig_path = tools::default_rig_path();
+  std::FILE* f = std::fopen(rig_path.c_str(), "rb");
+  if (f == nullptr) GTEST_SKIP() << "no stand-in rig at " << rig_path;
+  std::fclose(f);
+  std::string why;
+  if (!testing::validator_available(&why)) GTEST_SKIP() << why;
+  SmplxSequence s = small_sequence(3);
+  std::string motion = testing::temp_path("standin_in.npy");
+  const float zero[3] = {0, 0, 0};
+  ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  std::string glb = testing::temp_path("standin.glb");
+  CommandRun run = run_export_command({motion, "-o", glb});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  testing::ValidatorReport report = testing::validate_glb(glb);
+  ASSERT_EQ(report.exit_code, 0) << report.raw;
+  EXPECT_EQ(report.number("numErrors"), 0) << report.raw;
+  EXPECT_EQ(report.all("joint").size(), 55u);
+  ASSERT_EQ(report.all("mesh").size(), 1u);
+  EXPECT_GE(report.all("mesh")[0].size(), 4u);
+  // Motion-X carries 50 expression values; the morph weights follow the first ones.
+  auto weights = report.all("weights");
+  if (std::atoi(report.all("mesh")[0][3].c_str()) > 0) {
+    ASSERT_EQ(weights.size(), 3u);
+    EXPECT_FLOAT_EQ(std::strtof(weights[0][2].c_str(), nullptr), 0.5f);
+  }
 }
 
 TEST(ExportCommand, BadInputsExitOneAndUsageErrorsExitTwo) {
