@@ -1,0 +1,13 @@
+# Training data tests: readers on real-format fixtures, preprocessing, the packed dataset and
+# `t2mx-train data` end to end. Host only (training/ is not built in runtime-only builds).
+if(NOT TARGET t2mx_data)
+  return()
+endif()
+add_library(t2mx_data_fixtures STATIC data_fixtures.cc)
+target_link_libraries(t2mx_data_fixtures PUBLIC t2mx_data t2mx_motion_fixtures t2mx_export)
+t2mx_warnings(t2mx_data_fixtures)
+
+t2mx_add_test(data_test
+  SOURCES readers_test.cc
+  LIBS t2mx_data_fixtures t2mx_data
+  HOST_ONLY)

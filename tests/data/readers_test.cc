@@ -1,0 +1,374 @@
+// Each dataset reader on small files written in the real format, and the import going on past
+// malformed files.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+
+#include "runtime/export/npy.h"
+#include "runtime/export/npz.h"
+#include "runtime/motion/forward_kinematics.h"
+#include "runtime/motion/humanml3d.h"
+#include "runtime/motion/resample.h"
+#include "runtime/motion/rotation.h"
+#include "tests/data/data_fixtures.h"
+#include "tests/motion/motion_fixtures.h"
+#include "training/data/import/dataset_import.h"
+#include "training/data/import/source_format.h"
+#include "training/data/preprocess/frame_rate.h"
+#include "training/data/readers/bvh_reader.h"
+#include "training/data/readers/humanml3d_reader.h"
+#include "training/data/readers/mixamo_joint_map.h"
+
+namespace t2mx::data {
+namespace {
+
+using testing::ScratchFolder;
+
+// Eyes are compared only when `eyes` (Motion-X does not store them).
+void expect_frames_near(const motion::SmplxFrame& a, const motion::SmplxFrame& b, float tol,
+                        int num_expression, bool eyes = true) {
+  float pa[motion::kNumJoints][3], pb[motion::kNumJoints][3];
+  motion::frame_to_full_pose(a, pa);
+  motion::frame_to_full_pose(b, pb);
+  for (int j = 0; j < motion::kNumJoints; ++j) {
+    if (!eyes && (j == motion::kLeftEyeJoint || j == motion::kRightEyeJoint)) continue;
+    float ra[9], rb[9];
+    motion::axis_angle_to_matrix(pa[j], ra);
+    motion::axis_angle_to_matrix(pb[j], rb);
+    ASSERT_LT(motion::rotation_angle_between(ra, rb), tol) << "joint " << j;
+  }
+  for (int k = 0; k < 3; ++k) ASSERT_NEAR(a.translation[k], b.translation[k], tol);
+  for (int e = 0; e < num_expression; ++e) ASSERT_NEAR(a.expression[e], b.expression[e], tol);
+}
+
+ReaderContext context_for(const motion::Skeleton* skeleton) {
+  ReaderContext c;
+  c.canonical = skeleton;
+  c.source = "test";
+  return c;
+}
+
+std::vector<MotionSample> read_all(const std::string& src, SourceFormat format,
+                                   const motion::Skeleton& skeleton) {
+  Result<SourceScan> scan = scan_source(src, format);
+  EXPECT_TRUE(scan.ok()) << scan.status().message();
+  std::vector<MotionSample> out;
+  if (!scan.ok()) return out;
+  for (const SourceItem& item : scan->items) {
+    const Status s = read_source_item(scan.value(), item, context_for(&skeleton), &out);
+    EXPECT_TRUE(s.is_ok()) << s.message();
+  }
+  return out;
+}
+
+TEST(MotionXReader, ReadsBackParametersAndTextAndAllModalities) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(40, 30.0f, 3);
+  testing::write_motionx_npy(dir.file("idea400/clip_a.npy"), motion);
+  testing::write_text(dir.file("idea400/clip_a.txt"), "a person waves#the left hand\n\nsecond\n");
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAuto, skeleton);
+  ASSERT_EQ(samples.size(), 1u);
+  const MotionSample& s = samples[0];
+  EXPECT_EQ(s.id, "idea400/clip_a");
+  EXPECT_EQ(s.texts, (std::vector<std::string>{"a person waves", "second"}));
+  EXPECT_EQ(s.modalities, (ModalitySet{true, true, true}));
+  ASSERT_EQ(s.smplx.frames.size(), motion.frames.size());
+  EXPECT_EQ(s.smplx.fps, 30.0f);
+  for (size_t f = 0; f < motion.frames.size(); ++f) {
+    expect_frames_near(s.smplx.frames[f], motion.frames[f], 1e-6f, 50, /*eyes=*/false);
+  }
+}
+
+TEST(MotionXReader, FindsTextInTheParallelTextsTree) {
+  ScratchFolder dir;
+  testing::write_motionx_npy(dir.file("motion_data/smplx_322/idea400/x.npy"),
+                             testing::whole_body_motion(10, 30.0f, 1));
+  testing::write_text(dir.file("texts/semantic_labels/idea400/x.txt"), "jumping jacks\n");
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAuto, skeleton);
+  ASSERT_EQ(samples.size(), 1u);
+  EXPECT_EQ(samples[0].texts, std::vector<std::string>{"jumping jacks"});
+}
+
+TEST(AmassReader, TurnsZUpToYUpAndResamplesTo30Fps) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(61, 60.0f, 5);
+  testing::write_amass_npz(dir.file("cmu/01_01_poses.npz"), motion);
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAmass, skeleton);
+  ASSERT_EQ(samples.size(), 1u);
+  MotionSample& s = samples[0];
+  EXPECT_EQ(s.smplx.fps, 60.0f);
+  ASSERT_EQ(s.smplx.frames.size(), 61u);
+  for (size_t f = 0; f < motion.frames.size(); ++f) {
+    expect_frames_near(s.smplx.frames[f], motion.frames[f], 2e-5f, 0);
+  }
+  ASSERT_TRUE(resample_sample_to_30fps(&s).is_ok());
+  ASSERT_EQ(s.smplx.frames.size(), 31u);  // [0, 1 s] at 30 fps
+  // Frame k at 30 fps is frame 2k at 60 fps.
+  for (size_t k = 0; k < s.smplx.frames.size(); ++k) {
+    expect_frames_near(s.smplx.frames[k], motion.frames[2 * k], 2e-5f, 0);
+  }
+}
+
+TEST(AmassReader, AcceptsSmplhPosesAndTheMocapFrameRateSpelling) {
+  ScratchFolder dir;
+  const int t = 12;
+  std::vector<float> poses(static_cast<size_t>(t) * 156, 0.0f);
+  for (int f = 0; f < t; ++f) poses[156 * f + 66] = 0.05f * f;  // left index1, x
+  exporter::NpzArchive npz;
+  npz.set("poses", exporter::make_float32_array({t, 156}, poses));
+  npz.set("trans", exporter::make_float32_array({t, 3}, std::vector<float>(3 * t, 0.0f)));
+  npz.set("mocap_frame_rate", exporter::make_float64_scalar(120.0));
+  const std::string path = dir.file("grab/s1.npz");
+  ASSERT_TRUE(
+      exporter::write_npz_file(path.c_str(), npz, exporter::NpzCompression::kStored).is_ok());
+  std::vector<MotionSample> out;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  ASSERT_TRUE(read_source_item(scan_source(path, SourceFormat::kAuto).value(),
+                               {path, "s1", SourceFormat::kAuto}, context_for(&skeleton), &out)
+                  .is_ok());
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].smplx.fps, 120.0f);
+  EXPECT_FLOAT_EQ(out[0].smplx.frames[11].left_hand_pose[0][0], 0.55f);
+  EXPECT_EQ(out[0].smplx.frames[11].jaw_pose[0], 0.0f);
+  EXPECT_EQ(out[0].modalities, (ModalitySet{true, true, false}));
+}
+
+TEST(HumanMl3dReader, CutsSubClipsHonoursSplitsAndMapsToBodyFeatures) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  int frames = 0;
+  const std::vector<float> features =
+      testing::humanml3d_features(testing::whole_body_motion(61, 20.0f, 9), skeleton, &frames);
+  ASSERT_EQ(frames, 60);
+  for (const char* name : {"000001", "M000001", "000002"}) {
+    ASSERT_TRUE(
+        exporter::write_npy_file(dir.file(std::string("new_joint_vecs/") + name + ".npy").c_str(),
+                                 exporter::make_float32_array({frames, 263}, features))
+            .is_ok());
+  }
+  testing::write_text(dir.file("texts/000001.txt"),
+                      "a man walks forward.#a/DET man/NOUN#0.0#0.0\n"
+                      "someone strolls ahead#someone/PRON#0.0#0.0\n"
+                      "he turns#he/PRON turn/VERB#1.0#2.5\n");
+  testing::write_text(dir.file("texts/M000001.txt"), "a man walks forward.#x#0.0#0.0\n");
+  testing::write_text(dir.file("texts/000002.txt"), "too short#x#1.0#1.05\nwhole#x#0#0\n");
+  testing::write_text(dir.file("train.txt"), "000001\nM000001\n");
+  testing::write_text(dir.file("test.txt"), "000002\n");
+
+  std::vector<std::string> notes;
+  Result<SourceScan> scan = scan_source(dir.path(), SourceFormat::kAuto);
+  ASSERT_TRUE(scan.ok());
+  EXPECT_EQ(scan->format, SourceFormat::kHumanMl3d);
+  ReaderContext context = context_for(&skeleton);
+  context.notes = &notes;
+  std::vector<MotionSample> samples;
+  for (const SourceItem& item : scan->items) {
+    ASSERT_TRUE(read_source_item(scan.value(), item, context, &samples).is_ok());
+  }
+  ASSERT_EQ(samples.size(), 4u);  // 000001 whole + sub-clip, 000002 whole, M000001
+  const MotionSample& whole = samples[0];
+  EXPECT_EQ(whole.id, "000001");
+  EXPECT_EQ(whole.texts,
+            (std::vector<std::string>{"a man walks forward.", "someone strolls ahead"}));
+  EXPECT_EQ(whole.split, Split::kTrain);
+  EXPECT_EQ(whole.form, MotionForm::kHumanMl3dBody);
+  EXPECT_EQ(whole.modalities, (ModalitySet{true, false, false}));
+  EXPECT_FALSE(whole.mirrored);
+  EXPECT_EQ(whole.num_body_frames, motion::humanml3d_body_frames_at_30fps(60));
+  std::vector<float> expected(static_cast<size_t>(whole.num_body_frames) * 260);
+  ASSERT_TRUE(motion::humanml3d_to_body_features(features.data(), 60, expected.data()).is_ok());
+  EXPECT_EQ(whole.body_features, expected);
+
+  const MotionSample& sub = samples[1];
+  EXPECT_EQ(sub.id, "000001#1-2.5");
+  EXPECT_EQ(sub.texts, std::vector<std::string>{"he turns"});
+  EXPECT_EQ(sub.num_body_frames, motion::humanml3d_body_frames_at_30fps(30));  // frames [20, 50)
+  std::vector<float> expected_sub(static_cast<size_t>(sub.num_body_frames) * 260);
+  ASSERT_TRUE(
+      motion::humanml3d_to_body_features(features.data() + 20 * 263, 30, expected_sub.data())
+          .is_ok());
+  EXPECT_EQ(sub.body_features, expected_sub);
+
+  EXPECT_EQ(samples[2].id, "000002");
+  EXPECT_EQ(samples[2].split, Split::kTest);
+  EXPECT_EQ(samples[3].id, "M000001");
+  EXPECT_TRUE(samples[3].mirrored);
+  ASSERT_EQ(notes.size(), 1u);  // 000002's one-frame sub-clip
+  EXPECT_NE(notes[0].find("000002.txt"), std::string::npos);
+  for (const MotionSample& s : samples) EXPECT_TRUE(validate_sample(s).is_ok()) << s.id;
+}
+
+const char* mixamo_name_of(int smplx_joint) {
+  for (int m = 0; m < kNumMixamoJoints; ++m) {
+    if (kMixamoJoints[m].smplx_joint == smplx_joint) return kMixamoJoints[m].mixamo_name;
+  }
+  return "";
+}
+
+// World positions of every joint of a BVH frame, by its own hierarchy.
+void bvh_world_positions(const exporter::BvhMotion& bvh, int frame,
+                         std::vector<std::array<float, 3>>* positions) {
+  const size_t n = bvh.joints.size();
+  std::vector<std::array<float, 9>> world(n);
+  positions->resize(n);
+  for (size_t b = 0; b < n; ++b) {
+    float local[9];
+    float t[3];
+    exporter::bvh_local_rotation(bvh, frame, static_cast<int>(b), local);
+    exporter::bvh_local_translation(bvh, frame, static_cast<int>(b), t);
+    const int p = bvh.joints[b].parent;
+    if (p < 0) {
+      std::copy(local, local + 9, world[b].begin());
+      for (int k = 0; k < 3; ++k) (*positions)[b][k] = t[k];
+    } else {
+      motion::multiply(world[p].data(), local, world[b].data());
+      float d[3];
+      motion::rotate(world[p].data(), t, d);
+      for (int k = 0; k < 3; ++k) (*positions)[b][k] = (*positions)[p][k] + d[k];
+    }
+  }
+}
+
+TEST(BvhReader, MixamoBonesPointWhereTheBvhBonesPointDespiteHandOffsets) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const exporter::BvhMotion bvh = testing::mixamo_bvh(skeleton, 6, 60.0f, 0.4f, 11);
+  const std::string path = dir.file("mixamo/wave.bvh");
+  ASSERT_TRUE(exporter::write_bvh_file(path.c_str(), bvh).is_ok());
+  testing::write_text(dir.file("mixamo/wave.txt"), "a person waves with the right hand\n");
+  std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAuto, skeleton);
+  ASSERT_EQ(samples.size(), 1u);
+  const MotionSample& s = samples[0];
+  EXPECT_EQ(s.smplx.fps, 60.0f);
+  EXPECT_EQ(s.modalities, (ModalitySet{true, true, false}));
+  EXPECT_EQ(s.texts, std::vector<std::string>{"a person waves with the right hand"});
+  Result<exporter::BvhMotion> reread = exporter::read_bvh_file(path.c_str());
+  ASSERT_TRUE(reread.ok());
+  for (int f = 0; f < 6; ++f) {
+    std::vector<std::array<float, 3>> bvh_positions;
+    bvh_world_positions(reread.value(), f, &bvh_positions);
+    float full[motion::kNumJoints][3];
+    float local[motion::kNumJoints][9];
+    float world[motion::kNumJoints][9];
+    float positions[motion::kNumJoints][3];
+    motion::frame_to_full_pose(s.smplx.frames[f], full);
+    motion::pose_to_local_rotations(full, local);
+    motion::forward_kinematics(skeleton, local, s.smplx.frames[f].translation, world, positions);
+    for (int i = 0; i < kNumMixamoJoints; ++i) {
+      const int j = kMixamoJoints[i].smplx_joint;
+      const int c = kMixamoJoints[i].aim_child;
+      const int bj = reread->find_joint(std::string("mixamorig:") + kMixamoJoints[i].mixamo_name);
+      if (j == 0) {
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(positions[0][k], bvh_positions[bj][k] / 100.0f, 1e-4f);
+      }
+      if (c < 0) continue;
+      const int bc = reread->find_joint(std::string("mixamorig:") + mixamo_name_of(c));
+      float ours[3], theirs[3];
+      for (int k = 0; k < 3; ++k) {
+        ours[k] = positions[c][k] - positions[j][k];
+        theirs[k] = bvh_positions[bc][k] - bvh_positions[bj][k];
+      }
+      const float no = std::sqrt(ours[0] * ours[0] + ours[1] * ours[1] + ours[2] * ours[2]);
+      const float nt =
+          std::sqrt(theirs[0] * theirs[0] + theirs[1] * theirs[1] + theirs[2] * theirs[2]);
+      const float cosine =
+          (ours[0] * theirs[0] + ours[1] * theirs[1] + ours[2] * theirs[2]) / (no * nt);
+      EXPECT_GT(cosine, 1.0f - 1e-5f) << "frame " << f << " joint " << motion::kSmplxJointNames[j];
+    }
+  }
+}
+
+TEST(BvhReader, MissingBodyJointIsNamed) {
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  exporter::BvhMotion bvh = testing::mixamo_bvh(skeleton, 3, 30.0f, 0.0f, 1);
+  for (exporter::BvhJoint& j : bvh.joints) {
+    if (j.name == "mixamorig:LeftForeArm") j.name = "mixamorig:Elbow";
+  }
+  motion::SmplxSequence out;
+  bool hands = false;
+  const Status s = bvh_to_smplx(bvh, skeleton, "x.bvh", &out, &hands);
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_NE(std::string(s.message()).find("left_elbow"), std::string::npos) << s.message();
+}
+
+TEST(FaceReader, ReadsJawExpressionLabelAndText) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(25, 25.0f, 4);
+  testing::write_face_npz(dir.file("baum/s01_happy.npz"), motion, "happiness");
+  testing::write_face_npz(dir.file("baum/s02.npz"), motion, "surprise");
+  testing::write_text(dir.file("baum/s02.txt"), "a surprised face\n");
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAuto, skeleton);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[0].texts, std::vector<std::string>{"happiness"});
+  EXPECT_EQ(samples[1].texts, std::vector<std::string>{"a surprised face"});
+  for (MotionSample& s : samples) {
+    EXPECT_EQ(s.modalities, (ModalitySet{false, false, true}));
+    EXPECT_EQ(s.smplx.fps, 25.0f);
+    ASSERT_EQ(s.labels.size(), 1u);
+    EXPECT_EQ(s.labels[0].track, LabelTrack::kFaceExpression);
+    EXPECT_EQ(s.labels[0].end_frame, 25);
+    for (int f = 0; f < 25; ++f) {
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(s.smplx.frames[f].jaw_pose[k], motion.frames[f].jaw_pose[k]);
+      for (int e = 0; e < 50; ++e)
+        EXPECT_EQ(s.smplx.frames[f].expression[e], motion.frames[f].expression[e]);
+      EXPECT_EQ(s.smplx.frames[f].body_pose[3][0], 0.0f);
+    }
+    ASSERT_TRUE(resample_sample_to_30fps(&s).is_ok());
+    EXPECT_EQ(s.smplx.frames.size(), 29u);  // [0, 24/25 s] at 30 fps
+    EXPECT_EQ(s.labels[0].end_frame, 29);   // 25 * 30 / 25 = 30, clamped to the frames
+    EXPECT_TRUE(validate_sample(s).is_ok());
+  }
+}
+
+TEST(DatasetImport, MalformedFilesAreNamedAndSkippedWhileTheRestImport) {
+  ScratchFolder dir;
+  testing::write_motionx_npy(dir.file("src/good_1.npy"), testing::whole_body_motion(20, 30.0f, 1));
+  testing::write_motionx_npy(dir.file("src/good_2.npy"), testing::whole_body_motion(20, 30.0f, 2));
+  ASSERT_TRUE(
+      exporter::write_npy_file(dir.file("src/narrow.npy").c_str(),
+                               exporter::make_float32_array({4, 100}, std::vector<float>(400)))
+          .is_ok());
+  testing::write_text(dir.file("src/truncated.npz"), "PK\x03\x04 not really a zip");
+  testing::write_text(dir.file("src/broken.bvh"), "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0\n");
+  const motion::SmplxSequence face = testing::whole_body_motion(10, 30.0f, 3);
+  testing::write_face_npz(dir.file("src/face_ok.npz"), face, "smile");
+  {
+    exporter::NpzArchive npz;  // face file without fps
+    npz.set("jaw_pose", exporter::make_float32_array({2, 3}, std::vector<float>(6)));
+    npz.set("expression", exporter::make_float32_array({2, 50}, std::vector<float>(100)));
+    ASSERT_TRUE(exporter::write_npz_file(dir.file("src/face_no_fps.npz").c_str(), npz,
+                                         exporter::NpzCompression::kStored)
+                    .is_ok());
+  }
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  ImportOptions options;
+  options.canonical = &skeleton;
+  ImportReport report;
+  const Status s = import_dataset(dir.path() + "/src", dir.file("out.t2mxdata"), options, &report);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  EXPECT_EQ(report.files_total, 7u);
+  EXPECT_EQ(report.files_read, 3u);
+  ASSERT_EQ(report.skipped.size(), 4u);
+  const char* expected[][2] = {{"broken.bvh", ""},
+                               {"face_no_fps.npz", "'fps'"},
+                               {"narrow.npy", "322"},
+                               {"truncated.npz", ""}};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NE(report.skipped[i].find(expected[i][0]), std::string::npos) << report.skipped[i];
+    EXPECT_NE(report.skipped[i].find(expected[i][1]), std::string::npos) << report.skipped[i];
+  }
+  EXPECT_EQ(report.samples_written, 6u);  // 3 samples and their mirrors
+  EXPECT_EQ(report.mirrors_written, 3u);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out.t2mxdata")));
+}
+
+}  // namespace
+}  // namespace t2mx::data
