@@ -191,9 +191,17 @@ Result<std::vector<CentralEntry>> read_central_directory(const std::uint8_t* byt
   return entries;
 }
 
-// Locates, inflates and CRC-checks one member; returns its bytes.
-Result<std::vector<std::uint8_t>> read_member(const std::uint8_t* bytes, std::size_t size,
-                                              const CentralEntry& entry, const char* what) {
+// One member's bytes: a view into the archive for stored members (no copy), or the
+// inflated bytes, owned here, for deflated ones.
+struct MemberBytes {
+  std::vector<std::uint8_t> inflated;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+// Locates, inflates and CRC-checks one member.
+Result<MemberBytes> read_member(const std::uint8_t* bytes, std::size_t size,
+                                const CentralEntry& entry, const char* what) {
   const char* name = entry.name.c_str();
   if (entry.flags & 0x0001) {
     return Status::error(StatusCode::kInvalidFile, "%s: entry '%s' is encrypted, unsupported", what,
@@ -223,7 +231,8 @@ Result<std::vector<std::uint8_t>> read_member(const std::uint8_t* bytes, std::si
                          static_cast<unsigned long long>(data_offset));
   }
   const std::uint8_t* data = bytes + data_offset;
-  std::vector<std::uint8_t> out;
+  MemberBytes member;
+  std::vector<std::uint8_t>& out = member.inflated;
   if (entry.method == kMethodStored) {
     if (entry.compressed_size != entry.uncompressed_size) {
       return Status::error(StatusCode::kInvalidFile,
@@ -232,7 +241,8 @@ Result<std::vector<std::uint8_t>> read_member(const std::uint8_t* bytes, std::si
                            what, name, static_cast<unsigned long long>(entry.compressed_size),
                            static_cast<unsigned long long>(entry.uncompressed_size));
     }
-    out.assign(data, data + entry.compressed_size);
+    member.data = data;
+    member.size = static_cast<std::size_t>(entry.compressed_size);
   } else {
     if (entry.uncompressed_size > entry.compressed_size * kMaxDeflateRatio + 1024 ||
         entry.uncompressed_size > std::numeric_limits<uInt>::max() ||
@@ -275,16 +285,18 @@ Result<std::vector<std::uint8_t>> read_member(const std::uint8_t* bytes, std::si
                            what, name, static_cast<unsigned long long>(produced),
                            static_cast<unsigned long long>(entry.uncompressed_size));
     }
+    member.data = out.data();
+    member.size = out.size();
   }
   std::uint32_t crc = static_cast<std::uint32_t>(
-      crc32(0L, out.empty() ? Z_NULL : out.data(), static_cast<uInt>(out.size())));
+      crc32_z(0L, member.size == 0 ? Z_NULL : member.data, static_cast<z_size_t>(member.size)));
   if (crc != entry.crc) {
     return Status::error(StatusCode::kInvalidFile,
                          "%s: entry '%s' field 'crc32' is %08x but the data's CRC-32 is %08x "
                          "(corrupt)",
                          what, name, entry.crc, crc);
   }
-  return out;
+  return member;
 }
 
 }  // namespace
@@ -316,16 +328,16 @@ Result<NpzArchive> parse_npz(const std::uint8_t* bytes, std::size_t size, const 
       archive.skipped.push_back(entry.name + ": not a .npy member; skipped");
       continue;
     }
-    T2MX_ASSIGN_OR_RETURN(std::vector<std::uint8_t> member, read_member(bytes, size, entry, what));
+    T2MX_ASSIGN_OR_RETURN(MemberBytes member, read_member(bytes, size, entry, what));
     std::string key = entry.name.substr(0, entry.name.size() - 4);
-    if (npy_holds_python_objects(member.data(), member.size())) {
+    if (npy_holds_python_objects(member.data, member.size)) {
       archive.skipped.push_back(key +
                                 ": dtype object (pickled Python objects); skipped, t2mx does "
                                 "not unpickle");
       continue;
     }
     std::string label = std::string(what) + ": entry '" + key + "'";
-    T2MX_ASSIGN_OR_RETURN(NpyArray array, parse_npy(member.data(), member.size(), label.c_str()));
+    T2MX_ASSIGN_OR_RETURN(NpyArray array, parse_npy(member.data, member.size, label.c_str()));
     archive.entries.push_back(NpzEntry{key, std::move(array)});
   }
   return archive;

@@ -15,3 +15,7 @@ if(TARGET t2mx_export_command)
     SOURCES motion_export_test.cc test_rig.cc
     LIBS t2mx_export_command t2mx_export_rig t2mx_rig_builder t2mx_export_test_support)
 endif()
+
+t2mx_add_benchmark(export_benchmark
+  SOURCES export_benchmark.cc
+  LIBS t2mx_export t2mx_export_test_support)
