@@ -10,6 +10,11 @@ namespace {
 bool positive_finite(float v) {
   return std::isfinite(v) && v > 0.0f;
 }
+
+// Keeps every int32 accumulator exact, also in the VNNI kernel whose inputs are shifted to
+// [0, 255]: 65536 * 127 * 255 < 2^31.
+constexpr long kMaxReductionLength = 65536;
+
 bool int8_range(std::int32_t v) {
   return v >= -128 && v <= 127;
 }
@@ -59,6 +64,10 @@ Status validate_linear_spec(const LinearInt8Spec& spec) {
     return Status::error(StatusCode::kInvalidArgument,
                          "linear in_features = %d, out_features = %d must be > 0", spec.in_features,
                          spec.out_features);
+  }
+  if (spec.in_features > kMaxReductionLength) {
+    return Status::error(StatusCode::kInvalidArgument, "linear in_features = %d exceeds %ld",
+                         spec.in_features, kMaxReductionLength);
   }
   if (spec.input == InputQuantization::kDynamicPerRow) {
     if (spec.bias_q != nullptr) {

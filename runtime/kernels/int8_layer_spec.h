@@ -16,6 +16,12 @@
 //     v = float(acc[r,o]) * ((input_scale * w_scale[o]) / output_scale)
 //     v = clamp(v, -128 - y_zp, 127 - y_zp);  y[r,o] = round_half_even(v) + y_zp
 // Weights are symmetric int8 in [-127, 127] (-128 is rejected: the AVX2 kernel relies on it).
+// The reduction length (in_features, or kernel_size * in_channels) is at most 65536, so
+// int32 accumulators are exact on every backend.
+//
+// Dispatches: each run() is one thread-pool dispatch. Layers that read the same input (an
+// attention block's query, key and value) cost one dispatch instead of three when the
+// converter stores them as one [3E][E] layer (per-channel scales make that exact).
 #pragma once
 
 #include <cstdint>

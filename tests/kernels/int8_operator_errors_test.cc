@@ -65,6 +65,19 @@ TEST(Int8OperatorErrors, XnnpackBackendRejectsFloatOutput) {
   EXPECT_TRUE(mentions(op.status(), "xnnpack")) << op.status().message();
 }
 
+TEST(Int8OperatorErrors, ReductionTooLongForExactInt32IsRejected) {
+  std::vector<std::int8_t> weights(65537, 1);
+  const float scale = 1.0f;
+  LinearInt8Spec spec;
+  spec.in_features = 65537;
+  spec.out_features = 1;
+  spec.weights = weights.data();
+  spec.weight_scales = &scale;
+  auto op = LinearInt8::create(spec);
+  ASSERT_FALSE(op.ok());
+  EXPECT_TRUE(mentions(op.status(), "in_features = 65537")) << op.status().message();
+}
+
 TEST(Int8OperatorErrors, RunChecksRowsScalesAndOutputType) {
   SmallLinear layer;
   auto op = LinearInt8::create(layer.spec());
