@@ -1,0 +1,326 @@
+// The parameterised training loop (see trainer.h).
+#include "training/train/trainer.h"
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "platform/clock.h"
+#include "training/train/loss_curve_png.h"
+
+namespace t2mx::train {
+namespace {
+
+volatile std::sig_atomic_t g_stop_requested = 0;
+
+void request_stop(int) {
+  g_stop_requested = 1;
+}
+
+// Installs SIGINT/SIGTERM handlers for the loop's lifetime and puts the old ones back.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_requested = 0;
+    previous_int_ = std::signal(SIGINT, request_stop);
+    previous_term_ = std::signal(SIGTERM, request_stop);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+std::string csv_header(const std::vector<std::string>& names) {
+  std::string header = "step,phase";
+  for (const std::string& name : names) header += "," + name;
+  return header + ",lr,seconds";
+}
+
+std::string csv_line(const LogRow& row) {
+  std::string line = std::to_string(row.step) + "," + row.phase;
+  char number[48];
+  for (double value : row.values) {
+    std::snprintf(number, sizeof(number), ",%.9g", value);
+    line += number;
+  }
+  std::snprintf(number, sizeof(number), ",%.9g,%.3f", row.lr, row.seconds);
+  return line + number;
+}
+
+// Rows of an existing log up to `last_step`; the header must be `header`.
+Result<std::vector<LogRow>> read_log(const std::string& path, const std::string& header,
+                                     std::size_t num_values, std::int64_t last_step) {
+  std::vector<LogRow> rows;
+  std::ifstream in(path);
+  if (!in) return rows;  // no log yet (e.g. it was deleted): start a new one
+  std::string line;
+  if (!std::getline(in, line) || line != header) {
+    return Status::error(StatusCode::kInvalidFile, "%s: header is not '%s'", path.c_str(),
+                         header.c_str());
+  }
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    std::stringstream fields(line);
+    std::string field;
+    LogRow row;
+    std::vector<std::string> parts;
+    while (std::getline(fields, field, ',')) parts.push_back(field);
+    if (parts.size() != num_values + 4) {
+      return Status::error(StatusCode::kInvalidFile, "%s line %d: %zu fields, expected %zu",
+                           path.c_str(), line_number, parts.size(), num_values + 4);
+    }
+    row.step = std::strtoll(parts[0].c_str(), nullptr, 10);
+    row.phase = parts[1];
+    for (std::size_t i = 0; i < num_values; ++i)
+      row.values.push_back(std::strtod(parts[2 + i].c_str(), nullptr));
+    row.lr = std::strtod(parts[2 + num_values].c_str(), nullptr);
+    row.seconds = std::strtod(parts[3 + num_values].c_str(), nullptr);
+    if (row.step <= last_step) rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Status write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) return Status::error(StatusCode::kIoError, "cannot write %s", path.c_str());
+  return Status::ok();
+}
+
+std::vector<LossSeries> curves(const std::vector<std::string>& names,
+                               const std::vector<LogRow>& rows) {
+  std::vector<LossSeries> series(names.size() + 1);
+  for (std::size_t i = 0; i < names.size(); ++i) series[i].name = "train " + names[i];
+  series.back().name = "val " + names.front();
+  for (const LogRow& row : rows) {
+    if (row.phase == "train") {
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        series[i].steps.push_back(static_cast<double>(row.step));
+        series[i].values.push_back(row.values[i]);
+      }
+    } else {
+      series.back().steps.push_back(static_cast<double>(row.step));
+      series.back().values.push_back(row.values.front());
+    }
+  }
+  return series;
+}
+
+}  // namespace
+
+double learning_rate_at(const TrainerOptions& options, std::int64_t step) {
+  double lr = options.learning_rate;
+  if (options.warmup_steps > 0 && step < options.warmup_steps) {
+    lr *= static_cast<double>(step + 1) / static_cast<double>(options.warmup_steps);
+  }
+  if (options.lr_step_every > 0) {
+    lr *= std::pow(static_cast<double>(options.lr_step_gamma),
+                   static_cast<double>(step / options.lr_step_every));
+  }
+  return lr;
+}
+
+std::string checkpoint_path(const std::string& out_dir, const std::string& stage) {
+  return out_dir + "/" + stage + ".ckpt";
+}
+std::string log_path(const std::string& out_dir, const std::string& stage) {
+  return out_dir + "/" + stage + "_log.csv";
+}
+std::string loss_curve_path(const std::string& out_dir, const std::string& stage) {
+  return out_dir + "/" + stage + "_loss.png";
+}
+
+Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions& options) {
+  if (options.steps <= 0) {
+    return Status::error(StatusCode::kInvalidArgument, "--steps %lld must be positive",
+                         static_cast<long long>(options.steps));
+  }
+  std::error_code error;
+  std::filesystem::create_directories(options.out_dir, error);
+  if (error) {
+    return Status::error(StatusCode::kIoError, "cannot create --out %s: %s",
+                         options.out_dir.c_str(), error.message().c_str());
+  }
+  const std::string name = stage.name();
+  const std::string checkpoint = checkpoint_path(options.out_dir, name);
+  const std::string log = log_path(options.out_dir, name);
+  const std::string curve = loss_curve_path(options.out_dir, name);
+  const std::vector<std::string> names = stage.loss_names();
+  const std::string header = csv_header(names);
+
+  try {
+    torch::optim::AdamW optimizer(stage.parameters(),
+                                  torch::optim::AdamWOptions(options.learning_rate)
+                                      .betas({options.beta1, options.beta2})
+                                      .weight_decay(options.weight_decay));
+    CheckpointParts parts;
+    stage.add_checkpoint_parts(&parts);
+    parts.optimizers.emplace_back("main", &optimizer);
+
+    TrainingOutcome outcome;
+    double elapsed_before = 0.0;
+    const bool have_checkpoint = std::filesystem::exists(checkpoint);
+    if (have_checkpoint && !options.resume) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "%s exists: pass --resume to continue it or choose another --out",
+                           checkpoint.c_str());
+    }
+    if (have_checkpoint) {
+      T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(checkpoint, parts, name));
+      T2MX_RETURN_IF_ERROR(stage.restore_notes(meta.notes));
+      if (meta.seed != options.seed || meta.config_text != options.config_text) {
+        return Status::error(StatusCode::kInvalidArgument,
+                             "%s was trained with another seed or config; resume with the same "
+                             "--seed and --config",
+                             checkpoint.c_str());
+      }
+      outcome.first_step = meta.step;
+      const auto elapsed = meta.notes.find("elapsed_seconds");
+      if (elapsed != meta.notes.end())
+        elapsed_before = std::strtod(elapsed->second.c_str(), nullptr);
+      T2MX_ASSIGN_OR_RETURN(outcome.rows, read_log(log, header, names.size(), meta.step));
+    }
+    T2MX_RETURN_IF_ERROR(
+        write_text_file(options.out_dir + "/" + name + "_config.txt", options.config_text));
+    {
+      std::string text = header + "\n";
+      for (const LogRow& row : outcome.rows) text += csv_line(row) + "\n";
+      T2MX_RETURN_IF_ERROR(write_text_file(log, text));
+    }
+    std::FILE* log_file = std::fopen(log.c_str(), "a");
+    if (log_file == nullptr) {
+      return Status::error(StatusCode::kIoError, "cannot append to %s", log.c_str());
+    }
+    struct FileCloser {
+      std::FILE* file;
+      ~FileCloser() { std::fclose(file); }
+    } closer{log_file};
+
+    const std::int64_t start_ns = platform::monotonic_ns();
+    const auto seconds_now = [&] {
+      return elapsed_before + (platform::monotonic_ns() - start_ns) * 1e-9;
+    };
+    const auto append_row = [&](LogRow row) {
+      std::fprintf(log_file, "%s\n", csv_line(row).c_str());
+      std::fflush(log_file);
+      outcome.rows.push_back(std::move(row));
+    };
+    const auto save = [&](std::int64_t step) -> Status {
+      CheckpointMeta meta;
+      meta.stage = name;
+      meta.step = step;
+      meta.seed = options.seed;
+      meta.config_text = options.config_text;
+      stage.save_notes(&meta.notes);
+      char number[32];
+      std::snprintf(number, sizeof(number), "%.3f", seconds_now());
+      meta.notes["elapsed_seconds"] = number;
+      meta.notes["threads"] = std::to_string(torch::get_num_threads());
+      T2MX_RETURN_IF_ERROR(save_checkpoint(checkpoint, meta, parts));
+      return write_loss_curve_png(curve, curves(names, outcome.rows));
+    };
+
+    StopSignals signals;
+    TrainingProgress progress(outcome.first_step, options.steps, options.progress);
+    if (outcome.first_step > 0) {
+      progress.message("resumed " + name + " at step " + std::to_string(outcome.first_step));
+    }
+    std::vector<torch::Tensor> parameters = stage.parameters();
+    std::int64_t step = outcome.first_step;
+    while (step < options.steps) {
+      const double lr = learning_rate_at(options, step);
+      for (auto& group : optimizer.param_groups()) {
+        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+      }
+      stage.set_training(true);
+      const LossTerms terms = stage.train_losses();
+      if (terms.size() != names.size()) {
+        return Status::error(StatusCode::kInternal, "stage %s returned %zu loss terms, not %zu",
+                             name.c_str(), terms.size(), names.size());
+      }
+      optimizer.zero_grad();
+      terms.front().second.backward();
+      if (options.grad_clip_norm > 0) {
+        torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip_norm);
+      }
+      optimizer.step();
+      ++step;
+
+      LogRow row;
+      row.step = step;
+      row.phase = "train";
+      for (const auto& term : terms) {
+        const double value = term.second.item<double>();
+        if (!std::isfinite(value)) {
+          return Status::error(StatusCode::kInternal, "loss '%s' is not finite at step %lld",
+                               term.first.c_str(), static_cast<long long>(step));
+        }
+        row.values.push_back(value);
+      }
+      row.lr = lr;
+      row.seconds = seconds_now();
+      char summary[64];
+      std::snprintf(summary, sizeof(summary), "%s %.4g", names.front().c_str(), row.values.front());
+      append_row(std::move(row));
+      progress.update(step, summary);
+
+      const bool last = step == options.steps;
+      const bool stop = g_stop_requested != 0;
+      if (last || (options.validate_every > 0 && step % options.validate_every == 0)) {
+        stage.set_training(false);
+        LossTerms validation;
+        {
+          torch::NoGradGuard no_grad;
+          validation = stage.validation_losses();
+        }
+        if (!validation.empty()) {
+          LogRow val;
+          val.step = step;
+          val.phase = "val";
+          for (const auto& term : validation) val.values.push_back(term.second.item<double>());
+          val.lr = lr;
+          val.seconds = seconds_now();
+          char text[96];
+          std::snprintf(text, sizeof(text), "step %lld: val %s %.6g", static_cast<long long>(step),
+                        names.front().c_str(), val.values.front());
+          progress.message(text);
+          append_row(std::move(val));
+        }
+      }
+      if (last || stop || (options.checkpoint_every > 0 && step % options.checkpoint_every == 0)) {
+        T2MX_RETURN_IF_ERROR(save(step));
+      }
+      if (stop) {
+        progress.message("interrupted: checkpoint " + checkpoint + " at step " +
+                         std::to_string(step));
+        outcome.interrupted = true;
+        break;
+      }
+    }
+    progress.finish();
+    if (outcome.first_step >= options.steps) {
+      // Nothing to do (already trained that far); keep the image in step with the log.
+      T2MX_RETURN_IF_ERROR(write_loss_curve_png(curve, curves(names, outcome.rows)));
+    }
+    outcome.final_step = step;
+    return outcome;
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::kInternal, "training %s: %.180s", name.c_str(), e.what());
+  }
+}
+
+}  // namespace t2mx::train

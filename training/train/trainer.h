@@ -1,0 +1,75 @@
+// The one training loop of t2mx-train, parameterised by a TrainingStage: per step, set the
+// learning rate (linear warm-up, then a step schedule), draw a batch and its loss dict from the
+// stage, backward, optional gradient-norm clipping, AdamW step; log every step to a CSV; every
+// `validate_every` steps run the stage's validation; every `checkpoint_every` steps (and at the
+// end, and on SIGINT/SIGTERM) write the checkpoint atomically and redraw the loss-curve PNG.
+//
+// Files in `out_dir` for stage S: S.ckpt (checkpoint.h), S_log.csv
+// ("step,phase,<loss names>,lr,seconds"; phase "train" or "val"), S_loss.png (loss_curve_png.h:
+// train total, then the other train terms, then validation total), S_config.txt (the config).
+//
+// Resuming (`resume`): when S.ckpt exists the loop restores modules, optimizer, the torch CPU
+// generator, the stage's generators and notes, and the step, drops CSV rows after that step
+// (they were logged after the last checkpoint and will be recomputed identically) and goes on
+// to `steps`. Same seed, machine and thread count give the same losses as an uninterrupted run.
+// Without `resume` an existing S.ckpt is an error (no run is overwritten by accident).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/core/result.h"
+#include "training/train/training_progress.h"
+#include "training/train/training_stage.h"
+
+namespace t2mx::train {
+
+struct TrainerOptions {
+  std::string out_dir;      // created if missing
+  std::int64_t steps = 0;   // the step count to reach (total, across resumes)
+  std::uint64_t seed = 1;   // saved in the checkpoint
+  std::string config_text;  // models::config_to_text of the run's config
+  float learning_rate = 2e-4f;
+  float beta1 = 0.9f;
+  float beta2 = 0.99f;
+  float weight_decay = 0.0f;
+  std::int64_t warmup_steps = 0;   // lr ramps linearly over the first warmup_steps steps
+  std::int64_t lr_step_every = 0;  // 0: no decay; else lr *= lr_step_gamma every this many
+  float lr_step_gamma = 0.1f;
+  double grad_clip_norm = 0.0;        // 0: off; else clip the global L2 norm to this
+  std::int64_t validate_every = 0;    // 0: only at the end
+  std::int64_t checkpoint_every = 0;  // 0: only at the end
+  bool resume = false;
+  TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
+};
+
+// One CSV row.
+struct LogRow {
+  std::int64_t step = 0;
+  std::string phase;           // "train" or "val"
+  std::vector<double> values;  // one per loss name
+  double lr = 0.0;
+  double seconds = 0.0;  // wall time since the run began (summed over resumes)
+};
+
+struct TrainingOutcome {
+  std::int64_t first_step = 0;  // step the run started from (0, or the checkpoint's)
+  std::int64_t final_step = 0;
+  bool interrupted = false;  // stopped by SIGINT/SIGTERM (checkpoint written)
+  std::vector<LogRow> rows;  // every row of the CSV after the run
+};
+
+// lr at 0-based step `step` under `options`' warm-up and step schedule.
+double learning_rate_at(const TrainerOptions& options, std::int64_t step);
+
+// Paths of the run's files.
+std::string checkpoint_path(const std::string& out_dir, const std::string& stage);
+std::string log_path(const std::string& out_dir, const std::string& stage);
+std::string loss_curve_path(const std::string& out_dir, const std::string& stage);
+
+// Runs the loop. Errors: kInvalidArgument (steps <= 0, existing checkpoint without resume),
+// checkpoint and I/O errors naming the file, kInternal for a LibTorch exception (its message).
+Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions& options);
+
+}  // namespace t2mx::train
