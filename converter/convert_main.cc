@@ -18,13 +18,15 @@ namespace {
 const t2mx::cli::Subcommand kSubcommands[] = {
     {"example", "write a complete model with seeded random weights (for demos and tests)",
      t2mx::converter::run_example},
-    {"rig", "convert an SMPL-X model file (SMPLX_NEUTRAL.npz) into a .t2mxrig", t2mx::converter::run_rig},
-    {"standin-rig", "write the license-free stand-in rig (assets/standin.t2mxrig)", t2mx::converter::run_standin_rig},
+    {"rig", "convert an SMPL-X model file (SMPLX_NEUTRAL.npz) into a .t2mxrig",
+     t2mx::converter::run_rig},
+    {"standin-rig", "write the license-free stand-in rig (assets/standin.t2mxrig)",
+     t2mx::converter::run_standin_rig},
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return t2mx::cli::run_subcommands("t2mx-convert", "make .t2mx model files", kSubcommands,
-                                    std::size(kSubcommands), argc, argv);
+  return t2mx::cli::run_subcommands("t2mx-convert", "make .t2mx model and .t2mxrig rig files",
+                                    kSubcommands, std::size(kSubcommands), argc, argv);
 }

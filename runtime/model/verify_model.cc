@@ -68,8 +68,8 @@ Status verify_model_level(VerifyContext& ctx, const fb::Model& model) {
     return ctx.fail("%u, expected end_token + 1 = %llu", model.pad_token(),
                     static_cast<unsigned long long>(model.end_token()) + 1);
   }
-  if (const auto* offsets = model.canonical_joint_offsets()) {
-    auto f = ctx.path.field("canonical_joint_offsets");
+  if (const auto* offsets = model.canonical_rest_joints()) {
+    auto f = ctx.path.field("canonical_rest_joints");
     if (offsets->size() != kCanonicalJointValues)
       return ctx.fail("%u values, expected %zu (55 joints x 3)", offsets->size(),
                       kCanonicalJointValues);

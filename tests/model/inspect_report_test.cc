@@ -101,7 +101,8 @@ TEST(InspectReport, BadFileGivesOneErrorLineAndStatusOne) {
   const Captured c = inspect(path, ReportFormat::kText);
   EXPECT_EQ(c.status, 1);
   EXPECT_TRUE(c.out.empty());
-  EXPECT_TRUE(has(c.err, "t2mx inspect: invalid_file: " + path + ": file identifier: ' is ', expected 'T2MX'"))
+  EXPECT_TRUE(has(
+      c.err, "t2mx inspect: invalid_file: " + path + ": file identifier: ' is ', expected 'T2MX'"))
       << c.err;
   const Captured json = inspect(path, ReportFormat::kJson);
   EXPECT_EQ(json.status, 1);

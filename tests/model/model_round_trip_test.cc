@@ -20,7 +20,15 @@ namespace {
 using testing::AlignedBytes;
 
 TEST(ModelRoundTrip, EveryFieldSurvivesWriteAndLoad) {
-  const auto bytes = testing::tiny_model_bytes(7);
+  auto written = testing::tiny_model(7);
+  // Optional fields the example leaves out: a source checkpoint and the canonical skeleton.
+  auto source = std::make_unique<fb::SourceCheckpointT>();
+  source->role = "body_vqvae";
+  source->path = "checkpoints/body.pt";
+  source->sha256 = std::string(64, 'a');
+  written->provenance->sources.push_back(std::move(source));
+  for (int i = 0; i < 165; ++i) written->canonical_rest_joints.push_back(0.01f * i);
+  const auto bytes = converter::serialize_model(*written);
   AlignedBytes aligned(bytes);
   auto model = Model::load_from_bytes(aligned.data(), aligned.size());
   ASSERT_TRUE(model.ok()) << model.status().message();
@@ -88,6 +96,37 @@ TEST(ModelRoundTrip, ViewsPointIntoTheBytesAndHoldTheWrittenValues) {
   EXPECT_EQ(tokenizer->vocab()->size(), model->text_encoder().vocab_size());
   EXPECT_STREQ(tokenizer->vocab()->Get(tokenizer->eot_token())->c_str(), "<|endoftext|>");
   EXPECT_STREQ(tokenizer->vocab()->Get(0)->c_str(), "!");
+}
+
+TEST(ModelRoundTrip, ImportedEmbeddingTableGptLoads) {
+  // T2M-GPT as released: body tokens through an embedding table of K + 2 rows, no codebook
+  // projection or learned END/PAD vectors.
+  auto written = testing::tiny_model(8);
+  auto& gpt = *written->gpt;
+  gpt.body_token_input = fb::BodyTokenInput::EMBEDDING_TABLE;
+  gpt.code_projection.reset();
+  gpt.end_embedding.reset();
+  gpt.pad_embedding.reset();
+  gpt.token_embedding = std::make_unique<fb::TensorT>(
+      converter::quantize_per_channel(std::vector<float>(34 * 32, 0.25f), {34, 32}, 0));
+  const auto bytes = converter::serialize_model(*written);
+  AlignedBytes aligned(bytes);
+  auto model = Model::load_from_bytes(aligned.data(), aligned.size());
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  EXPECT_EQ(model->gpt().body_token_input(), fb::BodyTokenInput::EMBEDDING_TABLE);
+  EXPECT_EQ(view_of(model->gpt().token_embedding()).shape[0], 34u);
+  EXPECT_EQ(model->gpt().code_projection(), nullptr);
+  // A leftover code projection contradicts the declared input.
+  written->gpt->code_projection = converter::make_linear(std::vector<float>(32 * 16, 0.1f), 32, 16,
+                                                         {}, converter::float_layer());
+  const auto contradictory = converter::serialize_model(*written);
+  AlignedBytes aligned2(contradictory);
+  auto rejected = Model::load_from_bytes(aligned2.data(), aligned2.size());
+  ASSERT_FALSE(rejected.ok());
+  EXPECT_NE(std::string(rejected.status().message())
+                .find("gpt.code_projection: present, but body_token_input is EMBEDDING_TABLE"),
+            std::string::npos)
+      << rejected.status().message();
 }
 
 TEST(ModelRoundTrip, ExampleIsDeterministicInItsSeed) {

@@ -125,7 +125,7 @@ void write_text(const model::Model& m, const char* path, std::FILE* out) {
       out, "model\n  fps %u, downsampling %u (frames per token), max_tokens %u, END %u, PAD %u\n",
       f.fps(), f.downsampling(), f.max_tokens(), f.end_token(), f.pad_token());
   std::fprintf(out, "  canonical skeleton: %s\n",
-               f.canonical_joint_offsets() ? "recorded (55 joints)" : "not recorded");
+               f.canonical_rest_joints() ? "recorded (55 joints)" : "not recorded");
   const fb::TextEncoder& t = m.text_encoder();
   std::fprintf(out,
                "text_encoder\n  vocab %u (%u merges, SOT %u, EOT %u%s), context %u, width %u, "
