@@ -24,7 +24,7 @@ constexpr const char* kUsage =
     "  --quality Q          high or lower (default: lower for Motion-X, high otherwise)\n"
     "  --no-mirror          do not add mirrored copies of SMPL-X samples\n"
     "  --smooth MODE        auto (lower-quality sources only; default), on, off\n"
-    "  --cutoff HZ          low-pass cutoff for smoothing (default 4)\n"
+    "  --cutoff HZ          low-pass cutoff for smoothing (default 8)\n"
     "  --seed N             seed of the 80/10/10 split (default 1)\n"
     "  --rig PATH           .t2mxrig giving the canonical skeleton (default: the stand-in rig)\n"
     "  --quiet              no progress bar\n"

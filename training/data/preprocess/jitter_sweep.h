@@ -30,7 +30,7 @@ struct JitterSweepRow {
   double distance_growth_m() const { return distance_after_m - distance_before_m; }
 };
 
-inline constexpr float kSweepCutoffsHz[] = {2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 8.0f, 10.0f};
+inline constexpr float kSweepCutoffsHz[] = {2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f, 10.0f};
 
 // One row per cutoff. Errors: no pairs, a pair that jitter.h's functions refuse.
 Result<std::vector<JitterSweepRow>> sweep_jitter(const std::vector<JitterPair>& pairs,
