@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "runtime/export/bvh.h"
 #include "runtime/motion/rotation.h"
 
 namespace t2mx::exporter {
@@ -375,9 +376,55 @@ Result<SmplxSequence> t2mx_motion_from_npz(const NpzArchive& archive, const char
   return s;
 }
 
+Result<SmplxSequence> smplx_from_bvh(const BvhMotion& bvh, float units_per_metre,
+                                     const char* what) {
+  if (!(units_per_metre > 0.0f)) {
+    return Status::error(StatusCode::kInvalidArgument, "%s: units_per_metre %g is not positive",
+                         what, static_cast<double>(units_per_metre));
+  }
+  int index[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) {
+    index[j] = bvh.find_joint(motion::kSmplxJointNames[j]);
+    if (index[j] < 0) {
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: BVH has no joint named '%s' (not a SMPL-X skeleton)", what,
+                           motion::kSmplxJointNames[j]);
+    }
+  }
+  if (index[0] != 0) {
+    return Status::error(StatusCode::kInvalidFile, "%s: the BVH root is '%s', not 'pelvis'", what,
+                         bvh.joints[0].name.c_str());
+  }
+  SmplxSequence s;
+  s.fps = static_cast<float>(1.0 / bvh.frame_time);
+  s.num_expression = 0;
+  s.frames.resize(static_cast<std::size_t>(bvh.num_frames));
+  for (int f = 0; f < bvh.num_frames; ++f) {
+    float full[kNumJoints][3];
+    for (int j = 0; j < kNumJoints; ++j) {
+      float r[9];
+      bvh_local_rotation(bvh, f, index[j], r);
+      motion::matrix_to_axis_angle(r, full[j]);
+    }
+    SmplxFrame& frame = s.frames[static_cast<std::size_t>(f)];
+    motion::full_pose_to_frame(full, &frame);
+    float position[3];
+    bvh_local_translation(bvh, f, 0, position);
+    for (int k = 0; k < 3; ++k)
+      frame.translation[k] = (position[k] - bvh.joints[0].offset[k]) / units_per_metre;
+  }
+  T2MX_RETURN_IF_ERROR(check_sequence(s, what));
+  return s;
+}
+
 Result<SmplxSequence> read_smplx_motion_file(const char* path, const float pelvis_rest[3],
                                              SmplxFileLayout* layout) {
   std::string p = path != nullptr ? path : "";
+  if (ends_with(p, ".bvh")) {
+    T2MX_ASSIGN_OR_RETURN(BvhMotion bvh, read_bvh_file(path));
+    if (layout != nullptr) *layout = SmplxFileLayout::kBvh;
+    return smplx_from_bvh(bvh, 1.0f, path);
+  }
   if (ends_with(p, ".npy")) {
     T2MX_ASSIGN_OR_RETURN(NpyArray array, read_npy_file(path));
     if (layout != nullptr) *layout = SmplxFileLayout::kMotionX;
@@ -386,7 +433,8 @@ Result<SmplxSequence> read_smplx_motion_file(const char* path, const float pelvi
   if (!ends_with(p, ".npz")) {
     return Status::error(
         StatusCode::kInvalidArgument,
-        "'%s': unknown motion file type (expected .npz: AMASS or t2mx, .npy: Motion-X)", p.c_str());
+        "'%s': unknown motion file type (expected .npz: AMASS or t2mx, .npy: Motion-X, .bvh)",
+        p.c_str());
   }
   T2MX_ASSIGN_OR_RETURN(NpzArchive archive, read_npz_file(path));
   if (archive.find("format") != nullptr) {
@@ -421,6 +469,10 @@ Status write_smplx_motion_file(const char* path, const SmplxSequence& sequence,
       T2MX_ASSIGN_OR_RETURN(NpzArchive a, make_t2mx_motion_npz(sequence));
       return write_npz_file(path, a, NpzCompression::kDeflate);
     }
+    case SmplxFileLayout::kBvh:
+      return Status::error(
+          StatusCode::kInvalidArgument,
+          "'%s': BVH needs a skeleton; write it with export_motion (motion_export.h)", path);
   }
   return Status::error(StatusCode::kInvalidArgument, "unknown SMPL-X file layout");
 }

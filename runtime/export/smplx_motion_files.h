@@ -20,6 +20,11 @@
 //    global_orient, transl, jaw_pose, leye_pose, reye_pose (F, 3), body_pose (F, 63),
 //    left_hand_pose, right_hand_pose (F, 45), expression (F, E). float32.
 //
+// 4. BVH (.bvh) that names all 55 SMPL-X joints (as t2mx's own BVH export does): local
+//    rotations become axis-angle, the root's translation is its position channels minus its
+//    OFFSET (our writer puts the rest pelvis there), fps = 1 / Frame Time, zero shape and
+//    expression. Distances are divided by `units_per_metre` (1: the file is in metres).
+//
 // Rotating a sequence between Z up and Y up moves the body about the origin, and SMPL-X
 // rotates it about the rest pelvis, so the translation needs the rest pelvis position of
 // the sequence's shape (`pelvis_rest`, from the rig: J_template[0] + J_shape_dirs * betas).
@@ -47,6 +52,7 @@ enum class SmplxFileLayout {
   kT2mx,
   kAmass,
   kMotionX,
+  kBvh,
 };
 
 // Rotates a whole Y-up sequence to Z up (`to_z_up`) or back, about the origin (see above).
@@ -68,9 +74,14 @@ Result<motion::SmplxSequence> motionx_from_npy(const NpyArray& array, const char
 Result<NpzArchive> make_t2mx_motion_npz(const motion::SmplxSequence& sequence);
 Result<motion::SmplxSequence> t2mx_motion_from_npz(const NpzArchive& archive, const char* what);
 
-// Reads any of the three: .npy is Motion-X; an .npz with key 'format' is ours, one with
-// 'poses' is AMASS; anything else is kInvalidFile listing the keys found. `layout`
-// (optional) says which it was.
+// --- BVH with SMPL-X joint names ---
+struct BvhMotion;
+Result<motion::SmplxSequence> smplx_from_bvh(const BvhMotion& bvh, float units_per_metre,
+                                             const char* what);
+
+// Reads any of them: .bvh is a SMPL-X-named BVH in metres; .npy is Motion-X; an .npz with key
+// 'format' is ours, one with 'poses' is AMASS; anything else is kInvalidFile listing the keys
+// found. `layout` (optional) says which it was.
 Result<motion::SmplxSequence> read_smplx_motion_file(const char* path, const float pelvis_rest[3],
                                                      SmplxFileLayout* layout = nullptr);
 

@@ -144,6 +144,27 @@ TEST(MotionExport, EveryFormatIsWrittenAndReadsBack) {
   bvh_local_translation(*b, 2, 0, t);
   EXPECT_NEAR(t[0], pelvis[0] + 0.1f, 1e-5f);
 
+  // Our BVH reads back as the same SMPL-X motion (rotations, translation, fps).
+  SmplxFileLayout bvh_layout;
+  auto from_bvh = read_smplx_motion_file(bvh.c_str(), pelvis, &bvh_layout);
+  ASSERT_TRUE(from_bvh.ok()) << from_bvh.status().message();
+  EXPECT_EQ(bvh_layout, SmplxFileLayout::kBvh);
+  EXPECT_NEAR(from_bvh->fps, 30.0f, 1e-4f);
+  ASSERT_EQ(from_bvh->frames.size(), 3u);
+  for (std::size_t f = 0; f < 3; ++f) {
+    float a[55][3], b[55][3];
+    motion::frame_to_full_pose(s.frames[f], a);
+    motion::frame_to_full_pose(from_bvh->frames[f], b);
+    for (int j = 0; j < 55; ++j) {
+      float ra[9], rb[9];
+      motion::axis_angle_to_matrix(a[j], ra);
+      motion::axis_angle_to_matrix(b[j], rb);
+      EXPECT_LT(motion::rotation_angle_between(ra, rb), 1e-4f) << "frame " << f << " joint " << j;
+    }
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(from_bvh->frames[f].translation[k], s.frames[f].translation[k], 1e-5f);
+  }
+
   for (ExportFormat format : {ExportFormat::kAmass, ExportFormat::kT2mx, ExportFormat::kMotionX}) {
     std::string path = testing::temp_path(format == ExportFormat::kMotionX ? "m.npy" : "m.npz");
     ASSERT_TRUE(export_motion(s, &*rig, format, path).is_ok());
@@ -184,7 +205,9 @@ TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
   ASSERT_TRUE(write_smplx_motion_file(ours.c_str(), s, SmplxFileLayout::kT2mx, zero).is_ok());
   ASSERT_TRUE(write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, pelvis).is_ok());
   ASSERT_TRUE(write_smplx_motion_file(motionx.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
-  for (const std::string& input : {ours, amass, motionx}) {
+  std::string bvh = testing::temp_path("in.bvh");
+  ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kBvh, bvh).is_ok());
+  for (const std::string& input : {ours, amass, motionx, bvh}) {
     for (const char* ext : {".bvh", ".glb", ".npz", ".npy"}) {
       SCOPED_TRACE(input + " -> " + ext);
       std::string output = testing::temp_path(std::string("out") + ext);

@@ -22,7 +22,8 @@ constexpr const char* kHelp =
     "Converts a SMPL-X motion file into an export format on a rig, e.g. to preview motion data.\n"
     "\n"
     "MOTION   t2mx motion .npz, AMASS .npz (poses (F,165), trans, betas, mocap_frame_rate or\n"
-    "         mocap_framerate; Z up, turned Y up on reading) or Motion-X .npy (F,322), 30 fps\n"
+    "         mocap_framerate; Z up, turned Y up on reading), Motion-X .npy (F,322), 30 fps,\n"
+    "         or a .bvh in metres naming the 55 SMPL-X joints (as this command writes)\n"
     "-o OUT   .glb: glTF 2.0 binary (skinned mesh, skeleton, animation, expression morph weights)\n"
     "         .bvh: 55-joint BVH (Z/X/Y rotation channels, degrees; metres unless --bvh-units cm)\n"
     "         .npz: AMASS layout (Z up), or t2mx's own with --npz-layout t2mx\n"
@@ -148,7 +149,7 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     std::fprintf(err, "t2mx export: %s\n", written.message());
     return 1;
   }
-  static const char* const kLayoutNames[] = {"t2mx", "AMASS", "Motion-X"};
+  static const char* const kLayoutNames[] = {"t2mx", "AMASS", "Motion-X", "BVH"};
   std::fprintf(out, "%s: %zu frames at %g fps (%s) -> %s\n", motion_path, sequence.frames.size(),
                static_cast<double>(sequence.fps), kLayoutNames[static_cast<int>(layout)],
                output_path);
