@@ -8,6 +8,6 @@ target_link_libraries(t2mx_data_fixtures PUBLIC t2mx_data t2mx_motion_fixtures t
 t2mx_warnings(t2mx_data_fixtures)
 
 t2mx_add_test(data_test
-  SOURCES readers_test.cc preprocess_test.cc
+  SOURCES readers_test.cc preprocess_test.cc packed_test.cc
   LIBS t2mx_data_fixtures t2mx_data
   HOST_ONLY)

@@ -1,0 +1,297 @@
+// The packed dataset: written from samples, it reads back equal to its source (features from
+// runtime/motion, texts, masks, labels, flags, statistics); a corrupt file is refused with the
+// field named; writing is atomic and leaves no temp files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+
+#include "runtime/motion/feature_encoder.h"
+#include "runtime/motion/humanml3d.h"
+#include "tests/data/data_fixtures.h"
+#include "tests/motion/motion_fixtures.h"
+#include "training/data/packed/packed_dataset.h"
+#include "training/data/packed/packed_writer.h"
+#include "training/data/preprocess/normalization_stats.h"
+
+namespace t2mx::data {
+namespace {
+
+using testing::ScratchFolder;
+
+std::vector<MotionSample> source_samples(const motion::Skeleton& skeleton) {
+  std::vector<MotionSample> samples;
+  for (int i = 0; i < 6; ++i) {
+    MotionSample s;
+    s.id = "whole_" + std::to_string(i);
+    s.source = i < 3 ? "idea400" : "grab";
+    s.quality = i < 3 ? Quality::kLower : Quality::kHigh;
+    s.modalities = {true, i >= 3 || i == 0, i < 3};
+    s.smplx = testing::whole_body_motion(12 + i, 30.0f, 100 + i);
+    s.texts = {"text " + std::to_string(i), "a second description"};
+    s.mirrored = i == 2;
+    if (i == 1)
+      s.labels = {{LabelTrack::kBodyAction, "walk", 0, 5},
+                  {LabelTrack::kFaceExpression, "smile", 3, 13}};
+    samples.push_back(std::move(s));
+  }
+  MotionSample face;
+  face.id = "baum/s01";
+  face.source = "baum";
+  face.modalities = {false, false, true};
+  face.smplx = testing::whole_body_motion(9, 30.0f, 7);
+  face.texts = {"happiness"};
+  samples.push_back(std::move(face));
+
+  MotionSample h;
+  h.id = "000001";
+  h.source = "humanml3d";
+  h.split = Split::kTest;
+  h.form = MotionForm::kHumanMl3dBody;
+  h.modalities = {true, false, false};
+  int frames = 0;
+  const std::vector<float> f263 =
+      testing::humanml3d_features(testing::whole_body_motion(21, 20.0f, 3), skeleton, &frames);
+  h.num_body_frames = motion::humanml3d_body_frames_at_30fps(frames);
+  h.body_features.resize(static_cast<size_t>(h.num_body_frames) * 260);
+  EXPECT_TRUE(
+      motion::humanml3d_to_body_features(f263.data(), frames, h.body_features.data()).is_ok());
+  h.texts = {"a man walks"};
+  samples.push_back(std::move(h));
+  return samples;
+}
+
+Status write_packed(const std::string& path, const std::vector<MotionSample>& samples,
+                    const motion::Skeleton& skeleton, std::uint64_t seed) {
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<PackedDatasetWriter> writer,
+                        PackedDatasetWriter::create(path, &skeleton));
+  for (const MotionSample& s : samples) T2MX_RETURN_IF_ERROR(writer->add(s));
+  return writer->finish(seed);
+}
+
+TEST(PackedDataset, ReadsBackEqualToItsSource) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::vector<MotionSample> samples = source_samples(skeleton);
+  const std::string path = dir.file("all.t2mxdata");
+  ASSERT_TRUE(write_packed(path, samples, skeleton, 5).is_ok());
+  Result<PackedDataset> opened = PackedDataset::open(path);
+  ASSERT_TRUE(opened.ok()) << opened.status().message();
+  const PackedDataset& d = opened.value();
+  ASSERT_EQ(d.num_samples(), samples.size());
+  EXPECT_EQ(d.header().split_seed, 5u);
+
+  StatsAccumulator body(260), hand(180), face(56);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const MotionSample& s = samples[i];
+    const PackedSampleView v = d.sample(i);
+    EXPECT_EQ(v.id, s.id);
+    EXPECT_EQ(v.source, s.source);
+    ASSERT_EQ(v.texts.size(), s.texts.size());
+    for (size_t k = 0; k < s.texts.size(); ++k) EXPECT_EQ(v.texts[k], s.texts[k]);
+    ASSERT_EQ(v.labels.size(), s.labels.size());
+    for (size_t k = 0; k < s.labels.size(); ++k) {
+      EXPECT_EQ(v.labels[k].track, s.labels[k].track);
+      EXPECT_EQ(v.labels[k].label, s.labels[k].label);
+      EXPECT_EQ(v.labels[k].begin_frame, s.labels[k].begin_frame);
+      EXPECT_EQ(v.labels[k].end_frame, s.labels[k].end_frame);
+    }
+    EXPECT_EQ(v.modalities, s.modalities) << s.id;
+    EXPECT_EQ(v.form, s.form);
+    EXPECT_EQ(v.quality, s.quality);
+    EXPECT_EQ(v.mirrored, s.mirrored);
+    EXPECT_NE(v.split, Split::kUnassigned);
+    if (s.split != Split::kUnassigned) {
+      EXPECT_EQ(v.split, s.split);
+    }
+
+    std::vector<float> eb, eh, ef;
+    int frames = 0;
+    if (s.form == MotionForm::kSmplx) {
+      frames = motion::feature_frame_count(static_cast<int>(s.smplx.frames.size()));
+      eb.resize(static_cast<size_t>(frames) * 260);
+      eh.resize(static_cast<size_t>(frames) * 180);
+      ef.resize(static_cast<size_t>(frames) * 56);
+      ASSERT_TRUE(
+          motion::encode_features(s.smplx.view(), skeleton, {}, eb.data(), eh.data(), ef.data())
+              .is_ok());
+      EXPECT_EQ(v.motion_frames, static_cast<int>(s.smplx.frames.size()));
+    } else {
+      frames = s.num_body_frames;
+      eb = s.body_features;
+    }
+    ASSERT_EQ(v.num_frames, frames);
+    const struct {
+      bool present;
+      const float* rows;
+      const std::vector<float>* expected;
+      StatsAccumulator* stats;
+    } blocks[] = {{s.modalities.body, v.body, &eb, &body},
+                  {s.modalities.hand, v.hand, &eh, &hand},
+                  {s.modalities.face, v.face, &ef, &face}};
+    for (const auto& b : blocks) {
+      if (!b.present) {
+        EXPECT_EQ(b.rows, nullptr) << s.id;
+        continue;
+      }
+      ASSERT_NE(b.rows, nullptr) << s.id;
+      EXPECT_EQ(std::memcmp(b.rows, b.expected->data(), b.expected->size() * sizeof(float)), 0)
+          << s.id;
+      if (v.split == Split::kTrain) b.stats->add(b.expected->data(), frames);
+    }
+  }
+  const ModalityStats expected[3] = {body.finish(), hand.finish(), face.finish()};
+  const ModalityStats* got[3] = {&d.stats().body, &d.stats().hand, &d.stats().face};
+  for (int m = 0; m < 3; ++m) {
+    if (expected[m].frames == 0) continue;  // no train frame: the writer used all frames
+    EXPECT_EQ(got[m]->frames, expected[m].frames);
+    for (size_t k = 0; k < expected[m].mean.size(); ++k) {
+      EXPECT_NEAR(got[m]->mean[k], expected[m].mean[k], 1e-5f);
+      EXPECT_NEAR(got[m]->std[k], expected[m].std[k], 1e-5f);
+    }
+  }
+  EXPECT_GT(d.stats().body.frames, 0u);
+}
+
+TEST(PackedDataset, SameSamplesAndSeedGiveTheSameBytes) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::vector<MotionSample> samples = source_samples(skeleton);
+  ASSERT_TRUE(write_packed(dir.file("a"), samples, skeleton, 9).is_ok());
+  ASSERT_TRUE(write_packed(dir.file("b"), samples, skeleton, 9).is_ok());
+  std::ifstream a(dir.file("a"), std::ios::binary), b(dir.file("b"), std::ios::binary);
+  const std::string ba((std::istreambuf_iterator<char>(a)), {});
+  const std::string bb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(ba, bb);
+}
+
+std::vector<std::uint8_t> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), {});
+}
+
+template <typename T>
+void poke(std::vector<std::uint8_t>* bytes, std::size_t offset, T value) {
+  std::memcpy(bytes->data() + offset, &value, sizeof(T));
+}
+
+PackedHeader header_of(const std::vector<std::uint8_t>& bytes) {
+  PackedHeader h;
+  std::memcpy(&h, bytes.data(), sizeof(h));
+  return h;
+}
+
+TEST(PackedDataset, CorruptFileIsRejectedWithTheFieldNamed) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  std::vector<MotionSample> samples = source_samples(skeleton);
+  samples.resize(2);  // sample 1 has labels
+  ASSERT_TRUE(write_packed(dir.file("ok"), samples, skeleton, 1).is_ok());
+  const std::vector<std::uint8_t> good = read_bytes(dir.file("ok"));
+  ASSERT_TRUE(verify_packed_bytes(good.data(), good.size()).is_ok());
+  const PackedHeader h = header_of(good);
+  const std::size_t index = h.sections[kSectionIndex].offset;
+  const std::size_t record1 = index + sizeof(PackedIndexRecord);
+  const std::size_t label0 = h.sections[kSectionLabels].offset;
+
+  struct Case {
+    const char* what;
+    std::function<void(std::vector<std::uint8_t>*)> corrupt;
+    const char* field;
+    StatusCode code;
+  };
+  const Case cases[] = {
+      {"magic", [](auto* b) { (*b)[0] = 'X'; }, "header.magic", StatusCode::kInvalidFile},
+      {"version", [](auto* b) { poke<std::uint32_t>(b, 8, 2); }, "header.version",
+       StatusCode::kUnsupportedVersion},
+      {"truncated", [](auto* b) { b->resize(b->size() - 4); }, "file_size",
+       StatusCode::kInvalidFile},
+      {"short", [](auto* b) { b->resize(100); }, "header", StatusCode::kInvalidFile},
+      {"header bit flip", [](auto* b) { (*b)[offsetof(PackedHeader, num_samples)] ^= 1; },
+       "header_crc32", StatusCode::kInvalidFile},
+      {"body_row past the block", [&](auto* b) { poke<std::uint64_t>(b, record1, 1000000); },
+       "sample[1].body_row", StatusCode::kInvalidFile},
+      {"mask without rows",
+       [&](auto* b) { (*b)[record1 + offsetof(PackedIndexRecord, modalities)] = 7; },
+       "sample[1].hand_row", StatusCode::kInvalidFile},
+      {"strings outside",
+       [&](auto* b) {
+         poke<std::uint64_t>(b, record1 + offsetof(PackedIndexRecord, strings_offset), 1u << 30);
+       },
+       "sample[1].strings_offset", StatusCode::kInvalidFile},
+      {"text count",
+       [&](auto* b) { poke<std::uint32_t>(b, index + offsetof(PackedIndexRecord, num_texts), 5); },
+       "sample[0].strings_size", StatusCode::kInvalidFile},
+      {"label past the motion",
+       [&](auto* b) {
+         poke<std::uint32_t>(b, label0 + offsetof(PackedLabelRecord, end_frame), 99);
+       },
+       "sample[1].label[0]", StatusCode::kInvalidFile},
+      {"split", [&](auto* b) { (*b)[index + offsetof(PackedIndexRecord, split)] = 9; },
+       "sample[0].split", StatusCode::kInvalidFile},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::uint8_t> bytes = good;
+    c.corrupt(&bytes);
+    const Status s = verify_packed_bytes(bytes.data(), bytes.size());
+    ASSERT_FALSE(s.is_ok()) << c.what;
+    EXPECT_EQ(s.code(), c.code) << c.what << ": " << s.message();
+    EXPECT_NE(std::string(s.message()).find(c.field), std::string::npos)
+        << c.what << ": " << s.message();
+  }
+  // Through open(): the path is named too.
+  std::vector<std::uint8_t> bad = good;
+  bad[0] = 'X';
+  {
+    std::ofstream out(dir.file("bad"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bad.data()), static_cast<std::streamsize>(bad.size()));
+  }
+  Result<PackedDataset> opened = PackedDataset::open(dir.file("bad"));
+  ASSERT_FALSE(opened.ok());
+  EXPECT_NE(std::string(opened.status().message()).find(dir.file("bad")), std::string::npos);
+}
+
+TEST(PackedDatasetWriter, ReplacesAtomicallyAndLeavesNoTempFiles) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::vector<MotionSample> samples = source_samples(skeleton);
+  const std::string path = dir.file("out.t2mxdata");
+  ASSERT_TRUE(write_packed(path, samples, skeleton, 1).is_ok());
+  const std::vector<std::uint8_t> first = read_bytes(path);
+  {
+    // An unfinished writer (e.g. the import failed) leaves the old file as it was.
+    Result<std::unique_ptr<PackedDatasetWriter>> writer =
+        PackedDatasetWriter::create(path, &skeleton);
+    ASSERT_TRUE(writer.ok());
+    ASSERT_TRUE(writer.value()->add(samples[0]).is_ok());
+  }
+  EXPECT_EQ(read_bytes(path), first);
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    ++files;
+    EXPECT_EQ(entry.path().filename(), "out.t2mxdata");
+  }
+  EXPECT_EQ(files, 1u);
+}
+
+TEST(PackedDatasetWriter, InvalidSampleIsRefusedWithItsId) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  Result<std::unique_ptr<PackedDatasetWriter>> writer =
+      PackedDatasetWriter::create(dir.file("x"), &skeleton);
+  ASSERT_TRUE(writer.ok());
+  MotionSample s = source_samples(skeleton)[0];
+  s.smplx.fps = 60.0f;
+  const Status st = writer.value()->add(s);
+  ASSERT_FALSE(st.is_ok());
+  EXPECT_NE(std::string(st.message()).find("whole_0"), std::string::npos) << st.message();
+  EXPECT_NE(std::string(st.message()).find("fps"), std::string::npos) << st.message();
+  EXPECT_EQ(writer.value()->num_samples(), 0u);
+}
+
+}  // namespace
+}  // namespace t2mx::data
