@@ -57,4 +57,11 @@ LoadedRig load_rig(const RigSource& source);
 std::vector<float> random_full_pose(unsigned seed, float max_angle);
 std::vector<float> random_coefficients(unsigned seed, int count, float scale);
 
+// max(worst, value) where a NaN value wins and stays (so a NaN output fails a tolerance check
+// rather than vanishing in std::fmax).
+inline double worse_of(double worst, double value) {
+  if (worst != worst) return worst;
+  return (value != value || value > worst) ? value : worst;
+}
+
 }  // namespace t2mx::rig::testing

@@ -44,7 +44,7 @@ DriverWithWorkspace make_driver(const Rig& rig, RigDriverOptions options = {}) {
 double max_difference(const std::vector<double>& expected, const float* actual) {
   double worst = 0.0;
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    worst = std::fmax(worst, std::fabs(expected[i] - static_cast<double>(actual[i])));
+    worst = testing::worse_of(worst, std::fabs(expected[i] - static_cast<double>(actual[i])));
   }
   return worst;
 }
@@ -117,7 +117,7 @@ TEST(RigDriver, Fp16CorrectivesMatchTheirRoundedValuesAndStayCloseToFp32) {
   EXPECT_LT(vertex_error, kToleranceMetres);
   double worst = 0.0;
   for (std::size_t i = 0; i < half.vertices.size(); ++i) {
-    worst = std::fmax(worst, std::fabs(half.vertices[i] - full.vertices[i]));
+    worst = testing::worse_of(worst, std::fabs(half.vertices[i] - full.vertices[i]));
   }
   EXPECT_GT(worst, 0.0);   // fp16 storage really is in use
   EXPECT_LT(worst, 5e-4);  // and costs well under a millimetre
@@ -269,7 +269,7 @@ TEST(SkinningKernels, FastCorrectivePathMatchesThePortableLoops) {
     float largest = 0.0f;
     for (std::size_t i = 0; i < fast.size(); ++i) {
       EXPECT_NEAR(fast[i], portable[i], 1e-6f) << i;
-      largest = std::fmax(largest, std::fabs(fast[i]));
+      largest = testing::worse_of(largest, std::fabs(fast[i]));
     }
     EXPECT_GT(largest, 1e-3f);
   }

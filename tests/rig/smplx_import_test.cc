@@ -106,12 +106,12 @@ double convert_and_compare(const NpzArchive& archive, const testing::DenseRig& d
       std::vector<double>(pose.begin(), pose.end()), origin);
   double worst = 0.0;
   for (std::size_t i = 0; i < vertices.size(); ++i) {
-    worst = std::fmax(worst, std::fabs(expected.vertices[i] - vertices[i]));
+    worst = testing::worse_of(worst, std::fabs(expected.vertices[i] - vertices[i]));
   }
   for (int j = 0; j < 55; ++j) {
     for (int c = 0; c < 3; ++c) {
-      worst =
-          std::fmax(worst, std::fabs(expected.joints[j * 3 + c] - joints.world_positions[j][c]));
+      worst = testing::worse_of(
+          worst, std::fabs(expected.joints[j * 3 + c] - joints.world_positions[j][c]));
     }
   }
   return worst;

@@ -92,8 +92,8 @@ TEST_F(StandinRig, RestSkeletonHasHumanProportionsAndMirrorSymmetry) {
   }
   float lowest = 10.0f, highest = -10.0f;
   for (std::uint32_t v = 0; v < rig().num_vertices(); ++v) {
-    lowest = std::fmin(lowest, rig().template_vertices()[v * 3 + 1]);
-    highest = std::fmax(highest, rig().template_vertices()[v * 3 + 1]);
+    lowest = -testing::worse_of(-lowest, -rig().template_vertices()[v * 3 + 1]);
+    highest = testing::worse_of(highest, rig().template_vertices()[v * 3 + 1]);
   }
   EXPECT_NEAR(lowest, 0.0f, 0.02f);    // feet on the floor
   EXPECT_NEAR(highest, 1.77f, 0.03f);  // top of the head
@@ -167,7 +167,7 @@ TEST_F(StandinRig, BlendShapesDoWhatTheirNamesSay) {
   float highest_lift = 0.0f;
   for (std::size_t v = 0; v < neutral.size() / 3; ++v) {
     const float lift = moved[v * 3 + 1] - neutral[v * 3 + 1];
-    highest_lift = std::fmax(highest_lift, lift);
+    highest_lift = testing::worse_of(highest_lift, lift);
     if (neutral[v * 3 + 1] < 1.47f) {
       ASSERT_EQ(lift, 0.0f) << v;
     }
@@ -184,8 +184,8 @@ TEST_F(StandinRig, BlendShapesDoWhatTheirNamesSay) {
   const float eye_y = neutral_joints.world_positions[motion::kLeftEyeJoint][1];
   for (std::uint32_t v = 0; v < rig().num_vertices(); ++v) {
     if (w.columns[w.row_offsets[v]] != motion::kLeftEyeJoint) continue;
-    open_extent = std::fmax(open_extent, std::fabs(neutral[v * 3 + 1] - eye_y));
-    closed_extent = std::fmax(closed_extent, std::fabs(moved[v * 3 + 1] - eye_y));
+    open_extent = testing::worse_of(open_extent, std::fabs(neutral[v * 3 + 1] - eye_y));
+    closed_extent = testing::worse_of(closed_extent, std::fabs(moved[v * 3 + 1] - eye_y));
   }
   EXPECT_GT(open_extent, 0.01f);
   EXPECT_LT(closed_extent, 0.3f * open_extent);
