@@ -84,21 +84,55 @@ float keyed(float u, std::initializer_list<std::pair<float, float>> keys) {
   return k[n - 1].second;
 }
 
+// Progress in [0, 1] through the swing half of the cycle of a leg at `phase` (the half where
+// its thigh moves forward, cos(phase) > 0), or -1 in stance.
+float swing_progress(float phase) {
+  const float wrapped = std::remainder(phase, 2.0f * kPi);  // (-pi, pi]
+  if (std::cos(wrapped) <= 0.0f) return -1.0f;
+  return (wrapped + 0.5f * kPi) / kPi;
+}
+
 // Alternating leg swing at phase `phase` (radians; decreasing phase walks backward):
 // `hip` thigh amplitude, `knee` swing-knee bend, `arm` arm swing, `elbow` extra elbow bend.
+// The swinging thigh overshoots forward and comes back to the contact angle while the knee
+// extends (terminal swing retraction, as in human gait): without it the extending shin would
+// bring the swing foot below the stance foot just before contact, and the stance foot the
+// renderer plants would flip back and forth.
 void add_gait(BodyPose& p, float phase, float hip, float knee, float arm, float elbow) {
-  const float s = std::sin(phase), c = std::cos(phase);
-  // Left thigh angle hip*s (forward positive); the right leg is half a cycle behind.
-  add(p, kLeftHip, -hip * s, 0, 0);
-  add(p, right_of(kLeftHip), hip * s, 0, 0);
-  // The swinging leg (thigh moving forward, c > 0 for the left) bends its knee.
-  const float left_swing = std::pow(std::max(0.0f, c), 1.5f);
-  const float right_swing = std::pow(std::max(0.0f, -c), 1.5f);
-  add(p, kLeftKnee, knee * left_swing, 0, 0);
-  add(p, right_of(kLeftKnee), knee * right_swing, 0, 0);
-  // Ankles: toes up in swing, roll with the thigh in stance.
-  add(p, kLeftAnkle, 0.5f * hip * s - 0.3f * knee * left_swing, 0, 0);
-  add(p, right_of(kLeftAnkle), -0.5f * hip * s - 0.3f * knee * right_swing, 0, 0);
+  const float s = std::sin(phase);
+  auto retraction = [&](float progress) {
+    return progress < 0.0f ? 0.0f : 0.6f * hip * std::sin(kPi * progress) * progress * progress;
+  };
+  const float left_thigh = hip * s + retraction(swing_progress(phase));
+  const float right_thigh = -hip * s + retraction(swing_progress(phase + kPi));
+  add(p, kLeftHip, -left_thigh, 0, 0);
+  add(p, right_of(kLeftHip), -right_thigh, 0, 0);
+  // The swinging leg bends its knee early in the swing and has it straight again by 80 % of
+  // the swing, so during the retraction that follows the foot moves backward relative to the
+  // pelvis and meets the floor at the stance foot's height, from above.
+  auto swing_knee = [&](float progress) {
+    if (progress < 0.0f) return 0.0f;
+    const float bend = std::sin(kPi * std::min(1.0f, progress / 0.8f));
+    return knee * bend * bend;
+  };
+  const float left_knee = swing_knee(swing_progress(phase));
+  const float right_knee = swing_knee(swing_progress(phase + kPi));
+  add(p, kLeftKnee, left_knee, 0, 0);
+  add(p, right_of(kLeftKnee), right_knee, 0, 0);
+  // Ankles set the foot's pitch (toes down positive): in stance flat, rolling onto the toes as
+  // the leg goes behind; in swing toes up for clearance. ankle = pitch - (hip + knee), within
+  // the ankle's range.
+  auto ankle = [&](float thigh, float bend, float progress) {
+    const float push_off = 0.6f * std::max(0.0f, -thigh);
+    float pitch = push_off;
+    if (progress >= 0.0f) {
+      const float lift = smoothstep(progress / 0.3f) * smoothstep((1.0f - progress) / 0.2f);
+      pitch = (1.0f - smoothstep(progress / 0.3f)) * push_off - 0.2f * lift;
+    }
+    return std::clamp(pitch + thigh - bend, -0.5f, 0.75f);
+  };
+  add(p, kLeftAnkle, ankle(left_thigh, left_knee, swing_progress(phase)), 0, 0);
+  add(p, right_of(kLeftAnkle), ankle(right_thigh, right_knee, swing_progress(phase + kPi)), 0, 0);
   // Arms swing against the legs: both shoulders' y follow s (forward is -y on the left and
   // +y on the right, so the left arm leads with the right leg).
   add(p, kLeftShoulder, 0, arm * s, 0);
@@ -261,7 +295,7 @@ ActionFrame action_frame(const SynthLabel& label, float t, float duration) {
       locomotion(f, t, duration, 0.8f + 0.25f * var, 0.3f, 0.75f, 0.2f, 0.1f, -0.03f, -1.0f);
       break;
     case BodyAction::kRun:
-      locomotion(f, t, duration, 1.3f + 0.25f * var, 0.6f * (0.85f + 0.15f * a), 1.5f, 0.6f, 1.1f,
+      locomotion(f, t, duration, 1.2f + 0.2f * var, 0.5f * (0.85f + 0.15f * a), 1.2f, 0.6f, 1.1f,
                  0.12f, 1.0f);
       break;
     case BodyAction::kWalkInCircle: {
@@ -300,13 +334,14 @@ ActionFrame action_frame(const SynthLabel& label, float t, float duration) {
                                      {j.landing - 0.05f, 0.5f},
                                      {j.landing, 0.2f},
                                      {j.landing + 0.2f, 0.0f}});
-      const float swing_back = keyed(t, {{0.0f, 0.0f}, {0.45f, 1.0f}, {j.takeoff, 0.0f}});
-      const float swing_up =
-          keyed(t, {{0.45f, 0.0f}, {j.takeoff, 1.0f}, {j.landing, 0.6f}, {j.landing + 0.3f, 0.0f}});
+      // The arms swing back while crouching and forward-up through the take-off.
+      const float swing_back = keyed(t, {{0.0f, 0.0f}, {0.3f, 1.0f}, {j.takeoff, 0.0f}});
+      const float swing_up = keyed(
+          t, {{0.3f, 0.0f}, {j.takeoff + 0.1f, 1.0f}, {j.landing, 0.6f}, {j.landing + 0.4f, 0.0f}});
       add_crouch(p, crouch);
       add_side(p, kLeftAnkle, Side::kBoth, 0.45f * extend, 0, 0);
       add_side(p, kLeftShoulder, Side::kBoth, 0, 0.5f * swing_back, 0);
-      add_side(p, kLeftShoulder, Side::kBoth, 0, -1.0f * swing_up, 0.9f * swing_up);
+      add_side(p, kLeftShoulder, Side::kBoth, 0, -0.8f * swing_up, 0.7f * swing_up);
       if (t > j.takeoff && t < j.landing) {
         const float tau = t - j.takeoff;
         f.lift = std::max(0.0f, j.v0 * tau - 0.5f * kGravity * tau * tau);
