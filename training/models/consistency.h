@@ -1,0 +1,68 @@
+// Consistency learning in joint space (paper §3.3, eq. 6-7): one GRU feature extractor per
+// modality reads one-hot(token) concatenated with the branch's softmax, giving a feature e_t per
+// position; a symmetric InfoNCE between modality pairs pulls matching samples together. The
+// gradient reaches the GPT through the probabilities.
+//
+// Defaults (ConsistencyConfig): the one-hot is of the branch's own argmax token (so the extractor
+// cannot ignore the prediction; kGroundTruth is the alternative), extractors are trained jointly
+// with the GPT (they are ordinary parameters in the same optimiser), InfoNCE over the batch at
+// each position with the other samples as negatives, temperature 0.1, lambda = 1. Guo et al.'s
+// extractor shape ([9]): input Linear, bidirectional GRU, output Linear.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "training/models/gpt.h"
+#include "training/models/model_config.h"
+
+namespace t2mx::models {
+
+class TokenFeatureExtractorImpl : public torch::nn::Module {
+ public:
+  TokenFeatureExtractorImpl(int classes, const ConsistencyConfig& config);
+  // (B, L, 2 * classes) -> (B, L, feature_dim), each row L2-normalised.
+  torch::Tensor forward(const torch::Tensor& inputs);
+
+  torch::nn::Linear input_emb{nullptr};
+  torch::nn::GRU gru{nullptr};
+  torch::nn::Linear output{nullptr};
+};
+TORCH_MODULE(TokenFeatureExtractor);
+
+// The three extractors (body_extractor, hand_extractor, face_extractor).
+class ConsistencyExtractorsImpl : public torch::nn::Module {
+ public:
+  ConsistencyExtractorsImpl(int codebook_size, const ConsistencyConfig& config);
+
+  TokenFeatureExtractor body_extractor{nullptr};
+  TokenFeatureExtractor hand_extractor{nullptr};
+  TokenFeatureExtractor face_extractor{nullptr};
+};
+TORCH_MODULE(ConsistencyExtractors);
+
+struct ConsistencyLoss {
+  torch::Tensor total;  // lambda-weighted sum, eq. (6) averaged over positions as eq. (7)
+  torch::Tensor body_hand;
+  torch::Tensor body_face;
+  torch::Tensor hand_face;
+};
+
+// Extractor input of one branch: cat(one_hot(token), softmax(logits)) over K + 1 classes; the
+// token is the argmax of `logits` or `targets` (config.one_hot), PAD positions get a zero one-hot.
+torch::Tensor extractor_input(const ConsistencyConfig& config, const torch::Tensor& logits,
+                              const torch::Tensor& targets, int pad);
+
+// Symmetric InfoNCE at each position: e1, e2 (B, L, F) normalised; valid (B, L) bool. At
+// position t, each valid sample's e1 is scored against the e2 of every sample valid at t (the
+// others are negatives), and the other way round. Mean over valid (sample, position) pairs; 0
+// when none. Invalid samples get exactly zero gradient.
+torch::Tensor symmetric_info_nce(const torch::Tensor& e1, const torch::Tensor& e2,
+                                 const torch::Tensor& valid, float temperature);
+
+// Eq. (6)-(7) for one batch. A pair counts at the positions that are not PAD in the body targets
+// of the samples having both of its modalities (hand_mask / face_mask; body is always present).
+// Branches the GPT lacks contribute 0.
+ConsistencyLoss consistency_loss(const ConsistencyConfig& config, ConsistencyExtractors& extractors,
+                                 const GptLogits& logits, const GptTargets& targets, int pad);
+
+}  // namespace t2mx::models
