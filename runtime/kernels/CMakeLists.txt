@@ -23,11 +23,12 @@ add_library(t2mx_kernels STATIC
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_sources(t2mx_kernels PRIVATE
+    x86/attention_step_avx2.cc
     x86/gelu_avx2.cc
     x86/int8_gemm_avx2.cc
     x86/int8_gemm_avx512vnni.cc
     x86/quantize_rows_avx2.cc)
-  set_source_files_properties(x86/gelu_avx2.cc x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
+  set_source_files_properties(x86/attention_step_avx2.cc x86/gelu_avx2.cc x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*).
   set_source_files_properties(x86/int8_gemm_avx512vnni.cc
@@ -35,6 +36,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
     "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-Wno-uninitialized;-Wno-maybe-uninitialized")
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
   target_sources(t2mx_kernels PRIVATE
+    arm/attention_step_neon.cc
     arm/gelu_neon.cc
     arm/int8_gemm_neon_dotprod.cc
     arm/quantize_rows_neon.cc)

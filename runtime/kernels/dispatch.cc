@@ -18,6 +18,8 @@ void int8_gemm_avx512vnni(const PackedInt8Gemm&, const GemmRowSource&, const Gem
                           int, int);
 void quantize_rows_avx2(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_avx2(const float* x, int count, float* y);
+void attention_step_avx2(const AttentionStepShape&, const float*, const float*, const float*,
+                         float*, float*);
 }  // namespace x86
 #elif defined(__aarch64__)
 namespace arm {
@@ -25,6 +27,8 @@ void int8_gemm_neon_dotprod(const PackedInt8Gemm&, const GemmRowSource&, const G
                             int, int, int);
 void quantize_rows_neon(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_neon(const float* x, int count, float* y);
+void attention_step_neon(const AttentionStepShape&, const float*, const float*, const float*,
+                         float*, float*);
 }  // namespace arm
 #endif
 
@@ -125,6 +129,15 @@ GeluKernel gelu_erf_kernel() {
   return &arm::gelu_erf_neon;
 #endif
   return &gelu_erf_reference;
+}
+
+AttentionStepKernel attention_step_kernel() {
+#if defined(__x86_64__)
+  if (cpu_features().avx2) return &x86::attention_step_avx2;
+#elif defined(__aarch64__)
+  return &arm::attention_step_neon;
+#endif
+  return &reference::attention_step;
 }
 
 }  // namespace t2mx::kernels

@@ -14,6 +14,7 @@
 
 #include "runtime/kernels/int8_gemm_kernel.h"
 #include "runtime/kernels/int8_layer_spec.h"
+#include "runtime/kernels/reference/attention_step.h"
 
 namespace t2mx::kernels {
 
@@ -48,5 +49,11 @@ QuantizeRowsKernel quantize_rows_kernel();
 // GELU, erf form (reference::gelu with kErf, to a few ulp of erf), the fastest available.
 using GeluKernel = void (*)(const float* x, int count, float* y);
 GeluKernel gelu_erf_kernel();
+
+// Attention step (reference/attention_step.h; float-rounding agreement), the fastest available.
+using AttentionStepKernel = void (*)(const AttentionStepShape& shape, const float* q,
+                                     const float* k_cache, const float* v_cache, float* scores,
+                                     float* out);
+AttentionStepKernel attention_step_kernel();
 
 }  // namespace t2mx::kernels

@@ -1,9 +1,10 @@
-// Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). quantize_rows
-// and GELU (erf) have SIMD versions; the others run the reference loops (a small part of a
-// step next to the int8 layers).
+// Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). quantize_rows,
+// GELU (erf) and the attention step have SIMD versions; the others run the reference loops (a small
+// part of a step next to the int8 layers).
 #include "runtime/kernels/kernels.h"
 
 #include "runtime/kernels/dispatch.h"
+#include "runtime/kernels/reference/attention_step.h"
 #include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/lookup.h"
 #include "runtime/kernels/reference/softmax.h"
@@ -118,7 +119,7 @@ Status attention_step(const AttentionStepShape& shape, const float* q, const flo
                          "attention_step: length = %d outside [1, max_len = %d]", shape.length,
                          shape.max_len);
   }
-  reference::attention_step(shape, q, k_cache, v_cache, scores, out);
+  attention_step_kernel()(shape, q, k_cache, v_cache, scores, out);
   return Status::ok();
 }
 

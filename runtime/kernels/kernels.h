@@ -31,7 +31,9 @@ Status relu(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_
 // reference/softmax.h, per row. In place allowed.
 Status softmax(const float* x, int rows, int cols, float* y);
 
-// reference/attention_step.h. scores: scratch of >= shape.length floats.
+// reference/attention_step.h. scores: scratch of >= shape.length floats. SIMD where the CPU
+// has it (x86/attention_step_avx2.cc, arm/attention_step_neon.cc): same result to float
+// rounding (sums in another order).
 Status attention_step(const AttentionStepShape& shape, const float* q, const float* k_cache,
                       const float* v_cache, float* scores, float* out);
 

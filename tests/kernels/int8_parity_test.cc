@@ -16,6 +16,7 @@
 #include "runtime/kernels/kernels.h"
 #include "runtime/kernels/linear_int8.h"
 #include "runtime/kernels/reference/activations.h"
+#include "runtime/kernels/reference/attention_step.h"
 #include "runtime/kernels/reference/linear_int8.h"
 #include "runtime/kernels/reference/quantize_rows.h"
 
@@ -265,6 +266,30 @@ TEST(GeluParity, DispatchedErfGeluMatchesReferenceClosely) {
   reference::gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, expected.data());
   for (std::size_t i = 0; i < x.size(); ++i) {
     ASSERT_NEAR(y[i], expected[i], 1e-6f * (1.0f + std::fabs(x[i]))) << "x = " << x[i];
+  }
+}
+
+TEST(AttentionStepParity, DispatchedKernelMatchesReferenceToFloatRounding) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> value(0.0f, 1.0f);
+  for (int head_dim : {1, 7, 37, 64}) {
+    const int heads = 3, max_len = 11;
+    std::vector<float> q(heads * head_dim), k(heads * max_len * head_dim), v(k.size());
+    for (auto& e : q) e = 2.0f * value(rng);
+    for (auto& e : k) e = value(rng);
+    for (auto& e : v) e = value(rng);
+    for (int length = 1; length <= max_len; length += 3) {
+      const AttentionStepShape shape{heads, head_dim, max_len, length};
+      std::vector<float> out(q.size()), expected(q.size()), scores(max_len), scores_ref(max_len);
+      ASSERT_TRUE(
+          attention_step(shape, q.data(), k.data(), v.data(), scores.data(), out.data()).is_ok());
+      reference::attention_step(shape, q.data(), k.data(), v.data(), scores_ref.data(),
+                                expected.data());
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        ASSERT_NEAR(out[i], expected[i], 1e-5f * (1.0f + std::fabs(expected[i])))
+            << "head_dim " << head_dim << " length " << length << " at " << i;
+      }
+    }
   }
 }
 

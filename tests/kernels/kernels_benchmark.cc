@@ -26,6 +26,7 @@
 #include "runtime/kernels/kernels.h"
 #include "runtime/kernels/linear_int8.h"
 #include "runtime/kernels/reference/activations.h"
+#include "runtime/kernels/reference/attention_step.h"
 #include "tests/kernels/read_bandwidth.h"
 
 namespace t2mx::kernels::bench {
@@ -256,6 +257,25 @@ void bm_gelu(benchmark::State& state, bool reference_only) {
   }
 }
 
+// One attention step of the GPT at its longest context: 16 heads x 64, 129 positions.
+void bm_attention_step(benchmark::State& state, bool reference_only) {
+  const AttentionStepShape shape{16, 64, 129, 129};
+  std::vector<float> q(16 * 64, 0.1f), k(16 * 129 * 64), v(k.size()), scores(129), out(q.size());
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    k[i] = static_cast<float>(i % 13) * 0.01f;
+    v[i] = static_cast<float>(i % 7) * 0.1f;
+  }
+  for (auto _ : state) {
+    if (reference_only) {
+      reference::attention_step(shape, q.data(), k.data(), v.data(), scores.data(), out.data());
+    } else if (!attention_step(shape, q.data(), k.data(), v.data(), scores.data(), out.data())
+                    .is_ok()) {
+      state.SkipWithError("attention_step failed");
+    }
+    benchmark::ClobberMemory();
+  }
+}
+
 void bm_read_bandwidth(benchmark::State& state, int threads) {
   for (auto _ : state) state.SetIterationTime(0.0);
   state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
@@ -276,6 +296,10 @@ void register_all() {
   benchmark::RegisterBenchmark("Gelu4096/reference_erff", bm_gelu, true)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Gelu4096/dispatched", bm_gelu, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("AttentionStep16x64x129/reference", bm_attention_step, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("AttentionStep16x64x129/dispatched", bm_attention_step, false)
       ->Unit(benchmark::kMicrosecond);
   struct Shape {
     int in, out;
