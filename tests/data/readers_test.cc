@@ -365,8 +365,8 @@ TEST(DatasetImport, MalformedFilesAreNamedAndSkippedWhileTheRestImport) {
     EXPECT_NE(report.skipped[i].find(expected[i][0]), std::string::npos) << report.skipped[i];
     EXPECT_NE(report.skipped[i].find(expected[i][1]), std::string::npos) << report.skipped[i];
   }
-  EXPECT_EQ(report.samples_written, 6u);  // 3 samples and their mirrors
-  EXPECT_EQ(report.mirrors_written, 3u);
+  EXPECT_EQ(report.samples_written, 5u);  // 3 samples, mirrors of the 2 with a body
+  EXPECT_EQ(report.mirrors_written, 2u);  // face-only samples are not mirrored
   EXPECT_TRUE(std::filesystem::exists(dir.file("out.t2mxdata")));
 }
 

@@ -5,10 +5,11 @@ add_executable(t2mx-train
   data_import_command.cc
   data_stats_command.cc
   data_jitter_command.cc
+  data_synth_command.cc
   arguments.cc
   progress_bar.cc
   canonical_skeleton.cc)
-target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli)
+target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_synth)
 target_compile_definitions(t2mx-train PRIVATE
   T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
 t2mx_warnings(t2mx-train)

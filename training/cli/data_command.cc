@@ -10,6 +10,7 @@ namespace t2mx::train_cli {
 int run_data_import(int argc, char** argv);
 int run_data_stats(int argc, char** argv);
 int run_data_jitter(int argc, char** argv);
+int run_data_synth(int argc, char** argv);
 
 namespace {
 
@@ -19,6 +20,7 @@ const cli::Subcommand kDataSubcommands[] = {
     {"stats", "Table 2 statistics of a packed dataset (--json too)", run_data_stats},
     {"jitter", "measure jitter before/after the low-pass filter; sweep its cutoff",
      run_data_jitter},
+    {"synth", "generate the synthetic partially annotated benchmark", run_data_synth},
 };
 
 }  // namespace

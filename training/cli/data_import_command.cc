@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "                       face\n"
     "  --source NAME        source name stamped on the samples (default: the folder's name)\n"
     "  --quality Q          high or lower (default: lower for Motion-X, high otherwise)\n"
-    "  --no-mirror          do not add mirrored copies of SMPL-X samples\n"
+    "  --no-mirror          do not add mirrored copies (made for samples with a body or hands)\n"
     "  --smooth MODE        auto (lower-quality sources only; default), on, off\n"
     "  --cutoff HZ          low-pass cutoff for smoothing (default 8)\n"
     "  --seed N             seed of the 80/10/10 split (default 1)\n"

@@ -164,7 +164,9 @@ int run_data_jitter(int argc, char** argv) {
                 r.distance_after_m * 1e3, r.distance_growth_m() * 1e3);
   }
   if (chosen > 0.0f) {
-    std::printf("chosen cutoff: %.1f Hz (>= 5x less jitter, <= 5 mm growth)\n", double(chosen));
+    std::printf(
+        "chosen cutoff: %.1f Hz (>= 5x less jitter%s)\n", double(chosen),
+        with_clean ? ", <= 5 mm further from clean" : "; no clean twins, distance not judged");
   } else {
     std::printf("no cutoff met both goals (>= 5x less jitter, <= 5 mm growth)\n");
   }

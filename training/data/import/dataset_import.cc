@@ -68,7 +68,8 @@ Status import_dataset(const std::string& src, const std::string& out, const Impo
       if (!read.is_ok()) break;
       read = validate_sample(s).with_context("sample '%s'", s.id.c_str());
       if (!read.is_ok()) break;
-      if (options.mirror && s.form == MotionForm::kSmplx) {
+      if (options.mirror && s.form == MotionForm::kSmplx &&
+          (s.modalities.body || s.modalities.hand)) {
         MotionSample mirrored;
         read = mirror_sample(s, &mirrored);
         if (!read.is_ok()) break;

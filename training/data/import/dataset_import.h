@@ -28,7 +28,9 @@ struct ImportOptions {
   SourceFormat format = SourceFormat::kAuto;
   std::string source;              // MotionSample::source; empty: the scanned folder's name
   std::optional<Quality> quality;  // default: lower for Motion-X, high otherwise
-  bool mirror = true;              // add a mirrored copy of every SMPL-X sample
+  // Add a mirrored copy of every SMPL-X sample with a body or hands (paper Table 2: mirroring
+  // for body and hand motion; face-only samples are not mirrored).
+  bool mirror = true;
   SmoothingMode smoothing = SmoothingMode::kAuto;
   float smoothing_cutoff_hz = kDefaultSmoothingCutoffHz;
   std::uint64_t seed = 1;                       // the split's seed

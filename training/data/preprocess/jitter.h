@@ -26,8 +26,8 @@ namespace t2mx::data {
 // The frequency above which energy counts as jitter. Walking's step rate is ~2 Hz and its
 // harmonics that matter stay below ~5 Hz.
 inline constexpr float kJitterMeasureCutoffHz = 6.0f;
-// The filter's default cutoff, chosen by measurement (jitter_sweep.h; docs/data.md has the
-// table): the highest swept cutoff (2..10 Hz in 1 Hz steps) that lowered the measure >= 5x while
+// The filter's default cutoff, chosen by measurement (jitter_sweep.h; training/data/README.md
+// has the table): the highest swept cutoff (2..10 Hz in 1 Hz steps) that lowered the measure >= 5x while
 // moving joints <= 5 mm further from the clean motion. Measured on the data tests' noisy motions
 // (generated whole-body motion plus Gaussian noise, 0.03 rad per axis-angle component on every
 // joint and 5 mm on the translation, 3 x 120 frames): 8 Hz gave 7.3x (9 Hz only 4.3x) and moved

@@ -18,10 +18,13 @@ Result<std::vector<JitterSweepRow>> sweep_jitter(const std::vector<JitterPair>& 
                             mean_joint_distance(*pairs[i].noisy, *pairs[i].clean, canonical));
     }
   }
+  bool all_clean = true;
+  for (const JitterPair& p : pairs) all_clean = all_clean && p.clean != nullptr;
   std::vector<JitterSweepRow> rows;
   for (float cutoff : cutoffs_hz) {
     JitterSweepRow row;
     row.cutoff_hz = cutoff;
+    row.against_clean = all_clean;
     for (size_t i = 0; i < pairs.size(); ++i) {
       motion::SmplxSequence filtered;
       T2MX_RETURN_IF_ERROR(lowpass_sequence(*pairs[i].noisy, cutoff, &filtered));
@@ -48,8 +51,8 @@ float choose_cutoff(const std::vector<JitterSweepRow>& rows, double min_reductio
                     double max_distance_growth_m) {
   float best = 0.0f;
   for (const JitterSweepRow& row : rows) {
-    if (row.reduction() >= min_reduction && row.distance_growth_m() <= max_distance_growth_m &&
-        row.cutoff_hz > best) {
+    const bool close = !row.against_clean || row.distance_growth_m() <= max_distance_growth_m;
+    if (row.reduction() >= min_reduction && close && row.cutoff_hz > best) {
       best = row.cutoff_hz;
     }
   }

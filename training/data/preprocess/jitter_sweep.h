@@ -4,7 +4,7 @@
 // highest candidate that lowers the mean measure by at least `min_reduction` while the distance
 // to the clean motion grows by at most `max_distance_growth_m` (the goal: >= 5x and
 // <= 5 mm). Without clean twins the distance column is the distance between the filtered and
-// the unfiltered input (how far the filter moved the motion).
+// the unfiltered input (how far the filter moved the motion), reported but not a limit.
 #pragma once
 
 #include <vector>
@@ -26,6 +26,7 @@ struct JitterSweepRow {
   double jitter_after = 0.0;       // mean measure over pairs, filtered
   double distance_before_m = 0.0;  // mean joint distance noisy -> clean (0 without clean)
   double distance_after_m = 0.0;   // filtered -> clean (or filtered -> noisy)
+  bool against_clean = false;      // every pair had a clean twin
   double reduction() const { return jitter_after > 0.0 ? jitter_before / jitter_after : 0.0; }
   double distance_growth_m() const { return distance_after_m - distance_before_m; }
 };
@@ -37,7 +38,8 @@ Result<std::vector<JitterSweepRow>> sweep_jitter(const std::vector<JitterPair>& 
                                                  const std::vector<float>& cutoffs_hz,
                                                  const motion::Skeleton& canonical);
 
-// The chosen cutoff (see above), or 0 when no row meets both limits.
+// The chosen cutoff (see above), or 0 when no row meets both limits. Rows without clean twins
+// are judged on the reduction alone (moving away from a noisy input is the point).
 float choose_cutoff(const std::vector<JitterSweepRow>& rows, double min_reduction = 5.0,
                     double max_distance_growth_m = 0.005);
 
