@@ -6,6 +6,7 @@
 #include "runtime/kernels/cpu_features.h"
 #include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/quantize_rows.h"
+#include "runtime/kernels/reference/softmax.h"
 
 namespace t2mx::kernels {
 
@@ -18,6 +19,7 @@ void int8_gemm_avx512vnni(const PackedInt8Gemm&, const GemmRowSource&, const Gem
                           int, int);
 void quantize_rows_avx2(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_avx2(const float* x, int count, float* y);
+void softmax_rows_avx2(const float* x, int rows, int cols, float* y);
 void attention_step_avx2(const AttentionStepShape&, const float*, const float*, const float*,
                          float*, float*);
 }  // namespace x86
@@ -27,6 +29,7 @@ void int8_gemm_neon_dotprod(const PackedInt8Gemm&, const GemmRowSource&, const G
                             int, int, int);
 void quantize_rows_neon(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_neon(const float* x, int count, float* y);
+void softmax_rows_neon(const float* x, int rows, int cols, float* y);
 void attention_step_neon(const AttentionStepShape&, const float*, const float*, const float*,
                          float*, float*);
 }  // namespace arm
@@ -138,6 +141,15 @@ AttentionStepKernel attention_step_kernel() {
   return &arm::attention_step_neon;
 #endif
   return &reference::attention_step;
+}
+
+SoftmaxKernel softmax_kernel() {
+#if defined(__x86_64__)
+  if (cpu_features().avx2) return &x86::softmax_rows_avx2;
+#elif defined(__aarch64__)
+  return &arm::softmax_rows_neon;
+#endif
+  return &reference::softmax;
 }
 
 }  // namespace t2mx::kernels

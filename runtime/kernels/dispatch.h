@@ -56,4 +56,8 @@ using AttentionStepKernel = void (*)(const AttentionStepShape& shape, const floa
                                      float* out);
 AttentionStepKernel attention_step_kernel();
 
+// Softmax over rows (reference/softmax.h; float-rounding agreement), the fastest available.
+using SoftmaxKernel = void (*)(const float* x, int rows, int cols, float* y);
+SoftmaxKernel softmax_kernel();
+
 }  // namespace t2mx::kernels

@@ -1,6 +1,6 @@
 // Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). quantize_rows,
-// GELU (erf) and the attention step have SIMD versions; the others run the reference loops (a small
-// part of a step next to the int8 layers).
+// GELU (erf), softmax and the attention step have SIMD versions; the others run the reference loops
+// (a small part of a step next to the int8 layers).
 #include "runtime/kernels/kernels.h"
 
 #include "runtime/kernels/dispatch.h"
@@ -100,7 +100,7 @@ Status softmax(const float* x, int rows, int cols, float* y) {
   T2MX_RETURN_IF_ERROR(check_buffers("softmax", x, y));
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "rows", rows));
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "cols", cols));
-  reference::softmax(x, rows, cols, y);
+  softmax_kernel()(x, rows, cols, y);
   return Status::ok();
 }
 

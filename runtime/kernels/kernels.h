@@ -28,7 +28,8 @@ Status gelu(const float* x, int count, GeluApproximation approximation, float* y
 Status relu(const float* x, int count, float* y);
 Status relu(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_t* y);
 
-// reference/softmax.h, per row. In place allowed.
+// reference/softmax.h, per row. In place allowed. SIMD (vector exp) where the CPU has it:
+// same result to float rounding.
 Status softmax(const float* x, int rows, int cols, float* y);
 
 // reference/attention_step.h. scores: scratch of >= shape.length floats. SIMD where the CPU

@@ -19,6 +19,7 @@
 #include "runtime/kernels/reference/attention_step.h"
 #include "runtime/kernels/reference/linear_int8.h"
 #include "runtime/kernels/reference/quantize_rows.h"
+#include "runtime/kernels/reference/softmax.h"
 
 namespace t2mx::kernels {
 namespace {
@@ -266,6 +267,23 @@ TEST(GeluParity, DispatchedErfGeluMatchesReferenceClosely) {
   reference::gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, expected.data());
   for (std::size_t i = 0; i < x.size(); ++i) {
     ASSERT_NEAR(y[i], expected[i], 1e-6f * (1.0f + std::fabs(x[i]))) << "x = " << x[i];
+  }
+}
+
+TEST(SoftmaxParity, DispatchedKernelMatchesReferenceToFloatRounding) {
+  std::mt19937 rng(8);
+  std::normal_distribution<float> value(0.0f, 4.0f);
+  for (int cols : {1, 3, 8, 9, 37, 513}) {
+    const int rows = 3;
+    std::vector<float> x(static_cast<std::size_t>(rows) * cols);
+    for (auto& e : x) e = value(rng);
+    x[0] = -150.0f;  // far below the max: e^(x - max) underflows
+    std::vector<float> y(x.size()), expected(x.size());
+    ASSERT_TRUE(softmax(x.data(), rows, cols, y.data()).is_ok());
+    reference::softmax(x.data(), rows, cols, expected.data());
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      ASSERT_NEAR(y[i], expected[i], 1e-6f + 4e-6f * expected[i]) << "cols " << cols << " at " << i;
+    }
   }
 }
 

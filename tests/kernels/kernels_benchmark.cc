@@ -27,6 +27,7 @@
 #include "runtime/kernels/linear_int8.h"
 #include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/attention_step.h"
+#include "runtime/kernels/reference/softmax.h"
 #include "tests/kernels/read_bandwidth.h"
 
 namespace t2mx::kernels::bench {
@@ -276,6 +277,20 @@ void bm_attention_step(benchmark::State& state, bool reference_only) {
   }
 }
 
+// Softmax over the three branches' logits of one token (3 x 513).
+void bm_softmax(benchmark::State& state, bool reference_only) {
+  std::vector<float> x(3 * 513), y(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(i % 31) * 0.3f - 4.0f;
+  for (auto _ : state) {
+    if (reference_only) {
+      reference::softmax(x.data(), 3, 513, y.data());
+    } else if (!softmax(x.data(), 3, 513, y.data()).is_ok()) {
+      state.SkipWithError("softmax failed");
+    }
+    benchmark::ClobberMemory();
+  }
+}
+
 void bm_read_bandwidth(benchmark::State& state, int threads) {
   for (auto _ : state) state.SetIterationTime(0.0);
   state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
@@ -296,6 +311,10 @@ void register_all() {
   benchmark::RegisterBenchmark("Gelu4096/reference_erff", bm_gelu, true)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Gelu4096/dispatched", bm_gelu, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Softmax3x513/reference", bm_softmax, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Softmax3x513/dispatched", bm_softmax, false)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("AttentionStep16x64x129/reference", bm_attention_step, true)
       ->Unit(benchmark::kMicrosecond);

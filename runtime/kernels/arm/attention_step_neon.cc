@@ -3,12 +3,13 @@
 // the reference to float rounding (the sums are ordered differently).
 #include <arm_neon.h>
 
-#include <cmath>
 #include <cstddef>
 
 #include "runtime/kernels/reference/attention_step.h"
 
 namespace t2mx::kernels::arm {
+void softmax_rows_neon(const float* x, int rows, int cols, float* y);  // softmax_*.cc
+
 namespace {
 
 float dot(const float* a, const float* b, int n) {
@@ -24,11 +25,30 @@ float dot(const float* a, const float* b, int n) {
   return sum;
 }
 
-void axpy(float weight, const float* v, int n, float* out) {
+// out[d] = sum_p weights[p] * v[p][d] (v rows `stride` apart); 16 outputs at a time stay in
+// registers across all positions.
+void weighted_sum(const float* weights, const float* v, std::size_t stride, int positions, int n,
+                  float* out) {
   int d = 0;
-  for (; d + 4 <= n; d += 4)
-    vst1q_f32(out + d, vfmaq_n_f32(vld1q_f32(out + d), vld1q_f32(v + d), weight));
-  for (; d < n; ++d) out[d] += weight * v[d];
+  for (; d + 16 <= n; d += 16) {
+    float32x4_t a0 = vdupq_n_f32(0.0f), a1 = a0, a2 = a0, a3 = a0;
+    for (int p = 0; p < positions; ++p) {
+      const float* row = v + p * stride + d;
+      a0 = vfmaq_n_f32(a0, vld1q_f32(row), weights[p]);
+      a1 = vfmaq_n_f32(a1, vld1q_f32(row + 4), weights[p]);
+      a2 = vfmaq_n_f32(a2, vld1q_f32(row + 8), weights[p]);
+      a3 = vfmaq_n_f32(a3, vld1q_f32(row + 12), weights[p]);
+    }
+    vst1q_f32(out + d, a0);
+    vst1q_f32(out + d + 4, a1);
+    vst1q_f32(out + d + 8, a2);
+    vst1q_f32(out + d + 12, a3);
+  }
+  for (; d < n; ++d) {
+    float a = 0.0f;
+    for (int p = 0; p < positions; ++p) a += weights[p] * v[p * stride + d];
+    out[d] = a;
+  }
 }
 
 }  // namespace
@@ -36,26 +56,16 @@ void axpy(float weight, const float* v, int n, float* out) {
 void attention_step_neon(const AttentionStepShape& shape, const float* q, const float* k_cache,
                          const float* v_cache, float* scores, float* out) {
   const int hd = shape.head_dim;
-  const float scale = 1.0f / std::sqrt(static_cast<float>(hd));
+  const float scale = 1.0f / __builtin_sqrtf(static_cast<float>(hd));
   for (int h = 0; h < shape.heads; ++h) {
     const float* q_h = q + static_cast<std::size_t>(h) * hd;
     const std::size_t head_base = static_cast<std::size_t>(h) * shape.max_len * hd;
-    float max = -INFINITY;
     for (int p = 0; p < shape.length; ++p) {
       scores[p] = dot(q_h, k_cache + head_base + static_cast<std::size_t>(p) * hd, hd) * scale;
-      max = scores[p] > max ? scores[p] : max;
     }
-    float sum = 0.0f;
-    for (int p = 0; p < shape.length; ++p) {
-      scores[p] = std::exp(scores[p] - max);
-      sum += scores[p];
-    }
-    const float inv = 1.0f / sum;
-    float* out_h = out + static_cast<std::size_t>(h) * hd;
-    for (int d = 0; d < hd; ++d) out_h[d] = 0.0f;
-    for (int p = 0; p < shape.length; ++p) {
-      axpy(scores[p] * inv, v_cache + head_base + static_cast<std::size_t>(p) * hd, hd, out_h);
-    }
+    softmax_rows_neon(scores, 1, shape.length, scores);
+    weighted_sum(scores, v_cache + head_base, static_cast<std::size_t>(hd), shape.length, hd,
+                 out + static_cast<std::size_t>(h) * hd);
   }
 }
 

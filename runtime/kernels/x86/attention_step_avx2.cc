@@ -1,7 +1,7 @@
 // Attention step (reference/attention_step.h semantics) for AVX2 + FMA (compiled with
 // -mavx2 -mfma). The q.k dot products are the part a scalar loop makes slow (one dependent
 // add per element); here 8 lanes x 2 accumulators. Sums are ordered differently from the
-// reference, so results agree to float rounding, not bit for bit.
+// reference, so results agree to float rounding, not bit for bit. Softmax with vector exp.
 #include <immintrin.h>
 
 #include <cstddef>
@@ -9,6 +9,8 @@
 #include "runtime/kernels/reference/attention_step.h"
 
 namespace t2mx::kernels::x86 {
+void softmax_rows_avx2(const float* x, int rows, int cols, float* y);  // softmax_*.cc
+
 namespace {
 
 float horizontal_sum(__m256 v) {
@@ -32,14 +34,38 @@ float dot(const float* a, const float* b, int n) {
   return sum;
 }
 
-// out += weight * v over n elements.
-void axpy(float weight, const float* v, int n, float* out) {
-  const __m256 w = _mm256_set1_ps(weight);
+// out[d] = sum_p weights[p] * v[p][d] (v rows `stride` apart). 32 outputs at a time stay in
+// registers across all positions, so only v is loaded.
+void weighted_sum(const float* weights, const float* v, std::size_t stride, int positions, int n,
+                  float* out) {
   int d = 0;
-  for (; d + 8 <= n; d += 8) {
-    _mm256_storeu_ps(out + d, _mm256_fmadd_ps(w, _mm256_loadu_ps(v + d), _mm256_loadu_ps(out + d)));
+  for (; d + 32 <= n; d += 32) {
+    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    for (int p = 0; p < positions; ++p) {
+      const __m256 w = _mm256_set1_ps(weights[p]);
+      const float* row = v + p * stride + d;
+      a0 = _mm256_fmadd_ps(w, _mm256_loadu_ps(row), a0);
+      a1 = _mm256_fmadd_ps(w, _mm256_loadu_ps(row + 8), a1);
+      a2 = _mm256_fmadd_ps(w, _mm256_loadu_ps(row + 16), a2);
+      a3 = _mm256_fmadd_ps(w, _mm256_loadu_ps(row + 24), a3);
+    }
+    _mm256_storeu_ps(out + d, a0);
+    _mm256_storeu_ps(out + d + 8, a1);
+    _mm256_storeu_ps(out + d + 16, a2);
+    _mm256_storeu_ps(out + d + 24, a3);
   }
-  for (; d < n; ++d) out[d] += weight * v[d];
+  for (; d + 8 <= n; d += 8) {
+    __m256 a = _mm256_setzero_ps();
+    for (int p = 0; p < positions; ++p) {
+      a = _mm256_fmadd_ps(_mm256_set1_ps(weights[p]), _mm256_loadu_ps(v + p * stride + d), a);
+    }
+    _mm256_storeu_ps(out + d, a);
+  }
+  for (; d < n; ++d) {
+    float a = 0.0f;
+    for (int p = 0; p < positions; ++p) a += weights[p] * v[p * stride + d];
+    out[d] = a;
+  }
 }
 
 }  // namespace
@@ -51,22 +77,12 @@ void attention_step_avx2(const AttentionStepShape& shape, const float* q, const 
   for (int h = 0; h < shape.heads; ++h) {
     const float* q_h = q + static_cast<std::size_t>(h) * hd;
     const std::size_t head_base = static_cast<std::size_t>(h) * shape.max_len * hd;
-    float max = -__builtin_inff();
     for (int p = 0; p < shape.length; ++p) {
       scores[p] = dot(q_h, k_cache + head_base + static_cast<std::size_t>(p) * hd, hd) * scale;
-      max = scores[p] > max ? scores[p] : max;
     }
-    float sum = 0.0f;
-    for (int p = 0; p < shape.length; ++p) {
-      scores[p] = __builtin_expf(scores[p] - max);
-      sum += scores[p];
-    }
-    const float inv = 1.0f / sum;
-    float* out_h = out + static_cast<std::size_t>(h) * hd;
-    for (int d = 0; d < hd; ++d) out_h[d] = 0.0f;
-    for (int p = 0; p < shape.length; ++p) {
-      axpy(scores[p] * inv, v_cache + head_base + static_cast<std::size_t>(p) * hd, hd, out_h);
-    }
+    softmax_rows_avx2(scores, 1, shape.length, scores);
+    weighted_sum(scores, v_cache + head_base, static_cast<std::size_t>(hd), shape.length, hd,
+                 out + static_cast<std::size_t>(h) * hd);
   }
 }
 
