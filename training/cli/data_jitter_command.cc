@@ -2,6 +2,8 @@
 // 6 Hz) of every SMPL-X motion in SRC before and after the zero-phase low-pass, at one cutoff or
 // over a sweep of cutoffs, with the joint distance to clean twins (same sample id in CLEAN), and
 // names the cutoff that meets the goal (>= 5x less jitter, <= 5 mm further from clean).
+// `--synth N` measures instead on the synthetic benchmark's noisy subset (whole_body_lq),
+// generated in memory with its clean twins (training/data/synth).
 #include <cstdio>
 #include <map>
 #include <string>
@@ -13,12 +15,14 @@
 #include "training/data/preprocess/frame_rate.h"
 #include "training/data/preprocess/jitter.h"
 #include "training/data/preprocess/jitter_sweep.h"
+#include "training/data/synth/synth_generator.h"
 
 namespace t2mx::train_cli {
 namespace {
 
 constexpr const char* kUsage =
     "usage: t2mx-train data jitter SRC [--clean CLEAN] [--sweep | --cutoff HZ] [--json]\n"
+    "       t2mx-train data jitter --synth N [--seed S] [--sweep | --cutoff HZ] [--json]\n"
     "\n"
     "Measures the jitter of the SMPL-X motions in SRC (share of joint-position energy above\n"
     "6 Hz) before and after the zero-phase low-pass filter.\n"
@@ -28,6 +32,9 @@ constexpr const char* kUsage =
     "  --sweep         try cutoffs 2, 3, ..., 10 Hz and name the highest one that lowers\n"
     "                  jitter >= 5x while the distance to clean grows <= 5 mm\n"
     "  --cutoff HZ     one cutoff (default 8)\n"
+    "  --synth N       instead of SRC: N sequences of the synthetic benchmark's noisy subset\n"
+    "                  (whole_body_lq) with their clean twins, generated in memory\n"
+    "  --seed S        seed of the --synth run (default 0)\n"
     "  --format NAME   as for import (default auto)\n"
     "  --rig PATH      .t2mxrig giving the canonical skeleton (default: the stand-in rig)\n"
     "  --json          machine-readable output\n"
@@ -67,10 +74,10 @@ std::map<std::string, motion::SmplxSequence> read_motions(const std::string& src
 int run_data_jitter(int argc, char** argv) {
   Arguments args;
   std::string error;
-  const std::vector<OptionSpec> specs = {{"--clean", nullptr, true},  {"--sweep", nullptr, false},
-                                         {"--cutoff", nullptr, true}, {"--format", nullptr, true},
-                                         {"--rig", nullptr, true},    {"--json", nullptr, false},
-                                         {"--help", "-h", false}};
+  const std::vector<OptionSpec> specs = {
+      {"--clean", nullptr, true},  {"--sweep", nullptr, false}, {"--cutoff", nullptr, true},
+      {"--format", nullptr, true}, {"--rig", nullptr, true},    {"--json", nullptr, false},
+      {"--synth", nullptr, true},  {"--seed", nullptr, true},   {"--help", "-h", false}};
   if (!parse_arguments(argc, argv, specs, &args, &error)) {
     std::fprintf(stderr, "t2mx-train data jitter: %s\n\n%s", error.c_str(), kUsage);
     return 2;
@@ -79,7 +86,9 @@ int run_data_jitter(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  if (args.positional.size() != 1 || (args.has("--sweep") && args.has("--cutoff"))) {
+  const bool synth = args.has("--synth");
+  if (args.positional.size() != (synth ? 0u : 1u) ||
+      (args.has("--sweep") && args.has("--cutoff"))) {
     std::fprintf(stderr, "t2mx-train data jitter: need one SRC, and --sweep or --cutoff\n\n%s",
                  kUsage);
     return 2;
@@ -107,10 +116,34 @@ int run_data_jitter(int argc, char** argv) {
     std::fprintf(stderr, "t2mx-train data jitter: %s\n", canonical.status().message());
     return 1;
   }
-  const auto noisy = read_motions(args.positional[0], format.value(), canonical.value());
+  std::map<std::string, motion::SmplxSequence> noisy;
   std::map<std::string, motion::SmplxSequence> clean;
-  if (args.has("--clean"))
-    clean = read_motions(args.get("--clean"), format.value(), canonical.value());
+  if (synth) {
+    unsigned long long count = 0;
+    unsigned long long seed = 0;
+    if (!parse_uint64(args.get("--synth"), &count) || count == 0 || count > 100000 ||
+        (args.has("--seed") && !parse_uint64(args.get("--seed"), &seed))) {
+      std::fprintf(stderr, "t2mx-train data jitter: --synth N (1..100000), --seed S\n");
+      return 2;
+    }
+    synth::SynthOptions options;
+    options.seed = seed;
+    options.subsets = {synth::SynthSubset::kWholeBodyLowerQuality};
+    options.skeleton = canonical.value();
+    for (bool degrade : {true, false}) {
+      options.degrade = degrade;
+      for (synth::SynthSample& s :
+           synth::generate_samples(options, 0, static_cast<int>(count), 2)) {
+        (degrade ? noisy : clean)[s.id] = std::move(s.sequence);
+      }
+    }
+  } else {
+    noisy = read_motions(args.positional[0], format.value(), canonical.value());
+    if (args.has("--clean")) {
+      clean = read_motions(args.get("--clean"), format.value(), canonical.value());
+    }
+  }
+  const bool with_clean = synth || args.has("--clean");
   std::vector<data::JitterPair> pairs;
   for (const auto& [id, sequence] : noisy) {
     if (sequence.frames.size() < 8) continue;
@@ -118,7 +151,7 @@ int run_data_jitter(int argc, char** argv) {
     const auto twin = clean.find(id);
     if (twin != clean.end() && twin->second.frames.size() == sequence.frames.size()) {
       pair.clean = &twin->second;
-    } else if (args.has("--clean")) {
+    } else if (with_clean) {
       std::fprintf(stderr, "no clean twin of equal length for %s; left out\n", id.c_str());
       continue;
     }
@@ -126,7 +159,7 @@ int run_data_jitter(int argc, char** argv) {
   }
   if (pairs.empty()) {
     std::fprintf(stderr, "t2mx-train data jitter: no measurable motion (>= 8 frames) in %s\n",
-                 args.positional[0].c_str());
+                 synth ? "the --synth run" : args.positional[0].c_str());
     return 1;
   }
   Result<std::vector<data::JitterSweepRow>> rows =
@@ -136,7 +169,6 @@ int run_data_jitter(int argc, char** argv) {
     return 1;
   }
   const float chosen = data::choose_cutoff(rows.value());
-  const bool with_clean = args.has("--clean");
   if (args.has("--json")) {
     std::printf(
         "{\"motions\": %zu, \"measure_cutoff_hz\": %g, \"distance_to\": \"%s\", \"rows\": [",

@@ -27,11 +27,10 @@ namespace t2mx::data {
 // harmonics that matter stay below ~5 Hz.
 inline constexpr float kJitterMeasureCutoffHz = 6.0f;
 // The filter's default cutoff, chosen by measurement (jitter_sweep.h; training/data/README.md
-// has the table): the highest swept cutoff (2..10 Hz in 1 Hz steps) that lowered the measure >= 5x while
-// moving joints <= 5 mm further from the clean motion. Measured on the data tests' noisy motions
-// (generated whole-body motion plus Gaussian noise, 0.03 rad per axis-angle component on every
-// joint and 5 mm on the translation, 3 x 120 frames): 8 Hz gave 7.3x (9 Hz only 4.3x) and moved
-// the joints closer to clean (39.0 -> 26.6 mm).
+// has the table): the highest swept cutoff (2..10 Hz in 1 Hz steps) that lowered the measure
+// >= 5x while moving joints <= 5 mm further from the clean motion. On the synthetic benchmark's
+// noisy subset (`t2mx-train data jitter --synth 20 --sweep`) 8 Hz gave 7.3x (9 Hz only 4.4x) and
+// brought the joints closer to clean (14.2 -> 9.6 mm); the data tests' own noisy motions agree.
 inline constexpr float kDefaultSmoothingCutoffHz = 8.0f;
 
 // Share in [0, 1] of joint-position energy above `cutoff_hz`. Errors: fewer than 8 frames,
