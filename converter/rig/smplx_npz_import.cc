@@ -19,7 +19,7 @@ std::string shape_text(const std::vector<std::int64_t>& shape) {
   std::string text = "(";
   for (std::size_t i = 0; i < shape.size(); ++i) {
     if (i > 0) text += ", ";
-    text += std::to_string(shape[i]);
+    text += shape[i] < 0 ? std::string("*") : std::to_string(shape[i]);  // * = any size
   }
   return text + (shape.size() == 1 ? ",)" : ")");
 }

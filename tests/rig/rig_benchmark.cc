@@ -4,8 +4,11 @@
 // stored fp32 dense (SMPL-X's 61 MB), fp16 dense, and fp16 over the vertices each joint skins
 // (the locality SMPL-X's correctives have). Synthetic values: the cost depends on the sizes and
 // layouts only. Run: build/<dir>/tests/rig/rig_benchmark (one thread, i.e. one core).
+// With T2MX_BENCHMARK_RIG=path/to/file.t2mxrig (e.g. a converted SMPLX_NEUTRAL.npz) the same
+// frame is also timed on that rig, with and without its pose correctives.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
@@ -101,20 +104,39 @@ struct Fixture {
   std::vector<float> pose;
   std::vector<float> expression;
   std::size_t corrective_bytes = 0;
+  std::uint32_t num_expression = 50;
 
   Fixture(Correctives correctives, bool skin) {
     const RigSource source = smplx_sized_source(correctives);
-    for (const auto& joint : source.correctives) {
-      corrective_bytes += joint.values.size() * (source.correctives_fp16 ? 2 : 4);
-    }
     file = build_rig_file(source);
     bytes = std::make_unique<AlignedBuffer>(file.size());
     std::copy(file.begin(), file.end(), bytes->data);
     Result<Rig> loaded = Rig::from_bytes(bytes->data, file.size());
     if (!loaded.ok()) std::abort();
-    rig = std::make_unique<Rig>(std::move(loaded).value());
+    bind(std::move(loaded).value(), skin, true);
+  }
+
+  // A rig file from disk (T2MX_BENCHMARK_RIG).
+  Fixture(const char* path, bool use_correctives) {
+    Result<Rig> loaded = Rig::open(path);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "rig_benchmark: %s\n", loaded.status().message());
+      std::abort();
+    }
+    bind(std::move(loaded).value(), true, use_correctives);
+  }
+
+  void bind(Rig loaded, bool skin, bool use_correctives) {
+    rig = std::make_unique<Rig>(std::move(loaded));
+    if (use_correctives) {
+      for (int n = 0; n < rig->num_joint_correctives(); ++n) {
+        corrective_bytes += corrective_value_count(rig->joint_corrective(n).num_vertices) *
+                            (rig->correctives_are_fp16() ? 2 : 4);
+      }
+    }
     RigDriverOptions options;
     options.skin_vertices = skin;
+    options.pose_correctives = use_correctives;
     const std::size_t size = RigDriver::workspace_bytes(*rig, options);
     workspace = std::make_unique<AlignedBuffer>(size);
     Result<RigDriver> made = RigDriver::create(*rig, options, workspace->data, size);
@@ -122,6 +144,7 @@ struct Fixture {
     driver = std::make_unique<RigDriver>(std::move(made).value());
     std::vector<float> betas(10, 0.5f);
     if (!driver->set_shape(betas.data(), 10).is_ok()) std::abort();
+    num_expression = rig->expression().num_components < 50 ? rig->expression().num_components : 50;
     vertices.resize(RigDriver::vertex_floats(*rig, options));
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> unit(-0.5f, 0.5f);
@@ -133,7 +156,7 @@ struct Fixture {
     RigFrame frame;
     frame.full_pose = pose.data();
     frame.expression = expression.data();
-    frame.num_expression = 50;
+    frame.num_expression = num_expression;
     RigJoints joints;
     if (!driver->pose(frame, &joints, vertices.data(), vertices.size()).is_ok()) std::abort();
     benchmark::DoNotOptimize(joints.world_positions[54][0]);
@@ -183,7 +206,30 @@ BENCHMARK(BM_RigDriverSkinned)
     ->Arg(static_cast<int>(Correctives::kLocalFp16))
     ->Unit(benchmark::kMillisecond);
 
+// A skinned frame of the rig file named by T2MX_BENCHMARK_RIG.
+void BM_RigFileSkinned(benchmark::State& state, const char* path, bool use_correctives) {
+  Fixture fixture(path, use_correctives);
+  for (auto _ : state) fixture.pose_frame();
+  state.SetLabel(use_correctives ? "file, with its pose correctives" : "file, no pose correctives");
+  state.counters["vertices"] = fixture.rig->num_vertices();
+  state.counters["corrective_MB"] = static_cast<double>(fixture.corrective_bytes) / 1e6;
+}
+
 }  // namespace
 }  // namespace t2mx::rig
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (const char* path = std::getenv("T2MX_BENCHMARK_RIG")) {
+    for (const bool correctives : {false, true}) {
+      benchmark::RegisterBenchmark(
+          correctives ? "BM_RigFileSkinned/correctives" : "BM_RigFileSkinned/no_correctives",
+          t2mx::rig::BM_RigFileSkinned, path, correctives)
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
