@@ -12,6 +12,7 @@
 
 #include "tests/data/data_fixtures.h"
 #include "training/data/packed/packed_dataset.h"
+#include "training/data/preprocess/jitter.h"
 
 namespace t2mx::data {
 namespace {
@@ -126,6 +127,19 @@ TEST(TrainCli, JitterSweepReportsAChosenCutoffAgainstCleanTwins) {
   EXPECT_NE(r.out.find("\"distance_to\": \"clean\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"chosen_cutoff_hz\": "), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("\"chosen_cutoff_hz\": 0}"), std::string::npos) << r.out;
+}
+
+// The default smoothing cutoff is what the sweep chooses on the synthetic benchmark's noisy
+// subset (whole_body_lq against its clean twins).
+TEST(TrainCli, DefaultCutoffIsWhatTheSweepChoosesOnTheBenchmarksNoisySubset) {
+  ScratchFolder dir;
+  const CommandRun r = run_train(dir, "data jitter --synth 10 --seed 3 --sweep --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"motions\": 10"), std::string::npos) << r.out;
+  char chosen[64];
+  std::snprintf(chosen, sizeof(chosen), "\"chosen_cutoff_hz\": %g}",
+                double(kDefaultSmoothingCutoffHz));
+  EXPECT_NE(r.out.find(chosen), std::string::npos) << r.out;
 }
 
 }  // namespace
