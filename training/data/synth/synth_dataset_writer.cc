@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "training/data/packed/packed_writer.h"
 
@@ -71,24 +73,39 @@ Status write_synth_dataset(const SynthOptions& options, const SynthWriteOptions&
   if (labels == nullptr) {
     return Status::error(StatusCode::kIoError, "cannot create %s", labels_temp.c_str());
   }
+  // Pipelined: while this thread encodes and appends chunk k, the next chunk is generated on
+  // the other threads (the packed writer is sequential; generation is parallel).
   const int chunk = std::max(1, write.chunk);
+  const int generators = std::max(1, write.threads - 1);
+  auto generate = [&](int first) {
+    const int n = std::max(0, std::min(chunk, write.count - first));
+    return generate_samples(options, static_cast<std::uint64_t>(first), n,
+                            first == 0 ? std::max(1, write.threads) : generators);
+  };
+  std::vector<SynthSample> current = generate(0);
   for (int first = 0; first < write.count; first += chunk) {
-    const int n = std::min(chunk, write.count - first);
-    const std::vector<SynthSample> samples =
-        generate_samples(options, static_cast<std::uint64_t>(first), n, write.threads);
-    for (const SynthSample& s : samples) {
-      Status added = writer->add(to_motion_sample(s));
+    std::vector<SynthSample> next;
+    std::thread producer;
+    if (first + chunk < write.count) {
+      producer = std::thread([&next, &generate, first, chunk] { next = generate(first + chunk); });
+    }
+    Status added = Status::ok();
+    for (const SynthSample& s : current) {
+      added = writer->add(to_motion_sample(s));
       const std::string line = labels_json_line(s) + "\n";
       if (added.ok() && std::fwrite(line.data(), 1, line.size(), labels) != line.size()) {
         added = Status::error(StatusCode::kIoError, "cannot write %s", labels_temp.c_str());
       }
-      if (!added.ok()) {
-        std::fclose(labels);
-        std::remove(labels_temp.c_str());
-        return added;
-      }
+      if (!added.ok()) break;
     }
-    if (write.progress) write.progress(first + n, write.count);
+    if (producer.joinable()) producer.join();
+    if (!added.ok()) {
+      std::fclose(labels);
+      std::remove(labels_temp.c_str());
+      return added;
+    }
+    if (write.progress) write.progress(first + static_cast<int>(current.size()), write.count);
+    current = std::move(next);
   }
   if (std::fclose(labels) != 0) {
     std::remove(labels_temp.c_str());
