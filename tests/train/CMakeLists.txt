@@ -3,3 +3,12 @@
 t2mx_add_test(train_support_test HOST_ONLY
   SOURCES batch_sampler_test.cc loss_curve_png_test.cc training_progress_test.cc
   LIBS t2mx_train_support ZLIB::ZLIB)
+
+t2mx_add_test(train_test HOST_ONLY
+  SOURCES checkpoint_test.cc trainer_test.cc
+  LIBS t2mx_train)
+# Its own precompiled header: the library's is built -fPIC, executables are -fPIE (REUSE_FROM
+# would be an invalid-pch error).
+if(TARGET train_test)
+  target_precompile_headers(train_test PRIVATE <torch/torch.h>)
+endif()
