@@ -26,7 +26,8 @@ void print_rig_help() {
       "  --expression N   keep the first N expression components (default: all, 100)\n"
       "  --posedirs fp16  store pose correctives as binary16 (default; fp32 doubles the size)\n"
       "  --posedirs-drop T  drop corrective blocks with no value above T metres (default 0:\n"
-      "                   keep every non-zero block)\n"
+      "                   keep every non-zero block); a dropped block moves its vertex by at\n"
+      "                   most 18*T metres per joint (9 entries, each |R - I| <= 2)\n"
       "  --json           print the summary as JSON\n");
 }
 

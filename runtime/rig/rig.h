@@ -40,7 +40,9 @@ constexpr std::size_t corrective_value_count(std::uint32_t support) {
 }
 // Tolerances the loader applies (documented in the schema).
 constexpr float kSkinWeightSumTolerance = 1e-4f;
-constexpr float kRegressorSumTolerance = 1e-3f;
+// Loose on purpose: the check catches garbage (a scaled or empty row), not a model whose regressor
+// rows sum to 0.99; the forward pass uses whatever the rows are.
+constexpr float kRegressorSumTolerance = 5e-2f;
 // Alignment of every big array inside the file.
 constexpr std::size_t kArrayAlignment = 64;
 

@@ -96,7 +96,7 @@ TEST(RigFile, CorruptSourcesAreRejectedWithTheFieldName) {
        "'skin_weights.values'"},
       {"regressor vertex out of range",
        [](RigSource& s) { s.joint_regressor.columns.back() = 1000; }, "'joint_regressor.columns'"},
-      {"regressor row sum", [](RigSource& s) { s.joint_regressor.values[0] *= 2.0f; },
+      {"regressor row sum", [](RigSource& s) { s.joint_regressor.values[0] += 0.2f; },
        "'joint_regressor'"},
       {"corrective joint zero", [](RigSource& s) { s.correctives[0].joint = 0; },
        "'pose_correctives.joints[0].joint'"},
