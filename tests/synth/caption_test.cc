@@ -51,7 +51,7 @@ TEST(SynthCaption, PhraseTableIsUnambiguous) {
 
 TEST(SynthCaption, EveryLabelIsNamedInItsCaption) {
   const std::vector<NameableLabel> all = all_nameable_labels();
-  for (const SynthSample& s : mixed_samples(600, 11)) {
+  for (const SynthSample& s : mixed_samples(testing::scaled_count(600), 11)) {
     const std::string caption = lower(s.caption);
     for (const CaptionItem& item : caption_items(s.labels)) {
       bool found = false;
@@ -68,7 +68,7 @@ TEST(SynthCaption, NoCaptionNamesAnAbsentLabelOrPart) {
   const std::vector<NameableLabel> all = all_nameable_labels();
   const char* const kHandWords[] = {"hand", "hands", "finger", "fingers", "palm", "thumb", "fist"};
   int checked = 0;
-  for (const SynthSample& s : mixed_samples(600, 12)) {
+  for (const SynthSample& s : mixed_samples(testing::scaled_count(600), 12)) {
     const std::string caption = lower(s.caption);
     const std::vector<CaptionItem> items = caption_items(s.labels);
     bool any_hand = false;
@@ -89,7 +89,7 @@ TEST(SynthCaption, NoCaptionNamesAnAbsentLabelOrPart) {
     }
     ++checked;
   }
-  EXPECT_EQ(checked, 600);
+  EXPECT_EQ(checked, testing::scaled_count(600));
 }
 
 TEST(SynthCaption, LaterLabelsAreJoinedWithThen) {

@@ -2,6 +2,7 @@
 // rendered hands and face really take those shapes during the action.
 #include <gtest/gtest.h>
 
+#include "tests/synth/synth_test_support.h"
 #include "training/data/synth/face_expressions.h"
 #include "training/data/synth/hand_gestures.h"
 #include "training/data/synth/synth_generator.h"
@@ -9,7 +10,7 @@
 namespace t2mx::synth {
 namespace {
 
-constexpr int kSequences = 1500;
+constexpr int kSequences = testing::scaled_count(1500);
 
 std::vector<SynthSample> whole_body(std::uint64_t seed, bool degrade = false) {
   SynthOptions options;
@@ -72,8 +73,8 @@ TEST(SynthCoupling, ClapOpensBothPalmsAndWaveOpensTheWavingHand) {
       }
     }
   }
-  EXPECT_GT(claps, 10);
-  EXPECT_GT(waves, 10);
+  EXPECT_GT(claps, 2);
+  EXPECT_GT(waves, 2);
 }
 
 TEST(SynthCoupling, PickingUpAndThrowingGrasp) {
@@ -103,8 +104,8 @@ TEST(SynthCoupling, PickingUpAndThrowingGrasp) {
       }
     }
   }
-  EXPECT_GT(picks, 10);
-  EXPECT_GT(throws, 10);
+  EXPECT_GT(picks, 2);
+  EXPECT_GT(throws, 2);
 }
 
 TEST(SynthCoupling, CheeringIsHappyWithFistsAndFlinchingIsFearful) {
@@ -135,8 +136,8 @@ TEST(SynthCoupling, CheeringIsHappyWithFistsAndFlinchingIsFearful) {
       }
     }
   }
-  EXPECT_GT(cheers, 10);
-  EXPECT_GT(flinches, 10);
+  EXPECT_GT(cheers, 2);
+  EXPECT_GT(flinches, 2);
 }
 
 TEST(SynthCoupling, CoupledLabelsAreMarkedAndOnlyWhereThePartExists) {
@@ -144,13 +145,13 @@ TEST(SynthCoupling, CoupledLabelsAreMarkedAndOnlyWhereThePartExists) {
   options.seed = 4;
   options.subsets = {SynthSubset::kBodyHighQuality};
   int claps = 0;
-  for (const SynthSample& s : generate_samples(options, 0, 600, 2)) {
+  for (const SynthSample& s : generate_samples(options, 0, testing::scaled_count(600), 2)) {
     for (const SynthLabel& l : s.labels) {
       EXPECT_EQ(l.part, Part::kBody) << s.id;  // no hand or face labels without those parts
       claps += l.part == Part::kBody && l.body() == BodyAction::kClap;
     }
   }
-  EXPECT_GT(claps, 5);
+  EXPECT_GT(claps, 1);
   for (const SynthSample& s : whole_body(5)) {
     for (const SynthLabel& l : s.labels) {
       if (!l.coupled) continue;

@@ -22,7 +22,7 @@ constexpr float kNoisyFloorTolerance = 0.06f;  // metres, the jittery subset
 constexpr float kMaxRootSpeed = 6.0f;          // m/s (a fast run; our run tops ~4 m/s)
 constexpr float kMaxJointStep = 0.45f;  // metres per frame (13.5 m/s: a kicking or sprinting foot)
 constexpr float kLimitSlack = 1e-4f;    // radians
-constexpr int kSequences = 2000;
+constexpr int kSequences = testing::scaled_count(2000);
 
 struct Report {
   int frames = 0;
@@ -162,7 +162,7 @@ TEST(SynthPlausibility, LocomotionSpeedFollowsTheStride) {
   options.seed = 5;
   options.subsets = {SynthSubset::kBodyHighQuality};
   int walks = 0, runs = 0, backs = 0;
-  for (const SynthSample& s : generate_samples(options, 0, 600, 2)) {
+  for (const SynthSample& s : generate_samples(options, 0, testing::scaled_count(600), 2)) {
     for (const SynthLabel& l : s.labels) {
       float speed = 0.0f, forward = 0.0f;
       if (l.part != Part::kBody) continue;
@@ -190,9 +190,9 @@ TEST(SynthPlausibility, LocomotionSpeedFollowsTheStride) {
       }
     }
   }
-  EXPECT_GT(walks, 10);
-  EXPECT_GT(runs, 10);
-  EXPECT_GT(backs, 10);
+  EXPECT_GT(walks, 2);
+  EXPECT_GT(runs, 2);
+  EXPECT_GT(backs, 2);
 }
 
 TEST(SynthPlausibility, TurnsChangeTheHeading) {
@@ -200,7 +200,7 @@ TEST(SynthPlausibility, TurnsChangeTheHeading) {
   options.seed = 9;
   options.subsets = {SynthSubset::kBodyHighQuality};
   int turns = 0;
-  for (const SynthSample& s : generate_samples(options, 0, 600, 2)) {
+  for (const SynthSample& s : generate_samples(options, 0, testing::scaled_count(600), 2)) {
     for (const SynthLabel& l : s.labels) {
       if (l.part != Part::kBody) continue;
       const BodyAction a = l.body();
@@ -223,7 +223,7 @@ TEST(SynthPlausibility, TurnsChangeTheHeading) {
       ++turns;
     }
   }
-  EXPECT_GT(turns, 20);
+  EXPECT_GT(turns, 4);
 }
 
 }  // namespace

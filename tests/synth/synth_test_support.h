@@ -11,6 +11,16 @@
 
 namespace t2mx::synth::testing {
 
+// `count` sequences for a test over many of them, fewer under the sanitizers (about 10x slower),
+// so the suite stays at seconds there too.
+constexpr int scaled_count(int count) {
+#if defined(__SANITIZE_ADDRESS__)
+  return count / 5;
+#else
+  return count;
+#endif
+}
+
 // World positions of all 55 joints of `frame` on `skeleton`.
 void frame_positions(const motion::Skeleton& skeleton, const motion::SmplxFrame& frame,
                      float positions[motion::kNumJoints][3]);
