@@ -11,6 +11,7 @@
 
 #include "runtime/export/npy.h"
 #include "runtime/export/npz.h"
+#include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/humanml3d.h"
 #include "runtime/motion/rotation.h"
@@ -78,33 +79,19 @@ void write_motionx_npy(const std::string& path, const motion::SmplxSequence& s) 
 }
 
 void write_amass_npz(const std::string& path, const motion::SmplxSequence& s,
-                     const char* rate_key) {
-  // Y up -> Z up: rotation by +90 degrees about X, (x, y, z) -> (x, -z, y).
-  constexpr float kYUpToZUp[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0};
-  const int t = static_cast<int>(s.frames.size());
-  std::vector<float> poses(static_cast<size_t>(t) * 165);
-  std::vector<float> trans(static_cast<size_t>(t) * 3);
-  for (int f = 0; f < t; ++f) {
-    float full[motion::kNumJoints][3];
-    motion::frame_to_full_pose(s.frames[f], full);
-    float root[9], turned[9];
-    motion::axis_angle_to_matrix(full[0], root);
-    motion::multiply(kYUpToZUp, root, turned);
-    motion::matrix_to_axis_angle(turned, full[0]);
-    for (int j = 0; j < motion::kNumJoints; ++j) {
-      for (int k = 0; k < 3; ++k) poses[static_cast<size_t>(f) * 165 + 3 * j + k] = full[j][k];
+                     const float pelvis_rest[3], const char* rate_key) {
+  Result<exporter::NpzArchive> npz = exporter::make_amass_npz(s, "neutral", pelvis_rest);
+  if (!npz.ok()) std::abort();
+  if (std::string(rate_key) != "mocap_frame_rate") {
+    npz->set(rate_key, exporter::make_float64_scalar(s.fps));
+    exporter::NpzArchive renamed;
+    for (const exporter::NpzEntry& e : npz->entries) {
+      if (e.name != "mocap_frame_rate") renamed.set(e.name, e.array);
     }
-    motion::rotate(kYUpToZUp, s.frames[f].translation, &trans[3 * f]);
+    *npz = std::move(renamed);
   }
-  exporter::NpzArchive npz;
-  npz.set("poses", exporter::make_float32_array({t, 165}, poses));
-  npz.set("trans", exporter::make_float32_array({t, 3}, trans));
-  std::vector<float> betas = s.betas;
-  if (betas.empty()) betas.assign(16, 0.1f);
-  npz.set("betas", exporter::make_float32_array({static_cast<int64_t>(betas.size())}, betas));
-  npz.set(rate_key, exporter::make_float64_scalar(s.fps));
-  npz.set("gender", exporter::make_string_scalar("neutral"));
-  if (!exporter::write_npz_file(path.c_str(), npz, exporter::NpzCompression::kDeflate).is_ok()) {
+  if (!exporter::write_npz_file(path.c_str(), npz.value(), exporter::NpzCompression::kDeflate)
+           .is_ok()) {
     std::abort();
   }
 }

@@ -36,10 +36,10 @@ void write_text(const std::string& path, const std::string& text);
 // (T, 322) float32 in Motion-X's layout.
 void write_motionx_npy(const std::string& path, const motion::SmplxSequence& sequence);
 
-// AMASS-style npz of a Y-up sequence, turned to Z up as AMASS stores it: `poses` (T, 165),
-// `trans`, `betas`, and the frame rate under `rate_key`.
+// AMASS npz of a Y-up sequence by runtime/export's make_amass_npz (turned to Z up about
+// `pelvis_rest`), with the frame rate under `rate_key`.
 void write_amass_npz(const std::string& path, const motion::SmplxSequence& sequence,
-                     const char* rate_key = "mocap_framerate");
+                     const float pelvis_rest[3], const char* rate_key = "mocap_framerate");
 
 // Face-only npz (jaw_pose, expression, fps, optional label).
 void write_face_npz(const std::string& path, const motion::SmplxSequence& sequence,

@@ -96,8 +96,8 @@ TEST(MotionXReader, FindsTextInTheParallelTextsTree) {
 TEST(AmassReader, TurnsZUpToYUpAndResamplesTo30Fps) {
   ScratchFolder dir;
   const motion::SmplxSequence motion = testing::whole_body_motion(61, 60.0f, 5);
-  testing::write_amass_npz(dir.file("cmu/01_01_poses.npz"), motion);
   const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  testing::write_amass_npz(dir.file("cmu/01_01_poses.npz"), motion, skeleton.rest_joints[0]);
   std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAmass, skeleton);
   ASSERT_EQ(samples.size(), 1u);
   MotionSample& s = samples[0];
@@ -136,6 +136,33 @@ TEST(AmassReader, AcceptsSmplhPosesAndTheMocapFrameRateSpelling) {
   EXPECT_FLOAT_EQ(out[0].smplx.frames[11].left_hand_pose[0][0], 0.55f);
   EXPECT_EQ(out[0].smplx.frames[11].jaw_pose[0], 0.0f);
   EXPECT_EQ(out[0].modalities, (ModalitySet{true, true, false}));
+}
+
+TEST(AmassReader, SplitKeysWithoutPosesReadAsThePosesForm) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(20, 30.0f, 6);
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::string full_path = dir.file("full/a.npz");
+  testing::write_amass_npz(full_path, motion, skeleton.rest_joints[0]);
+  Result<exporter::NpzArchive> full = exporter::read_npz_file(full_path.c_str());
+  ASSERT_TRUE(full.ok());
+  ASSERT_NE(full->find("root_orient"), nullptr);
+  exporter::NpzArchive split;
+  for (const exporter::NpzEntry& e : full->entries) {
+    if (e.name != "poses") split.set(e.name, e.array);
+  }
+  const std::string split_path = dir.file("split/a.npz");
+  ASSERT_TRUE(exporter::write_npz_file(split_path.c_str(), split, exporter::NpzCompression::kStored)
+                  .is_ok());
+  const std::vector<MotionSample> a = read_all(full_path, SourceFormat::kAmass, skeleton);
+  const std::vector<MotionSample> b = read_all(split_path, SourceFormat::kAmass, skeleton);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  ASSERT_EQ(b[0].smplx.frames.size(), 20u);
+  for (size_t f = 0; f < 20; ++f) {
+    expect_frames_near(b[0].smplx.frames[f], a[0].smplx.frames[f], 1e-6f, 0);
+    expect_frames_near(b[0].smplx.frames[f], motion.frames[f], 2e-5f, 0);
+  }
 }
 
 TEST(HumanMl3dReader, CutsSubClipsHonoursSplitsAndMapsToBodyFeatures) {

@@ -1,21 +1,94 @@
-// AMASS-style SMPL-X npz reader (see amass_reader.h).
+// AMASS-style SMPL-X npz reader (see amass_reader.h). Files with `poses` go through
+// runtime/export's amass_from_npz (smplx_motion_files.h); files with only AMASS's split keys
+// are assembled here and turned to Y up by the same rotate_sequence_up_axis.
 #include "training/data/readers/amass_reader.h"
 
 #include <algorithm>
 
 #include "runtime/export/npz.h"
-#include "runtime/motion/rotation.h"
+#include "runtime/export/smplx_motion_files.h"
 #include "training/data/readers/modality_detection.h"
 #include "training/data/readers/npz_fields.h"
 
 namespace t2mx::data {
 namespace {
 
-// Z up -> Y up: rotation by -90 degrees about X, (x, y, z) -> (x, z, -y).
-constexpr float kZUpToYUp[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
-
-void copy3(const float* src, float* dst) {
-  std::copy(src, src + 3, dst);
+// The split-key form (root_orient, pose_body, optional pose_jaw / pose_eye / pose_hand, trans,
+// optional betas / expression), still Z up.
+Result<motion::SmplxSequence> sequence_from_split_keys(const exporter::NpzArchive& npz,
+                                                       const std::string& path) {
+  const char* rate_key =
+      npz.find("mocap_frame_rate") != nullptr ? "mocap_frame_rate" : "mocap_framerate";
+  if (npz.find(rate_key) == nullptr) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: key 'mocap_frame_rate' (or 'mocap_framerate') is missing",
+                         path.c_str());
+  }
+  T2MX_ASSIGN_OR_RETURN(double fps, npz_scalar(npz, path, rate_key));
+  if (!(fps > 0.0) || fps > 1000.0) {
+    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is %g, want (0, 1000] fps",
+                         path.c_str(), rate_key, fps);
+  }
+  int frames = 0;
+  T2MX_ASSIGN_OR_RETURN(std::vector<float> root, npz_matrix(npz, path, "root_orient", 3, &frames));
+  std::vector<float> full(static_cast<size_t>(frames) * 165, 0.0f);
+  struct Part {
+    const char* key;
+    int width;
+    int offset;  // in the full pose
+    bool required;
+  };
+  for (const Part& part : {Part{"root_orient", 3, 0, true}, Part{"pose_body", 63, 3, true},
+                           Part{"pose_jaw", 3, 66, false}, Part{"pose_eye", 6, 69, false},
+                           Part{"pose_hand", 90, 75, false}}) {
+    if (!part.required && npz.find(part.key) == nullptr) continue;
+    int rows = 0;
+    T2MX_ASSIGN_OR_RETURN(std::vector<float> values,
+                          npz_matrix(npz, path, part.key, part.width, &rows));
+    if (rows != frames) {
+      return Status::error(StatusCode::kInvalidFile, "%s: key '%s' has %d rows, want %d",
+                           path.c_str(), part.key, rows, frames);
+    }
+    for (int f = 0; f < frames; ++f) {
+      std::copy(values.begin() + static_cast<size_t>(part.width) * f,
+                values.begin() + static_cast<size_t>(part.width) * (f + 1),
+                full.begin() + 165 * static_cast<size_t>(f) + part.offset);
+    }
+  }
+  int rows = 0;
+  T2MX_ASSIGN_OR_RETURN(std::vector<float> trans, npz_matrix(npz, path, "trans", 3, &rows));
+  if (rows != frames) {
+    return Status::error(StatusCode::kInvalidFile, "%s: key 'trans' has %d rows, want %d",
+                         path.c_str(), rows, frames);
+  }
+  motion::SmplxSequence s;
+  s.fps = static_cast<float>(fps);
+  s.num_expression = 0;
+  std::vector<float> expression;
+  if (npz.find("expression") != nullptr) {
+    T2MX_ASSIGN_OR_RETURN(expression,
+                          npz_matrix(npz, path, "expression", 0, &rows, &s.num_expression));
+    if (rows != frames || s.num_expression > motion::kMaxExpression) {
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: key 'expression' must be (%d, <= 100), got (%d, %d)", path.c_str(),
+                           frames, rows, s.num_expression);
+    }
+  }
+  if (npz.find("betas") != nullptr) {
+    T2MX_ASSIGN_OR_RETURN(s.betas, npz_vector(npz, path, "betas"));
+    if (s.betas.size() > static_cast<size_t>(motion::kMaxBetas)) s.betas.resize(motion::kMaxBetas);
+  }
+  s.frames.resize(frames);
+  for (int f = 0; f < frames; ++f) {
+    motion::SmplxFrame& frame = s.frames[f];
+    motion::full_pose_to_frame(
+        reinterpret_cast<const float(*)[3]>(full.data() + static_cast<size_t>(f) * 165), &frame);
+    std::copy(trans.begin() + 3 * f, trans.begin() + 3 * f + 3, frame.translation);
+    for (int e = 0; e < s.num_expression; ++e) {
+      frame.expression[e] = expression[static_cast<size_t>(f) * s.num_expression + e];
+    }
+  }
+  return s;
 }
 
 }  // namespace
@@ -30,130 +103,26 @@ Status read_amass_file(const std::string& path, const std::string& id,
 Status read_amass_archive(const exporter::NpzArchive& npz, const std::string& path,
                           const std::string& id, const std::vector<std::string>& texts,
                           const ReaderContext& context, std::vector<MotionSample>* out) {
-  double fps = 0.0;
-  const char* rate_key =
-      npz.find("mocap_framerate") != nullptr ? "mocap_framerate" : "mocap_frame_rate";
-  if (npz.find(rate_key) == nullptr) {
-    return Status::error(StatusCode::kInvalidFile,
-                         "%s: key 'mocap_framerate' (or 'mocap_frame_rate') is missing",
-                         path.c_str());
-  }
-  T2MX_ASSIGN_OR_RETURN(fps, npz_scalar(npz, path, rate_key));
-  if (!(fps > 0.0) || fps > 1000.0) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is %g, want (0, 1000] fps",
-                         path.c_str(), rate_key, fps);
-  }
-
-  int frames = 0;
-  std::vector<float> full;  // (T, 55 * 3), SMPL-X order, zeros where the file has nothing
-  if (npz.find("poses") != nullptr) {
-    int width = 0;
-    T2MX_ASSIGN_OR_RETURN(std::vector<float> poses,
-                          npz_matrix(npz, path, "poses", 0, &frames, &width));
-    if (width != 165 && width != 156) {
-      return Status::error(StatusCode::kInvalidFile,
-                           "%s: key 'poses' has %d columns, want 165 (SMPL-X) or 156 (SMPL+H)",
-                           path.c_str(), width);
-    }
-    full.assign(static_cast<size_t>(frames) * 165, 0.0f);
-    for (int f = 0; f < frames; ++f) {
-      const float* src = poses.data() + static_cast<size_t>(f) * width;
-      float* dst = full.data() + static_cast<size_t>(f) * 165;
-      if (width == 165) {
-        std::copy(src, src + 165, dst);
-      } else {  // SMPL+H: global + 21 body, then the hands (SMPL-X joints 25..54)
-        std::copy(src, src + 66, dst);
-        std::copy(src + 66, src + 156, dst + 75);
-      }
-    }
+  const float no_pelvis[3] = {0.0f, 0.0f, 0.0f};
+  const float* pelvis =
+      context.canonical != nullptr ? context.canonical->rest_joints[0] : no_pelvis;
+  motion::SmplxSequence sequence;
+  if (npz.find("poses") != nullptr || npz.find("root_orient") == nullptr) {
+    T2MX_ASSIGN_OR_RETURN(sequence, exporter::amass_from_npz(npz, pelvis, path.c_str()));
   } else {
-    T2MX_ASSIGN_OR_RETURN(std::vector<float> root,
-                          npz_matrix(npz, path, "root_orient", 3, &frames));
-    int rows = 0;
-    T2MX_ASSIGN_OR_RETURN(std::vector<float> body, npz_matrix(npz, path, "pose_body", 63, &rows));
-    if (rows != frames) {
-      return Status::error(StatusCode::kInvalidFile, "%s: key 'pose_body' has %d rows, want %d",
-                           path.c_str(), rows, frames);
-    }
-    full.assign(static_cast<size_t>(frames) * 165, 0.0f);
-    for (int f = 0; f < frames; ++f) {
-      std::copy(root.begin() + 3 * f, root.begin() + 3 * f + 3, full.begin() + 165 * f);
-      std::copy(body.begin() + 63 * f, body.begin() + 63 * f + 63, full.begin() + 165 * f + 3);
-    }
-    struct Optional {
-      const char* key;
-      int width;
-      int offset;  // in the full pose
-    };
-    for (const Optional& o : {Optional{"pose_jaw", 3, 66}, Optional{"pose_eye", 6, 69},
-                              Optional{"pose_hand", 90, 75}}) {
-      if (npz.find(o.key) == nullptr) continue;
-      T2MX_ASSIGN_OR_RETURN(std::vector<float> part, npz_matrix(npz, path, o.key, o.width, &rows));
-      if (rows != frames) {
-        return Status::error(StatusCode::kInvalidFile, "%s: key '%s' has %d rows, want %d",
-                             path.c_str(), o.key, rows, frames);
-      }
-      for (int f = 0; f < frames; ++f) {
-        std::copy(part.begin() + static_cast<size_t>(o.width) * f,
-                  part.begin() + static_cast<size_t>(o.width) * (f + 1),
-                  full.begin() + 165 * f + o.offset);
-      }
-    }
+    T2MX_ASSIGN_OR_RETURN(sequence, sequence_from_split_keys(npz, path));
+    exporter::rotate_sequence_up_axis(&sequence, pelvis, /*to_z_up=*/false);
   }
-  if (frames < 2) {
-    return Status::error(StatusCode::kInvalidFile, "%s: %d frames, need at least 2", path.c_str(),
-                         frames);
+  if (sequence.frames.size() < 2) {
+    return Status::error(StatusCode::kInvalidFile, "%s: %zu frames, need at least 2", path.c_str(),
+                         sequence.frames.size());
   }
-  int rows = 0;
-  T2MX_ASSIGN_OR_RETURN(std::vector<float> trans, npz_matrix(npz, path, "trans", 3, &rows));
-  if (rows != frames) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key 'trans' has %d rows, want %d",
-                         path.c_str(), rows, frames);
-  }
-  std::vector<float> expression;
-  int num_expression = 0;
-  if (npz.find("expression") != nullptr) {
-    T2MX_ASSIGN_OR_RETURN(expression,
-                          npz_matrix(npz, path, "expression", 0, &rows, &num_expression));
-    if (rows != frames || num_expression > motion::kMaxExpression) {
-      return Status::error(StatusCode::kInvalidFile,
-                           "%s: key 'expression' must be (%d, <= 100), got (%d, %d)", path.c_str(),
-                           frames, rows, num_expression);
-    }
-  }
-
   MotionSample sample;
   sample.id = id;
   sample.source = context.source;
   sample.quality = context.quality;
   sample.texts = texts;
-  sample.smplx.fps = static_cast<float>(fps);
-  sample.smplx.num_expression = num_expression > 0 ? num_expression : motion::kDefaultExpression;
-  if (npz.find("betas") != nullptr) {
-    T2MX_ASSIGN_OR_RETURN(sample.smplx.betas, npz_vector(npz, path, "betas"));
-    if (sample.smplx.betas.size() > static_cast<size_t>(motion::kMaxBetas)) {
-      return Status::error(StatusCode::kInvalidFile, "%s: key 'betas' has %zu values, max 300",
-                           path.c_str(), sample.smplx.betas.size());
-    }
-  }
-  sample.smplx.frames.resize(frames);
-  for (int f = 0; f < frames; ++f) {
-    motion::SmplxFrame& frame = sample.smplx.frames[f];
-    motion::full_pose_to_frame(
-        reinterpret_cast<const float(*)[3]>(full.data() + static_cast<size_t>(f) * 165), &frame);
-    // Z up -> Y up on the root: R' = W R, t' = W t.
-    float root[9];
-    float turned[9];
-    motion::axis_angle_to_matrix(frame.global_orient, root);
-    motion::multiply(kZUpToYUp, root, turned);
-    motion::matrix_to_axis_angle(turned, frame.global_orient);
-    float t[3];
-    copy3(trans.data() + 3 * f, t);
-    motion::rotate(kZUpToYUp, t, frame.translation);
-    for (int e = 0; e < num_expression; ++e) {
-      frame.expression[e] = expression[static_cast<size_t>(f) * num_expression + e];
-    }
-  }
+  sample.smplx = std::move(sequence);
   sample.modalities = detect_moving_modalities(sample.smplx);
   sample.modalities.body = true;
   out->push_back(std::move(sample));

@@ -1,11 +1,9 @@
-// AMASS-style SMPL-X `.npz`: `poses` (T, 165) SMPL-X full pose (55 joints, SMPL-X order) or
-// (T, 156) SMPL+H (global, 21 body, 15 + 15 hand; no jaw or eyes), or the split keys
+// AMASS-style SMPL-X `.npz`: `poses` (T, 165) SMPL-X full pose or (T, 156) SMPL+H, `trans`,
+// `betas`, `mocap_frame_rate` or `mocap_framerate`, optional `expression`, read by
+// runtime/export's amass_from_npz (smplx_motion_files.h); or, without `poses`, AMASS's split keys
 // `root_orient` (T,3), `pose_body` (T,63), optional `pose_hand` (T,90), `pose_jaw` (T,3),
-// `pose_eye` (T,6); `trans` (T, 3); `betas` (N,) optional; optional `expression` (T, E);
-// frame rate in `mocap_framerate` or `mocap_frame_rate` (scalar). AMASS is Z up: the root
-// orientation and translation are rotated by -90 degrees about X (Z up -> Y up). Rotating the
-// translation alone moves the motion by the constant (W - I) * rest_root, which the features
-// discard (they drop the start position and the floor height).
+// `pose_eye` (T,6). AMASS is Z up: the sequence is turned to Y up about the canonical skeleton's
+// rest pelvis (rotate_sequence_up_axis), so the pelvis lands where the rotated body puts it.
 // Samples keep the source frame rate; the import resamples to 30 fps.
 #pragma once
 
@@ -21,6 +19,7 @@ namespace t2mx::data {
 
 // Errors (kInvalidFile) name the file and the key: missing or misshapen arrays, a missing or
 // non-positive frame rate, row counts that disagree, fewer than 2 frames, non-finite values.
+// context.canonical may be null (then the rotation is about the origin).
 // The same for an archive already read (format detection reads it once). `path` names it.
 Status read_amass_archive(const exporter::NpzArchive& npz, const std::string& path,
                           const std::string& id, const std::vector<std::string>& texts,

@@ -2,7 +2,8 @@
 // the layout of REFERENCE.md (root_orient 0:3, pose_body 3:66, pose_hand 66:156 left then right,
 // pose_jaw 156:159, face_expr 159:209, face_shape 209:309 (not used), trans 309:312,
 // betas 312:322), with a text file (one description per line; text after '#' is ignored).
-// Motion-X's world is taken as Y up, as its released SMPL-X parameters are.
+// Motion-X's world is taken as Y up, as its released SMPL-X parameters are. The array layout is
+// read by runtime/export's motionx_from_npy (smplx_motion_files.h).
 #pragma once
 
 #include <string>
@@ -19,8 +20,8 @@ inline constexpr int kMotionXDim = 322;
 inline constexpr float kMotionXFps = 30.0f;
 
 // Reads `path` into one sample with id `id` and `texts`; modalities by movement
-// (modality_detection.h). Errors (kInvalidFile) name the file and the field: not a 2-d array,
-// width not 322, fewer than 2 frames, non-numeric dtype, non-finite values.
+// (modality_detection.h). Errors (kInvalidFile) name the file: motionx_from_npy's (shape,
+// dtype, non-finite values) and fewer than 2 frames.
 // The same for an array already read. `path` names it.
 Status read_motionx_array(const exporter::NpyArray& array, const std::string& path,
                           const std::string& id, const std::vector<std::string>& texts,
