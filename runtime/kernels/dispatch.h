@@ -4,10 +4,12 @@
 // session never branches on CPU features per element.
 //
 // Policy for Int8Backend::kAuto, from kernels_benchmark on the 2-core AMD EPYC (AVX-512
-// VNNI) of this project: t2mx's own micro-kernel first (VNNI, else AVX2, else NEON dotprod),
-// since it serves every mode (dynamic per-row, fp32 output) and streams weights at the read
-// bandwidth at one row; XNNPACK's qc8 convolution where no own kernel runs and the layer
-// is static-input with int8 output (all it supports); the reference loops otherwise.
+// VNNI) of this project: t2mx's own micro-kernel first (VNNI, else AVX2, else NEON dotprod).
+// It serves every mode (dynamic per-row, fp32 output), and in one run with XNNPACK's qc8 path
+// (1 thread) it streamed a 128 MiB layer sequence at 0.97 of the measured read bandwidth
+// against XNNPACK's 0.78, and ran 64-row products 1.7-1.9x faster. XNNPACK's qc8
+// convolution serves where no own kernel runs and the layer is static-input with int8
+// output (all it supports); the reference loops otherwise.
 #pragma once
 
 #include <cstdint>

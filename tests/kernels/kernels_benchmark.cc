@@ -10,6 +10,7 @@
 //   build/<dir>/tests/kernels/kernels_benchmark [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -291,6 +292,18 @@ void bm_softmax(benchmark::State& state, bool reference_only) {
   }
 }
 
+// What one thread-pool dispatch costs by itself (an empty body on every thread): the floor
+// under every 1-row product, and on a shared machine the part that grows with its load.
+void bm_empty_dispatch(benchmark::State& state, int threads) {
+  platform::ThreadPool pool(threads);
+  std::atomic<std::size_t> sink{0};
+  for (auto _ : state) {
+    pool.parallel_for_per_thread(static_cast<std::size_t>(threads), 1,
+                                 [&](std::size_t begin, std::size_t) { sink.fetch_add(begin); });
+  }
+  benchmark::DoNotOptimize(sink.load());
+}
+
 void bm_read_bandwidth(benchmark::State& state, int threads) {
   for (auto _ : state) state.SetIterationTime(0.0);
   state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
@@ -307,6 +320,12 @@ void register_all() {
                                  bm_read_bandwidth, threads)
         ->Iterations(1)
         ->UseManualTime();
+  }
+  for (int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(("EmptyDispatch/threads:" + std::to_string(threads)).c_str(),
+                                 bm_empty_dispatch, threads)
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("Gelu4096/reference_erff", bm_gelu, true)
       ->Unit(benchmark::kMicrosecond);
