@@ -21,7 +21,7 @@ bool uses_correctives(const Rig& rig, const RigDriverOptions& options) {
 
 // Byte offsets of every buffer inside the workspace; one function serves sizing and binding.
 struct WorkspaceLayout {
-  std::size_t shaped_vertices = 0, posed_vertices = 0;
+  std::size_t shaped_vertices = 0, posed_vertices = 0, corrective_offsets = 0;
   std::size_t shaped_joints = 0, frame_joints = 0, local_rotations = 0, transforms = 0;
   std::size_t total = 0;
 
@@ -36,6 +36,7 @@ struct WorkspaceLayout {
     };
     shaped_vertices = take(mesh);
     posed_vertices = take(mesh);
+    corrective_offsets = take(uses_correctives(rig, options) ? mesh : 0);
     shaped_joints = take(motion::kNumJoints * 3 * sizeof(float));
     frame_joints = take(motion::kNumJoints * 3 * sizeof(float));
     local_rotations = take(motion::kNumJoints * 9 * sizeof(float));
@@ -81,6 +82,9 @@ Result<RigDriver> RigDriver::create(const Rig& rig, const RigDriverOptions& opti
   if (options.skin_vertices) {
     driver.shaped_vertices_ = reinterpret_cast<float*>(base + layout.shaped_vertices);
     driver.posed_vertices_ = reinterpret_cast<float*>(base + layout.posed_vertices);
+  }
+  if (uses_correctives(rig, options)) {
+    driver.corrective_offsets_ = reinterpret_cast<float*>(base + layout.corrective_offsets);
   }
   driver.shaped_joints_ = reinterpret_cast<float*>(base + layout.shaped_joints);
   driver.frame_joints_ = reinterpret_cast<float*>(base + layout.frame_joints);
@@ -161,13 +165,15 @@ Status RigDriver::pose(const RigFrame& frame, RigJoints* joints, float* vertices
   const std::size_t mesh_floats = std::size_t{rig_->num_vertices()} * 3;
   std::memcpy(posed_vertices_, shaped_vertices_, mesh_floats * sizeof(float));
   add_blend_shapes(expression, frame.expression, num_expression, posed_vertices_);
-  if (uses_correctives(*rig_, options_)) {
+  if (corrective_offsets_ != nullptr) {
+    std::memset(corrective_offsets_, 0, mesh_floats * sizeof(float));
     for (int n = 0; n < rig_->num_joint_correctives(); ++n) {
       const JointCorrectiveView& corrective = rig_->joint_corrective(n);
       float feature[kCorrectiveFeaturesPerJoint];
       if (!pose_feature(local_rotations_[corrective.joint], feature)) continue;
-      add_joint_corrective(corrective, feature, posed_vertices_);
+      add_joint_corrective(corrective, feature, corrective_offsets_, rig_->num_vertices());
     }
+    add_planar_offsets(corrective_offsets_, rig_->num_vertices(), posed_vertices_);
   }
   motion::skinning_transforms(skeleton, joints->world_rotations, joints->world_positions,
                               transforms_);

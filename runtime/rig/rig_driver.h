@@ -90,10 +90,11 @@ class RigDriver {
   const Rig* rig_ = nullptr;
   RigDriverOptions options_;
   // Workspace views (all inside the caller's buffer).
-  float* shaped_vertices_ = nullptr;  // template + shape blend (V x 3), set by set_shape
-  float* posed_vertices_ = nullptr;   // + expression + correctives, per frame (V x 3)
-  float* shaped_joints_ = nullptr;    // 55 x 3, set by set_shape
-  float* frame_joints_ = nullptr;     // 55 x 3, + expression, per frame
+  float* shaped_vertices_ = nullptr;     // template + shape blend (V x 3), set by set_shape
+  float* posed_vertices_ = nullptr;      // + expression + correctives, per frame (V x 3)
+  float* corrective_offsets_ = nullptr;  // planar (3, V) pose-corrective offsets, per frame
+  float* shaped_joints_ = nullptr;       // 55 x 3, set by set_shape
+  float* frame_joints_ = nullptr;        // 55 x 3, + expression, per frame
   float (*local_rotations_)[9] = nullptr;
   float (*transforms_)[16] = nullptr;
 };

@@ -1,6 +1,7 @@
 // Per-frame kernels of the rig (see skinning_kernels.h). The loops are written for the
 // auto-vectoriser: corrective values are read front to back in blocks of 16 vertices, SIMD
-// across the vertices of a block, and scattered into the mesh once per block.
+// across the vertices of a block, and added into planar (x, y, z) offsets, as whole vectors
+// when a block's vertices are consecutive.
 #include "runtime/rig/skinning_kernels.h"
 
 #include "runtime/rig/half.h"
@@ -41,9 +42,18 @@ inline float load_value(const std::uint16_t* values, std::uint32_t i) {
 
 // One joint's correctives: per block of 16 vertices, 27 rows of 16 values, in file order. The
 // lane loops have a constant trip count, so they become whole SIMD registers.
+// True when a full block's 16 support vertices are consecutive (the support is strictly
+// increasing, so first and last tell): then its offsets are added as whole vectors.
+inline bool block_is_consecutive(const std::uint32_t* support, std::uint32_t first,
+                                 std::uint32_t count) {
+  return count == kCorrectiveBlock &&
+         support[first + kCorrectiveBlock - 1] - support[first] == kCorrectiveBlock - 1;
+}
+
 template <typename Value>
 inline void corrective_blocks(const JointCorrectiveView& view, const Value* __restrict values,
-                              const float* feature, float* __restrict vertices) {
+                              const float* feature, float* __restrict offsets,
+                              std::uint32_t num_vertices) {
   const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
   for (std::uint32_t b = 0; b < blocks; ++b) {
     const Value* __restrict block =
@@ -63,23 +73,33 @@ inline void corrective_blocks(const JointCorrectiveView& view, const Value* __re
     const std::uint32_t first = b * kCorrectiveBlock;
     const std::uint32_t left = view.num_vertices - first;
     const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    if (block_is_consecutive(view.vertices, first, count)) {
+      const std::uint32_t start = view.vertices[first];
+      for (int c = 0; c < 3; ++c) {
+        float* __restrict row = offsets + static_cast<std::size_t>(c) * num_vertices + start;
+        for (std::uint32_t lane = 0; lane < kCorrectiveBlock; ++lane) row[lane] += offset[c][lane];
+      }
+      continue;
+    }
     for (std::uint32_t lane = 0; lane < count; ++lane) {
-      float* vertex = vertices + std::size_t{view.vertices[first + lane]} * 3;
-      vertex[0] += offset[0][lane];
-      vertex[1] += offset[1][lane];
-      vertex[2] += offset[2][lane];
+      const std::uint32_t vertex = view.vertices[first + lane];
+      offsets[vertex] += offset[0][lane];
+      offsets[num_vertices + vertex] += offset[1][lane];
+      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
     }
   }
 }
 
 T2MX_RIG_MULTIVERSION
-void corrective_f32(const JointCorrectiveView& view, const float* feature, float* vertices) {
-  corrective_blocks(view, view.values_f32, feature, vertices);
+void corrective_f32(const JointCorrectiveView& view, const float* feature, float* offsets,
+                    std::uint32_t num_vertices) {
+  corrective_blocks(view, view.values_f32, feature, offsets, num_vertices);
 }
 
 T2MX_RIG_MULTIVERSION
-void corrective_f16(const JointCorrectiveView& view, const float* feature, float* vertices) {
-  corrective_blocks(view, view.values_f16, feature, vertices);
+void corrective_f16(const JointCorrectiveView& view, const float* feature, float* offsets,
+                    std::uint32_t num_vertices) {
+  corrective_blocks(view, view.values_f16, feature, offsets, num_vertices);
 }
 
 #if defined(__x86_64__)
@@ -96,13 +116,17 @@ __attribute__((target("avx2,fma,f16c"))) inline __m256 load8(const std::uint16_t
 template <typename Value>
 __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrectiveView& view,
                                                               const Value* values,
-                                                              const float* feature,
-                                                              float* vertices) {
+                                                              const float* feature, float* offsets,
+                                                              std::uint32_t num_vertices) {
   const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
   __m256 weight[kCorrectiveFeaturesPerJoint];
   for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) weight[e] = _mm256_set1_ps(feature[e]);
   for (std::uint32_t b = 0; b < blocks; ++b) {
     const Value* block = values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
+    const std::uint32_t first = b * kCorrectiveBlock;
+    const std::uint32_t left = view.num_vertices - first;
+    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    const bool consecutive = block_is_consecutive(view.vertices, first, count);
     alignas(32) float offset[3][kCorrectiveBlock];
     for (int c = 0; c < 3; ++c) {
       __m256 low = _mm256_setzero_ps(), high = _mm256_setzero_ps();
@@ -111,17 +135,21 @@ __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrect
         low = _mm256_fmadd_ps(weight[e], load8(row), low);
         high = _mm256_fmadd_ps(weight[e], load8(row + 8), high);
       }
-      _mm256_store_ps(offset[c], low);
-      _mm256_store_ps(offset[c] + 8, high);
+      if (consecutive) {
+        float* target = offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[first];
+        _mm256_storeu_ps(target, _mm256_add_ps(_mm256_loadu_ps(target), low));
+        _mm256_storeu_ps(target + 8, _mm256_add_ps(_mm256_loadu_ps(target + 8), high));
+      } else {
+        _mm256_store_ps(offset[c], low);
+        _mm256_store_ps(offset[c] + 8, high);
+      }
     }
-    const std::uint32_t first = b * kCorrectiveBlock;
-    const std::uint32_t left = view.num_vertices - first;
-    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    if (consecutive) continue;
     for (std::uint32_t lane = 0; lane < count; ++lane) {
-      float* vertex = vertices + std::size_t{view.vertices[first + lane]} * 3;
-      vertex[0] += offset[0][lane];
-      vertex[1] += offset[1][lane];
-      vertex[2] += offset[2][lane];
+      const std::uint32_t vertex = view.vertices[first + lane];
+      offsets[vertex] += offset[0][lane];
+      offsets[num_vertices + vertex] += offset[1][lane];
+      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
     }
   }
 }
@@ -172,27 +200,41 @@ bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJ
 }
 
 void add_joint_corrective(const JointCorrectiveView& corrective,
-                          const float feature[kCorrectiveFeaturesPerJoint], float* vertices) {
+                          const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                          std::uint32_t num_vertices) {
 #if defined(__x86_64__)
   if (cpu_has_avx2_f16c()) {
     if (corrective.values_f16 != nullptr) {
-      corrective_avx2(corrective, corrective.values_f16, feature, vertices);
+      corrective_avx2(corrective, corrective.values_f16, feature, offsets, num_vertices);
     } else {
-      corrective_avx2(corrective, corrective.values_f32, feature, vertices);
+      corrective_avx2(corrective, corrective.values_f32, feature, offsets, num_vertices);
     }
     return;
   }
 #endif
-  add_joint_corrective_portable(corrective, feature, vertices);
+  add_joint_corrective_portable(corrective, feature, offsets, num_vertices);
 }
 
 void add_joint_corrective_portable(const JointCorrectiveView& corrective,
-                                   const float feature[kCorrectiveFeaturesPerJoint],
-                                   float* vertices) {
+                                   const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                                   std::uint32_t num_vertices) {
   if (corrective.values_f16 != nullptr) {
-    corrective_f16(corrective, feature, vertices);
+    corrective_f16(corrective, feature, offsets, num_vertices);
   } else {
-    corrective_f32(corrective, feature, vertices);
+    corrective_f32(corrective, feature, offsets, num_vertices);
+  }
+}
+
+T2MX_RIG_MULTIVERSION
+void add_planar_offsets(const float* __restrict offsets, std::uint32_t num_vertices,
+                        float* __restrict vertices) {
+  const float* x = offsets;
+  const float* y = offsets + num_vertices;
+  const float* z = offsets + 2 * std::size_t{num_vertices};
+  for (std::uint32_t v = 0; v < num_vertices; ++v) {
+    vertices[v * 3 + 0] += x[v];
+    vertices[v * 3 + 1] += y[v];
+    vertices[v * 3 + 2] += z[v];
   }
 }
 

@@ -21,15 +21,19 @@ void add_blend_shapes(const BlendShapeView& basis, const float* coefficients,
 // Returns false when R is exactly the identity (the corrective adds nothing).
 bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJoint]);
 
-// vertices[support[i]][c] += sum_e value[c][e][i] * feature[e] for one joint's correctives,
-// reading its blocked values once, front to back.
+// offsets[c][support[i]] += sum_e value[c][e][i] * feature[e] for one joint's correctives,
+// reading its blocked values once, front to back. `offsets` is planar (3, num_vertices): x of
+// every vertex, then y, then z, so blocks of consecutive vertices add as whole SIMD vectors.
 void add_joint_corrective(const JointCorrectiveView& corrective,
-                          const float feature[kCorrectiveFeaturesPerJoint], float* vertices);
+                          const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                          std::uint32_t num_vertices);
 // The same with the portable loops only (what add_joint_corrective runs where no x86 AVX2/F16C
 // path applies); exposed so the tests can hold the fast path to it.
 void add_joint_corrective_portable(const JointCorrectiveView& corrective,
-                                   const float feature[kCorrectiveFeaturesPerJoint],
-                                   float* vertices);
+                                   const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                                   std::uint32_t num_vertices);
+// vertices[v][c] += offsets[c][v] (planar offsets into the (V, 3) mesh).
+void add_planar_offsets(const float* offsets, std::uint32_t num_vertices, float* vertices);
 
 // out[v] = (sum_j w_vj A_j) [rest[v]; 1] for every vertex: `transforms` are the 55 row-major
 // 4x4 skinning transforms (motion::skinning_transforms), weights the rig's CSR skin weights.

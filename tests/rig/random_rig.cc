@@ -80,7 +80,7 @@ RandomRig make_random_rig(const RandomRigOptions& options) {
     posedirs.assign(static_cast<std::size_t>(V) * 3 * kPoseFeatures, 0.0f);
     for (int v = 0; v < V; ++v) {
       for (int j = 1; j < kJoints; ++j) {
-        if (weights[v * kJoints + j] == 0.0f) continue;
+        if (!options.dense_correctives && weights[v * kJoints + j] == 0.0f) continue;
         for (int c = 0; c < 3; ++c) {
           for (int e = 0; e < 9; ++e) {
             posedirs[(v * 3 + c) * kPoseFeatures + (j - 1) * 9 + e] = 0.02f * unit(rng);

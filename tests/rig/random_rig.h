@@ -19,6 +19,9 @@ struct RandomRigOptions {
   int num_expression = 4;
   bool with_correctives = true;
   bool correctives_fp16 = false;
+  // Correctives on every vertex for every joint (as a dense SMPL-X posedirs), instead of only
+  // where the vertex is skinned to the joint.
+  bool dense_correctives = false;
   unsigned seed = 7;
 };
 

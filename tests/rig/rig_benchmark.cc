@@ -206,6 +206,24 @@ BENCHMARK(BM_RigDriverSkinned)
     ->Arg(static_cast<int>(Correctives::kLocalFp16))
     ->Unit(benchmark::kMillisecond);
 
+// Memory bandwidth in the same run, for the corrective GB/s above: a vectorised sum over 64 MB
+// (more than any cache), 8 independent accumulators.
+void BM_SequentialRead64MB(benchmark::State& state) {
+  const std::size_t count = (64u << 20) / sizeof(float);
+  AlignedBuffer buffer(count * sizeof(float));
+  auto* values = reinterpret_cast<float*>(buffer.data);
+  for (std::size_t i = 0; i < count; ++i) values[i] = static_cast<float>(i % 7);
+  for (auto _ : state) {
+    float sums[64] = {};
+    for (std::size_t i = 0; i < count; i += 64) {
+      for (int k = 0; k < 64; ++k) sums[k] += values[i + k];
+    }
+    benchmark::DoNotOptimize(sums);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * count * sizeof(float));
+}
+BENCHMARK(BM_SequentialRead64MB)->Unit(benchmark::kMillisecond);
+
 // A skinned frame of the rig file named by T2MX_BENCHMARK_RIG.
 void BM_RigFileSkinned(benchmark::State& state, const char* path, bool use_correctives) {
   Fixture fixture(path, use_correctives);

@@ -95,6 +95,25 @@ TEST(RigDriver, MatchesDoublePrecisionReferenceForRandomPosesShapesAndExpression
   }
 }
 
+TEST(RigDriver, MatchesTheReferenceWithDenseCorrectivesInBothValueTypes) {
+  for (const bool fp16 : {false, true}) {
+    RandomRigOptions options;
+    options.num_vertices = 200;
+    options.dense_correctives = true;
+    options.correctives_fp16 = fp16;
+    testing::RandomRig random = testing::make_random_rig(options);
+    if (fp16) testing::round_posedirs_to_half(&random.dense);
+    testing::LoadedRig loaded = testing::load_rig(random.source);
+    ASSERT_NE(loaded.rig, nullptr);
+    ASSERT_EQ(loaded.rig->joint_corrective(0).num_vertices, 200u);
+    DriverWithWorkspace subject = make_driver(*loaded.rig);
+    double joint_error = 0.0, vertex_error = 0.0;
+    compare_with_reference(random.dense, subject, 9, &joint_error, &vertex_error);
+    EXPECT_LT(joint_error, kToleranceMetres) << "fp16 " << fp16;
+    EXPECT_LT(vertex_error, kToleranceMetres) << "fp16 " << fp16;
+  }
+}
+
 TEST(RigDriver, Fp16CorrectivesMatchTheirRoundedValuesAndStayCloseToFp32) {
   RandomRigOptions options;
   options.correctives_fp16 = true;
@@ -253,18 +272,20 @@ namespace t2mx::rig {
 namespace {
 
 TEST(SkinningKernels, FastCorrectivePathMatchesThePortableLoops) {
-  for (const bool fp16 : {false, true}) {
+  for (const int variant : {0, 1, 2, 3}) {
+    const bool fp16 = variant % 2 == 1;
     testing::RandomRigOptions options;
     options.num_vertices = 100;  // supports of every size, partial last blocks included
     options.correctives_fp16 = fp16;
+    options.dense_correctives = variant >= 2;  // consecutive blocks: the vector-add path
     const testing::RandomRig random = testing::make_random_rig(options);
     testing::LoadedRig loaded = testing::load_rig(random.source);
     ASSERT_NE(loaded.rig, nullptr);
     const float feature[9] = {0.3f, -0.2f, 0.1f, 0.05f, -0.4f, 0.2f, -0.1f, 0.15f, -0.25f};
     std::vector<float> fast(300, 0.0f), portable(300, 0.0f);
     for (int n = 0; n < loaded.rig->num_joint_correctives(); ++n) {
-      add_joint_corrective(loaded.rig->joint_corrective(n), feature, fast.data());
-      add_joint_corrective_portable(loaded.rig->joint_corrective(n), feature, portable.data());
+      add_joint_corrective(loaded.rig->joint_corrective(n), feature, fast.data(), 100);
+      add_joint_corrective_portable(loaded.rig->joint_corrective(n), feature, portable.data(), 100);
     }
     float largest = 0.0f;
     for (std::size_t i = 0; i < fast.size(); ++i) {
