@@ -205,9 +205,12 @@ void bm_sequence_interleaved(benchmark::State& state, int threads) {
     double seconds = 0.0;
     std::uint64_t dispatches = 0;
   };
+  // avx2: the fallback for x86 CPUs without VNNI, measured here beside the best.
   Variant variants[] = {{"xnnpack_static_i8", Int8Backend::kXnnpack, Mode::kStaticInt8},
                         {"own_static_i8", own, Mode::kStaticInt8},
-                        {"own_dynamic_f32", own, Mode::kDynamicFp32}};
+                        {"own_dynamic_f32", own, Mode::kDynamicFp32},
+                        {"avx2_static_i8", Int8Backend::kAvx2, Mode::kStaticInt8}};
+  constexpr std::size_t kVariants = sizeof(variants) / sizeof(variants[0]);
   for (Variant& v : variants) {
     v.ops = sequence_ops(state, v.backend, v.mode);
     if (v.ops == nullptr) return;
@@ -218,8 +221,8 @@ void bm_sequence_interleaved(benchmark::State& state, int threads) {
   std::size_t round = 0;
   for (auto _ : state) {
     probe_seconds += read_pass_seconds(g_probe, kProbeBytes, pool);
-    for (std::size_t k = 0; k < 3; ++k) {
-      Variant& v = variants[(round + k) % 3];
+    for (std::size_t k = 0; k < kVariants; ++k) {
+      Variant& v = variants[(round + k) % kVariants];
       const std::uint64_t before = pool.dispatch_count();
       const std::int64_t start = platform::monotonic_ns();
       for (const LinearInt8& op : *v.ops) {
