@@ -9,7 +9,7 @@ t2mx_warnings(t2mx_data_fixtures)
 
 t2mx_add_test(data_test
   SOURCES readers_test.cc preprocess_test.cc packed_test.cc
-  LIBS t2mx_data_fixtures t2mx_data
+  LIBS t2mx_data_fixtures t2mx_data t2mx_export_rig
   HOST_ONLY)
 
 t2mx_add_test(data_cli_test

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "runtime/export/motion_export.h"
 #include "runtime/export/npy.h"
 #include "runtime/export/npz.h"
+#include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/humanml3d.h"
 #include "runtime/motion/resample.h"
@@ -307,6 +309,34 @@ TEST(BvhReader, MixamoBonesPointWhereTheBvhBonesPointDespiteHandOffsets) {
       const float cosine =
           (ours[0] * theirs[0] + ours[1] * theirs[1] + ours[2] * theirs[2]) / (no * nt);
       EXPECT_GT(cosine, 1.0f - 1e-5f) << "frame " << f << " joint " << motion::kSmplxJointNames[j];
+    }
+  }
+}
+
+TEST(SmplxFiles, T2mxNpzAndSmplxNamedBvhFromRuntimeExportAreRead) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(15, 30.0f, 12);
+  Result<exporter::NpzArchive> npz = exporter::make_t2mx_motion_npz(motion);
+  ASSERT_TRUE(npz.ok());
+  ASSERT_TRUE(exporter::write_npz_file(dir.file("own/a.npz").c_str(), npz.value(),
+                                       exporter::NpzCompression::kStored)
+                  .is_ok());
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  Result<exporter::ExportAnimation> animation = exporter::animation_from_sequence(motion);
+  ASSERT_TRUE(animation.ok());
+  Result<exporter::BvhMotion> bvh =
+      exporter::make_bvh_motion(exporter::skeleton_from_rest(skeleton), animation.value());
+  ASSERT_TRUE(bvh.ok());
+  ASSERT_TRUE(exporter::write_bvh_file(dir.file("own/b.bvh").c_str(), bvh.value()).is_ok());
+  const std::vector<MotionSample> samples = read_all(dir.path(), SourceFormat::kAuto, skeleton);
+  ASSERT_EQ(samples.size(), 2u);
+  for (const MotionSample& s : samples) {
+    EXPECT_EQ(s.modalities.body, true);
+    ASSERT_EQ(s.smplx.frames.size(), 15u) << s.id;
+    for (size_t f = 0; f < 15; ++f) {
+      // The BVH keeps 6 decimals of degrees; the npz is exact.
+      expect_frames_near(s.smplx.frames[f], motion.frames[f], s.id == "own/a" ? 1e-6f : 1e-4f,
+                         s.id == "own/a" ? 50 : 0);
     }
   }
 }

@@ -49,9 +49,9 @@ struct SourceScan {
 Result<SourceScan> scan_source(const std::string& src, SourceFormat format);
 
 // Reads one item into samples (at the source's own frame rate; the import resamples). With
-// kAuto: .bvh -> BVH; .npz -> face when is_face_archive, else AMASS; .npy -> Motion-X when it
-// has 322 columns. Texts come from find_text_file (HumanML3D: its texts/ folder).
-// Errors name the file and why (the import skips it and goes on).
+// kAuto: .bvh -> BVH; .npz -> t2mx's own SMPL-X motion npz when it has a `format` key, face
+// when is_face_archive, else AMASS; .npy -> Motion-X. Texts come from find_text_file (HumanML3D:
+// its texts/ folder). Errors name the file and why (the import skips it and goes on).
 Status read_source_item(const SourceScan& scan, const SourceItem& item,
                         const ReaderContext& context, std::vector<MotionSample>* out);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/rotation.h"
 #include "training/data/readers/mixamo_joint_map.h"
 #include "training/data/readers/modality_detection.h"
@@ -156,9 +157,15 @@ Status read_bvh_file(const std::string& path, const std::string& id,
   T2MX_ASSIGN_OR_RETURN(exporter::BvhMotion bvh, exporter::read_bvh_file(path.c_str()));
   MotionSample sample;
   bool hands = false;
-  Status converted = bvh_to_smplx(bvh, *context.canonical, path, &sample.smplx, &hands);
-  if (!converted.is_ok()) {
-    return Status::error(StatusCode::kInvalidFile, "%s", converted.message());
+  if (bvh.find_joint(motion::kSmplxJointNames[0]) >= 0) {
+    // SMPL-X joint names (t2mx's own BVH export): runtime/export reads those, in metres.
+    T2MX_ASSIGN_OR_RETURN(sample.smplx, exporter::smplx_from_bvh(bvh, 1.0f, path.c_str()));
+    hands = true;
+  } else {
+    Status converted = bvh_to_smplx(bvh, *context.canonical, path, &sample.smplx, &hands);
+    if (!converted.is_ok()) {
+      return Status::error(StatusCode::kInvalidFile, "%s", converted.message());
+    }
   }
   sample.id = id;
   sample.source = context.source;

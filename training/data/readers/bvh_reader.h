@@ -6,6 +6,8 @@
 // where the BVH's hips are; the BVH is taken as Y up. Modalities: the body (the
 // mapped body joints must all exist), hands when all 30 finger joints exist and move.
 // Samples keep the file's frame rate (1 / Frame Time); the import resamples to 30 fps.
+// A BVH that names the SMPL-X joints themselves (t2mx's own export; "pelvis" present) is read
+// by runtime/export's smplx_from_bvh instead (metres, no correction needed).
 #pragma once
 
 #include <string>
