@@ -27,10 +27,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
     x86/gelu_avx2.cc
     x86/int8_gemm_avx2.cc
     x86/int8_gemm_avx512vnni.cc
+    x86/layer_norm_avx2.cc
     x86/quantize_rows_avx2.cc
     x86/softmax_avx2.cc)
   set_source_files_properties(x86/attention_step_avx2.cc x86/gelu_avx2.cc x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
-    x86/softmax_avx2.cc
+    x86/softmax_avx2.cc x86/layer_norm_avx2.cc
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*).
   set_source_files_properties(x86/int8_gemm_avx512vnni.cc
@@ -41,6 +42,7 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
     arm/attention_step_neon.cc
     arm/gelu_neon.cc
     arm/int8_gemm_neon_dotprod.cc
+    arm/layer_norm_neon.cc
     arm/quantize_rows_neon.cc
     arm/softmax_neon.cc)
   set_source_files_properties(arm/int8_gemm_neon_dotprod.cc

@@ -5,6 +5,7 @@
 
 #include "runtime/kernels/cpu_features.h"
 #include "runtime/kernels/reference/activations.h"
+#include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/quantize_rows.h"
 #include "runtime/kernels/reference/softmax.h"
 
@@ -19,6 +20,7 @@ void int8_gemm_avx512vnni(const PackedInt8Gemm&, const GemmRowSource&, const Gem
                           int, int);
 void quantize_rows_avx2(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_avx2(const float* x, int count, float* y);
+void layer_norm_avx2(const float*, int, int, const float*, const float*, float, float*);
 void softmax_rows_avx2(const float* x, int rows, int cols, float* y);
 void attention_step_avx2(const AttentionStepShape&, const float*, const float*, const float*,
                          float*, float*);
@@ -29,6 +31,7 @@ void int8_gemm_neon_dotprod(const PackedInt8Gemm&, const GemmRowSource&, const G
                             int, int, int);
 void quantize_rows_neon(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 void gelu_erf_neon(const float* x, int count, float* y);
+void layer_norm_neon(const float*, int, int, const float*, const float*, float, float*);
 void softmax_rows_neon(const float* x, int rows, int cols, float* y);
 void attention_step_neon(const AttentionStepShape&, const float*, const float*, const float*,
                          float*, float*);
@@ -150,6 +153,15 @@ SoftmaxKernel softmax_kernel() {
   return &arm::softmax_rows_neon;
 #endif
   return &reference::softmax;
+}
+
+LayerNormKernel layer_norm_kernel() {
+#if defined(__x86_64__)
+  if (cpu_features().avx2) return &x86::layer_norm_avx2;
+#elif defined(__aarch64__)
+  return &arm::layer_norm_neon;
+#endif
+  return &reference::layer_norm;
 }
 
 }  // namespace t2mx::kernels

@@ -62,4 +62,9 @@ AttentionStepKernel attention_step_kernel();
 using SoftmaxKernel = void (*)(const float* x, int rows, int cols, float* y);
 SoftmaxKernel softmax_kernel();
 
+// Layer norm (reference/layer_norm.h; float-rounding agreement), the fastest available.
+using LayerNormKernel = void (*)(const float* x, int rows, int cols, const float* gamma,
+                                 const float* beta, float eps, float* y);
+LayerNormKernel layer_norm_kernel();
+
 }  // namespace t2mx::kernels

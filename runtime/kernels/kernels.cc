@@ -1,6 +1,6 @@
 // Argument checks and dispatch of the fp32 / helper kernels (see kernels.h). quantize_rows,
-// GELU (erf), softmax and the attention step have SIMD versions; the others run the reference loops
-// (a small part of a step next to the int8 layers).
+// GELU (erf), softmax, layer norm and the attention step have SIMD versions; the others run the
+// reference loops (a small part of a step next to the int8 layers).
 #include "runtime/kernels/kernels.h"
 
 #include "runtime/kernels/dispatch.h"
@@ -63,7 +63,7 @@ Status layer_norm(const float* x, int rows, int cols, const float* gamma, const 
   T2MX_RETURN_IF_ERROR(check_positive("layer_norm", "cols", cols));
   if (!(eps > 0.0f))
     return Status::error(StatusCode::kInvalidArgument, "layer_norm: eps = %g must be > 0", eps);
-  reference::layer_norm(x, rows, cols, gamma, beta, eps, y);
+  layer_norm_kernel()(x, rows, cols, gamma, beta, eps, y);
   return Status::ok();
 }
 

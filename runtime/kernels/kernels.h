@@ -17,7 +17,8 @@ namespace t2mx::kernels {
 // q [rows][cols] in [-127, 127], scales [rows] = absmax / 127.
 Status quantize_rows(const float* x, int rows, int cols, std::int8_t* q, float* scales);
 
-// reference/layer_norm.h. eps > 0 (PyTorch default 1e-5).
+// reference/layer_norm.h. eps > 0 (PyTorch default 1e-5). In place allowed. SIMD where the
+// CPU has it: same result to float rounding.
 Status layer_norm(const float* x, int rows, int cols, const float* gamma, const float* beta,
                   float eps, float* y);
 

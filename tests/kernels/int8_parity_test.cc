@@ -17,6 +17,7 @@
 #include "runtime/kernels/linear_int8.h"
 #include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/attention_step.h"
+#include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/linear_int8.h"
 #include "runtime/kernels/reference/quantize_rows.h"
 #include "runtime/kernels/reference/softmax.h"
@@ -267,6 +268,28 @@ TEST(GeluParity, DispatchedErfGeluMatchesReferenceClosely) {
   reference::gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, expected.data());
   for (std::size_t i = 0; i < x.size(); ++i) {
     ASSERT_NEAR(y[i], expected[i], 1e-6f * (1.0f + std::fabs(x[i]))) << "x = " << x[i];
+  }
+}
+
+TEST(LayerNormParity, DispatchedKernelMatchesReferenceToFloatRounding) {
+  std::mt19937 rng(9);
+  std::normal_distribution<float> value(3.0f, 2.0f);
+  for (int cols : {1, 7, 8, 33, 1024}) {
+    const int rows = 3;
+    std::vector<float> x(static_cast<std::size_t>(rows) * cols), gamma(cols), beta(cols);
+    for (auto& e : x) e = value(rng);
+    for (int i = 0; i < cols; ++i) {
+      gamma[i] = 0.5f + 0.01f * i;
+      beta[i] = -0.25f + 0.001f * i;
+    }
+    std::vector<float> y(x.size()), expected(x.size());
+    ASSERT_TRUE(
+        layer_norm(x.data(), rows, cols, gamma.data(), beta.data(), 1e-5f, y.data()).is_ok());
+    reference::layer_norm(x.data(), rows, cols, gamma.data(), beta.data(), 1e-5f, expected.data());
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      ASSERT_NEAR(y[i], expected[i], 1e-5f * (1.0f + std::fabs(expected[i])))
+          << "cols " << cols << " at " << i;
+    }
   }
 }
 

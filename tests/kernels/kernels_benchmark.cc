@@ -28,6 +28,7 @@
 #include "runtime/kernels/linear_int8.h"
 #include "runtime/kernels/reference/activations.h"
 #include "runtime/kernels/reference/attention_step.h"
+#include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/softmax.h"
 #include "tests/kernels/read_bandwidth.h"
 
@@ -307,6 +308,20 @@ void bm_empty_dispatch(benchmark::State& state, int threads) {
   benchmark::DoNotOptimize(sink.load());
 }
 
+// Layer norm of one token's residual stream (1024).
+void bm_layer_norm(benchmark::State& state, bool reference_only) {
+  std::vector<float> x(1024), y(1024), gamma(1024, 1.0f), beta(1024, 0.0f);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(i % 29) * 0.2f - 2.0f;
+  for (auto _ : state) {
+    if (reference_only) {
+      reference::layer_norm(x.data(), 1, 1024, gamma.data(), beta.data(), 1e-5f, y.data());
+    } else if (!layer_norm(x.data(), 1, 1024, gamma.data(), beta.data(), 1e-5f, y.data()).is_ok()) {
+      state.SkipWithError("layer_norm failed");
+    }
+    benchmark::ClobberMemory();
+  }
+}
+
 void bm_read_bandwidth(benchmark::State& state, int threads) {
   for (auto _ : state) state.SetIterationTime(0.0);
   state.counters["read_GBps"] = g_read_bandwidth[threads] * 1e-9;
@@ -333,6 +348,10 @@ void register_all() {
   benchmark::RegisterBenchmark("Gelu4096/reference_erff", bm_gelu, true)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Gelu4096/dispatched", bm_gelu, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("LayerNorm1024/reference", bm_layer_norm, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("LayerNorm1024/dispatched", bm_layer_norm, false)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Softmax3x513/reference", bm_softmax, true)
       ->Unit(benchmark::kMicrosecond);
