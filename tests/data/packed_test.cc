@@ -169,6 +169,32 @@ TEST(PackedDataset, SameSamplesAndSeedGiveTheSameBytes) {
   EXPECT_EQ(ba, bb);
 }
 
+TEST(PackedDataset, HumanMl3dMirrorsShareTheirOriginalsSplit) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const MotionSample base = source_samples(skeleton).back();  // a HumanML3D body sample
+  std::vector<MotionSample> samples;
+  for (int i = 0; i < 20; ++i) {
+    MotionSample a = base;
+    a.split = Split::kUnassigned;
+    a.id = "0000" + std::to_string(10 + i);
+    MotionSample m = a;
+    m.id = "M" + a.id;
+    m.mirrored = true;
+    samples.push_back(a);
+    samples.push_back(m);
+  }
+  ASSERT_TRUE(write_packed(dir.file("h"), samples, skeleton, 3).is_ok());
+  Result<PackedDataset> d = PackedDataset::open(dir.file("h"));
+  ASSERT_TRUE(d.ok());
+  int train = 0;
+  for (size_t i = 0; i < samples.size(); i += 2) {
+    EXPECT_EQ(d->sample(i).split, d->sample(i + 1).split) << samples[i].id;
+    train += d->sample(i).split == Split::kTrain;
+  }
+  EXPECT_EQ(train, 16);  // 80 % of the 20 motions
+}
+
 std::vector<std::uint8_t> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), {});

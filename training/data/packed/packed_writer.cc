@@ -165,7 +165,14 @@ Status PackedDatasetWriter::add(const MotionSample& sample) {
     labels_.push_back(lr);
   }
   records_.push_back(r);
-  split_keys_.push_back(source + "/" + id);
+  // The split groups a motion with its mirror (split.h): ours end in "#mirror"; HumanML3D's own
+  // mirrors are named "M<original>".
+  if (sample.form == MotionForm::kHumanMl3dBody && sample.mirrored && id.size() > 1 &&
+      id[0] == 'M') {
+    split_keys_.push_back(source + "/" + id.substr(1));
+  } else {
+    split_keys_.push_back(source + "/" + id);
+  }
   return Status::ok();
 }
 
