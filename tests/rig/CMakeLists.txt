@@ -19,3 +19,13 @@ endif()
 t2mx_add_benchmark(rig_benchmark
   SOURCES rig_benchmark.cc
   LIBS t2mx_rig_builder)
+
+# The converter commands end to end: runs the t2mx-convert program, so host builds only.
+if(TARGET t2mx-convert AND TARGET t2mx_rig_convert AND NOT CMAKE_CROSSCOMPILING)
+  t2mx_add_test(rig_convert_cli_test
+    SOURCES convert_cli_test.cc
+    LIBS t2mx_rig_test_support t2mx_export)
+  add_dependencies(rig_convert_cli_test t2mx-convert)
+  target_compile_definitions(rig_convert_cli_test
+    PRIVATE T2MX_CONVERT_PROGRAM="$<TARGET_FILE:t2mx-convert>")
+endif()

@@ -1,0 +1,101 @@
+// The `t2mx-convert rig` and `standin-rig` commands end to end (host builds only: the test runs
+// the converter program): a test-written SMPL-X npz converts to a rig the runtime loads; a
+// corrupt one fails with exit status 1 and a message naming the key; bad usage exits 2.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <cstdio>
+#include <string>
+
+#include "runtime/export/npz.h"
+#include "runtime/rig/rig.h"
+#include "tests/rig/random_rig.h"
+
+namespace t2mx::rig {
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CommandRun run_converter(const std::string& arguments) {
+  CommandRun run;
+  const std::string command = std::string(T2MX_CONVERT_PROGRAM) + " " + arguments + " 2>&1";
+  std::FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) run.output += buffer;
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+// A small SMPL-X-shaped archive (real keys and ranks; 60 vertices).
+exporter::NpzArchive small_smplx_archive() {
+  testing::RandomRigOptions options;
+  options.num_vertices = 60;
+  options.num_shape = 300;
+  options.num_expression = 100;
+  const testing::RandomRig random = testing::make_random_rig(options);
+  const testing::DenseRig& d = random.dense;
+  auto floats = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+  exporter::NpzArchive archive;
+  archive.set("v_template", exporter::make_float64_array({60, 3}, d.template_vertices));
+  archive.set("shapedirs", exporter::make_float32_array({60, 3, 400}, floats(d.shapedirs)));
+  archive.set("posedirs", exporter::make_float32_array({60, 3, 486}, floats(d.posedirs)));
+  archive.set("J_regressor", exporter::make_float32_array({55, 60}, floats(d.joint_regressor)));
+  archive.set("weights", exporter::make_float32_array({60, 55}, floats(d.weights)));
+  std::vector<std::int64_t> tree(110);
+  for (int j = 0; j < 55; ++j) {
+    tree[j] = j == 0 ? -1 : motion::kSmplxParents[j];
+    tree[55 + j] = j;
+  }
+  archive.set("kintree_table", exporter::make_int64_array({2, 55}, tree));
+  archive.set("f", exporter::make_int32_array({1, 3}, {0, 1, 2}));
+  return archive;
+}
+
+TEST(ConvertCommand, RigConvertsAnSmplxArchiveTheRuntimeLoads) {
+  const std::string npz = ::testing::TempDir() + "/convert_cli_test.npz";
+  const std::string rig = ::testing::TempDir() + "/convert_cli_test.t2mxrig";
+  ASSERT_TRUE(exporter::write_npz_file(npz.c_str(), small_smplx_archive(),
+                                       exporter::NpzCompression::kDeflate)
+                  .is_ok());
+  const CommandRun run = run_converter("rig " + npz + " -o " + rig + " --expression 50 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("\"expression\": 50"), std::string::npos) << run.output;
+  Result<Rig> loaded = Rig::open(rig.c_str());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded->num_vertices(), 60u);
+  EXPECT_EQ(loaded->shape().num_components, 300u);
+  EXPECT_EQ(loaded->expression().num_components, 50u);
+  EXPECT_TRUE(loaded->correctives_are_fp16());
+}
+
+TEST(ConvertCommand, RigNamesTheKeyOfACorruptArchive) {
+  exporter::NpzArchive archive = small_smplx_archive();
+  archive.set("weights", exporter::make_float32_array({60, 54}, std::vector<float>(60 * 54)));
+  const std::string npz = ::testing::TempDir() + "/convert_cli_test_bad.npz";
+  ASSERT_TRUE(
+      exporter::write_npz_file(npz.c_str(), archive, exporter::NpzCompression::kStored).is_ok());
+  const CommandRun run =
+      run_converter("rig " + npz + " -o " + ::testing::TempDir() + "/bad.t2mxrig");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("key 'weights' has shape (60, 54)"), std::string::npos) << run.output;
+  EXPECT_EQ(run_converter("rig").exit_code, 2);
+  EXPECT_EQ(run_converter("rig " + npz + " -o x --posedirs fp8").exit_code, 2);
+  EXPECT_EQ(run_converter("rig --help").exit_code, 0);
+}
+
+TEST(ConvertCommand, StandinRigWritesTheShippedRig) {
+  const std::string rig = ::testing::TempDir() + "/convert_cli_standin.t2mxrig";
+  const CommandRun run = run_converter("standin-rig -o " + rig);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  Result<Rig> loaded = Rig::open(rig.c_str());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded->expression().num_components, 5u);
+}
+
+}  // namespace
+}  // namespace t2mx::rig
