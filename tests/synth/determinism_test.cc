@@ -79,7 +79,7 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
   write.chunk = 16;  // several chunks, so the pipeline is exercised
   write.threads = 1;
   write.path = temp_path("one.t2mxdata");
-  ASSERT_TRUE(write_synth_dataset(options, write).ok());
+  ASSERT_TRUE(write_synth_dataset(options, write).is_ok());
   SynthWriteOptions parallel = write;
   parallel.threads = 3;
   parallel.path = temp_path("three.t2mxdata");
@@ -89,7 +89,7 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
     EXPECT_EQ(total, 40);
     EXPECT_LE(done, total);
   };
-  ASSERT_TRUE(write_synth_dataset(options, parallel).ok());
+  ASSERT_TRUE(write_synth_dataset(options, parallel).is_ok());
   EXPECT_EQ(progress_calls, 3);
   const std::string a = read_all(write.path), b = read_all(parallel.path);
   EXPECT_GT(a.size(), 1000u);
@@ -127,6 +127,20 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
     std::remove(p.c_str());
     std::remove((p + ".labels.jsonl").c_str());
   }
+}
+
+TEST(SynthWriter, UnwritablePathIsAnIoErrorNamingIt) {
+  SynthOptions options;
+  SynthWriteOptions write;
+  write.count = 3;
+  write.path = temp_path("missing_dir") + "/out.t2mxdata";
+  const Status status = write_synth_dataset(options, write);
+  EXPECT_EQ(status.code(), StatusCode::kIoError);
+  EXPECT_NE(std::string(status.message()).find("missing_dir"), std::string::npos)
+      << status.message();
+  write.path = temp_path("negative.t2mxdata");
+  write.count = -1;
+  EXPECT_EQ(write_synth_dataset(options, write).code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(SynthSubsets, EachSubsetCarriesExactlyItsModalities) {
     for (const SynthSample& s : of_subset(subset, 200)) {
       ASSERT_EQ(s.subset, subset);
       const data::MotionSample m = to_motion_sample(s);
-      EXPECT_TRUE(data::validate_sample(m).ok())
+      EXPECT_TRUE(data::validate_sample(m).is_ok())
           << s.id << ": " << data::validate_sample(m).message();
       EXPECT_EQ(m.modalities.body, spec.body);
       EXPECT_EQ(m.modalities.hand, spec.hand);

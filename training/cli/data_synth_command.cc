@@ -124,7 +124,7 @@ int run_data_synth(int argc, char** argv) {
   const Status status = synth::write_synth_dataset(options, write);
   const double seconds = (platform::monotonic_ns() - start) * 1e-9;
   bar.finish();
-  if (!status.ok()) {
+  if (!status.is_ok()) {
     std::fprintf(stderr, "t2mx-train data synth: %s\n", status.message());
     return 1;
   }

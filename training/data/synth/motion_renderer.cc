@@ -13,8 +13,6 @@
 namespace t2mx::synth {
 namespace {
 
-using motion::kNumJoints;
-
 constexpr int kBodyJoints = 22;
 constexpr float kHandRamp = 0.2f;
 constexpr float kFaceRamp = 0.3f;
@@ -155,7 +153,6 @@ RenderedMotion render_plan(const SynthPlan& plan, bool body, bool hand, bool fac
       }
     }
   }
-  (void)kNumJoints;
   return out;
 }
 

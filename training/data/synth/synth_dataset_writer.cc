@@ -93,13 +93,13 @@ Status write_synth_dataset(const SynthOptions& options, const SynthWriteOptions&
     for (const SynthSample& s : current) {
       added = writer->add(to_motion_sample(s));
       const std::string line = labels_json_line(s) + "\n";
-      if (added.ok() && std::fwrite(line.data(), 1, line.size(), labels) != line.size()) {
+      if (added.is_ok() && std::fwrite(line.data(), 1, line.size(), labels) != line.size()) {
         added = Status::error(StatusCode::kIoError, "cannot write %s", labels_temp.c_str());
       }
-      if (!added.ok()) break;
+      if (!added.is_ok()) break;
     }
     if (producer.joinable()) producer.join();
-    if (!added.ok()) {
+    if (!added.is_ok()) {
       std::fclose(labels);
       std::remove(labels_temp.c_str());
       return added;
@@ -112,7 +112,7 @@ Status write_synth_dataset(const SynthOptions& options, const SynthWriteOptions&
     return Status::error(StatusCode::kIoError, "cannot write %s", labels_temp.c_str());
   }
   Status finished = writer->finish(options.seed);
-  if (!finished.ok()) {
+  if (!finished.is_ok()) {
     std::remove(labels_temp.c_str());
     return finished;
   }
