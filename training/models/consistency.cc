@@ -42,9 +42,10 @@ torch::Tensor extractor_input(const ConsistencyConfig& config, const torch::Tens
   torch::Tensor token =
       config.one_hot == ConsistencyOneHot::kGroundTruth ? targets : logits.detach().argmax(-1);
   const torch::Tensor present = (targets != pad).unsqueeze(-1).to(logits.dtype());
-  const torch::Tensor one_hot =
-      F::one_hot(token.clamp(0, classes - 1), classes).to(logits.dtype()) * present;
-  return torch::cat({one_hot, probabilities}, -1);
+  const torch::Tensor one_hot = F::one_hot(token.clamp(0, classes - 1), classes).to(logits.dtype());
+  // PAD positions read zeros: the bidirectional GRU would otherwise carry their (meaningless)
+  // probabilities, and gradient, into the valid positions.
+  return torch::cat({one_hot, probabilities}, -1) * present;
 }
 
 torch::Tensor symmetric_info_nce(const torch::Tensor& e1, const torch::Tensor& e2,
@@ -106,6 +107,22 @@ ConsistencyLoss consistency_loss(const ConsistencyConfig& config, ConsistencyExt
   }
   loss.total = config.lambda_body_hand * loss.body_hand + config.lambda_body_face * loss.body_face +
                config.lambda_hand_face * loss.hand_face;
+  return loss;
+}
+
+FinalLoss final_loss(const GptConfig& gpt_config, const ConsistencyConfig& config,
+                     ConsistencyExtractors* extractors, const GptLogits& logits,
+                     const GptTargets& targets) {
+  FinalLoss loss;
+  loss.gpt = gpt_loss(gpt_config, logits, targets);
+  if (config.enabled && extractors != nullptr && *extractors) {
+    loss.consistency =
+        consistency_loss(config, *extractors, logits, targets, gpt_config.codebook_size + 1);
+  } else {
+    const torch::Tensor zero = torch::zeros({}, logits.body.options());
+    loss.consistency = ConsistencyLoss{zero, zero, zero, zero};
+  }
+  loss.total = loss.gpt.total + loss.consistency.total;
   return loss;
 }
 

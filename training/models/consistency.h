@@ -48,7 +48,7 @@ struct ConsistencyLoss {
 };
 
 // Extractor input of one branch: cat(one_hot(token), softmax(logits)) over K + 1 classes; the
-// token is the argmax of `logits` or `targets` (config.one_hot), PAD positions get a zero one-hot.
+// token is the argmax of `logits` or `targets` (config.one_hot); PAD positions are all zeros.
 torch::Tensor extractor_input(const ConsistencyConfig& config, const torch::Tensor& logits,
                               const torch::Tensor& targets, int pad);
 
@@ -64,5 +64,17 @@ torch::Tensor symmetric_info_nce(const torch::Tensor& e1, const torch::Tensor& e
 // Branches the GPT lacks contribute 0.
 ConsistencyLoss consistency_loss(const ConsistencyConfig& config, ConsistencyExtractors& extractors,
                                  const GptLogits& logits, const GptTargets& targets, int pad);
+
+struct FinalLoss {
+  torch::Tensor total;  // eq. (7): gpt.total + consistency.total (consistency 0 when disabled)
+  GptLoss gpt;
+  ConsistencyLoss consistency;
+};
+
+// Eq. (7). `extractors` may be null; consistency counts only when config.enabled and extractors
+// are given, so runs with and without it differ by one switch.
+FinalLoss final_loss(const GptConfig& gpt_config, const ConsistencyConfig& config,
+                     ConsistencyExtractors* extractors, const GptLogits& logits,
+                     const GptTargets& targets);
 
 }  // namespace t2mx::models

@@ -13,7 +13,7 @@ namespace F = torch::nn::functional;
 // T2M-GPT's _init_weights: Linear and Embedding N(0, 0.02), zero biases, LayerNorm (1, 0).
 void init_gpt_weights(torch::nn::Module& module) {
   torch::NoGradGuard no_grad;
-  for (auto& m : module.modules(/*include_self=*/true)) {
+  for (auto& m : module.modules(/*include_self=*/false)) {
     if (auto* linear = m->as<torch::nn::LinearImpl>()) {
       torch::nn::init::normal_(linear->weight, 0.0, 0.02);
       if (linear->bias.defined()) torch::nn::init::zeros_(linear->bias);

@@ -113,7 +113,7 @@ torch::Tensor ClipTextEncoderImpl::forward(const torch::Tensor& ids,
   return features.index({rows, eot_index}).matmul(text_projection);
 }
 
-torch::Tensor ClipTextEncoderImpl::forward(const torch::Tensor& ids) {
+torch::Tensor ClipTextEncoderImpl::encode_text(const torch::Tensor& ids) {
   return forward(ids, ids.argmax(-1));
 }
 

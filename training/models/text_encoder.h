@@ -93,8 +93,8 @@ class ClipTextEncoderImpl : public torch::nn::Module {
   // ids (B, context_length) int64; eot_index (B) int64: where each text's <|endoftext|> is.
   // Returns (B, output_dim). Frozen (config.trainable false): no parameter requires grad.
   torch::Tensor forward(const torch::Tensor& ids, const torch::Tensor& eot_index);
-  // CLIP's own rule: the feature at argmax(ids) (<|endoftext|> has the largest id).
-  torch::Tensor forward(const torch::Tensor& ids);
+  // CLIP's encode_text(): the feature at argmax(ids) (<|endoftext|> has the largest id).
+  torch::Tensor encode_text(const torch::Tensor& ids);
   // Per-position features after ln_final, (B, L, W) (for tests and attention probes).
   torch::Tensor token_features(const torch::Tensor& ids);
 
