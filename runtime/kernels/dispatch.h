@@ -5,10 +5,11 @@
 //
 // Policy for Int8Backend::kAuto, from kernels_benchmark on the 2-core AMD EPYC (AVX-512
 // VNNI) of this project: t2mx's own micro-kernel first (VNNI, else AVX2, else NEON dotprod).
-// It serves every mode (dynamic per-row, fp32 output), and in one run with XNNPACK's qc8 path
-// (1 thread) it streamed a 128 MiB layer sequence at 0.97 of the measured read bandwidth
-// against XNNPACK's 0.78, and ran 64-row products 1.7-1.9x faster. XNNPACK's qc8
-// convolution serves where no own kernel runs and the layer is static-input with int8
+// It serves every mode (dynamic per-row, fp32 output, fp32 bias); at one row over a 128 MiB
+// layer sequence it streams at the measured read bandwidth as XNNPACK's qc8 path does (three
+// interleaved runs: own 0.97-1.04, XNNPACK 0.78-1.08 of it; the shared machine's noise is
+// larger than the difference); at 64 rows it ran 1.5-1.9x XNNPACK's int8 GOPS. XNNPACK's
+// qc8 convolution serves where no own kernel runs and the layer is static-input with int8
 // output (all it supports); the reference loops otherwise.
 #pragma once
 
