@@ -154,11 +154,55 @@ __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrect
   }
 }
 
-bool cpu_has_avx2_f16c() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                          __builtin_cpu_supports("f16c");
-  return has;
+// AVX-512: one 16-lane register per row of a block (the block width), so a block costs
+// 27 conversions and 27 FMAs.
+__attribute__((target("avx512f"))) inline __m512 load16(const float* row) {
+  return _mm512_load_ps(row);
 }
+__attribute__((target("avx512f"))) inline __m512 load16(const std::uint16_t* row) {
+  // maskz with all lanes: the unmasked form trips GCC 12's maybe-uninitialized in its own header.
+  return _mm512_maskz_cvtph_ps(0xFFFF, _mm256_load_si256(reinterpret_cast<const __m256i*>(row)));
+}
+
+template <typename Value>
+__attribute__((target("avx512f"))) void corrective_avx512(const JointCorrectiveView& view,
+                                                          const Value* values, const float* feature,
+                                                          float* offsets,
+                                                          std::uint32_t num_vertices) {
+  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  __m512 weight[kCorrectiveFeaturesPerJoint];
+  for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) weight[e] = _mm512_set1_ps(feature[e]);
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const Value* block = values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
+    const std::uint32_t first = b * kCorrectiveBlock;
+    const std::uint32_t left = view.num_vertices - first;
+    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+    const bool consecutive = block_is_consecutive(view.vertices, first, count);
+    alignas(64) float offset[3][kCorrectiveBlock];
+    for (int c = 0; c < 3; ++c) {
+      __m512 sum = _mm512_setzero_ps();
+      for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) {
+        sum = _mm512_fmadd_ps(
+            weight[e], load16(block + (c * kCorrectiveFeaturesPerJoint + e) * kCorrectiveBlock),
+            sum);
+      }
+      if (consecutive) {
+        float* target = offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[first];
+        _mm512_storeu_ps(target, _mm512_add_ps(_mm512_loadu_ps(target), sum));
+      } else {
+        _mm512_store_ps(offset[c], sum);
+      }
+    }
+    if (consecutive) continue;
+    for (std::uint32_t lane = 0; lane < count; ++lane) {
+      const std::uint32_t vertex = view.vertices[first + lane];
+      offsets[vertex] += offset[0][lane];
+      offsets[num_vertices + vertex] += offset[1][lane];
+      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
+    }
+  }
+}
+
 #endif
 
 T2MX_RIG_MULTIVERSION
@@ -199,29 +243,67 @@ bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJ
   return moved;
 }
 
+bool corrective_path_available(CorrectivePath path) {
+  switch (path) {
+    case CorrectivePath::kPortable:
+      return true;
+#if defined(__x86_64__)
+    case CorrectivePath::kAvx2F16c: {
+      static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                              __builtin_cpu_supports("f16c");
+      return has;
+    }
+    case CorrectivePath::kAvx512: {
+      static const bool has = __builtin_cpu_supports("avx512f");
+      return has;
+    }
+#endif
+    default:
+      return false;
+  }
+}
+
+CorrectivePath best_corrective_path() {
+  static const CorrectivePath best =
+      corrective_path_available(CorrectivePath::kAvx512)     ? CorrectivePath::kAvx512
+      : corrective_path_available(CorrectivePath::kAvx2F16c) ? CorrectivePath::kAvx2F16c
+                                                             : CorrectivePath::kPortable;
+  return best;
+}
+
 void add_joint_corrective(const JointCorrectiveView& corrective,
                           const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
                           std::uint32_t num_vertices) {
-#if defined(__x86_64__)
-  if (cpu_has_avx2_f16c()) {
-    if (corrective.values_f16 != nullptr) {
-      corrective_avx2(corrective, corrective.values_f16, feature, offsets, num_vertices);
-    } else {
-      corrective_avx2(corrective, corrective.values_f32, feature, offsets, num_vertices);
-    }
-    return;
-  }
-#endif
-  add_joint_corrective_portable(corrective, feature, offsets, num_vertices);
+  add_joint_corrective_on(best_corrective_path(), corrective, feature, offsets, num_vertices);
 }
 
-void add_joint_corrective_portable(const JointCorrectiveView& corrective,
-                                   const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
-                                   std::uint32_t num_vertices) {
-  if (corrective.values_f16 != nullptr) {
-    corrective_f16(corrective, feature, offsets, num_vertices);
-  } else {
-    corrective_f32(corrective, feature, offsets, num_vertices);
+void add_joint_corrective_on(CorrectivePath path, const JointCorrectiveView& corrective,
+                             const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                             std::uint32_t num_vertices) {
+  const bool fp16 = corrective.values_f16 != nullptr;
+  switch (path) {
+#if defined(__x86_64__)
+    case CorrectivePath::kAvx512:
+      if (fp16) {
+        corrective_avx512(corrective, corrective.values_f16, feature, offsets, num_vertices);
+      } else {
+        corrective_avx512(corrective, corrective.values_f32, feature, offsets, num_vertices);
+      }
+      return;
+    case CorrectivePath::kAvx2F16c:
+      if (fp16) {
+        corrective_avx2(corrective, corrective.values_f16, feature, offsets, num_vertices);
+      } else {
+        corrective_avx2(corrective, corrective.values_f32, feature, offsets, num_vertices);
+      }
+      return;
+#endif
+    default:
+      if (fp16) {
+        corrective_f16(corrective, feature, offsets, num_vertices);
+      } else {
+        corrective_f32(corrective, feature, offsets, num_vertices);
+      }
   }
 }
 

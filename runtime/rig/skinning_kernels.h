@@ -24,14 +24,21 @@ bool pose_feature(const float rotation[9], float feature[kCorrectiveFeaturesPerJ
 // offsets[c][support[i]] += sum_e value[c][e][i] * feature[e] for one joint's correctives,
 // reading its blocked values once, front to back. `offsets` is planar (3, num_vertices): x of
 // every vertex, then y, then z, so blocks of consecutive vertices add as whole SIMD vectors.
+// Runs the fastest path this CPU has (best_corrective_path()).
 void add_joint_corrective(const JointCorrectiveView& corrective,
                           const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
                           std::uint32_t num_vertices);
-// The same with the portable loops only (what add_joint_corrective runs where no x86 AVX2/F16C
-// path applies); exposed so the tests can hold the fast path to it.
-void add_joint_corrective_portable(const JointCorrectiveView& corrective,
-                                   const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
-                                   std::uint32_t num_vertices);
+
+// The implementations of add_joint_corrective: the portable loops (the reference, also what
+// aarch64 runs, with NEON) and x86 intrinsics. Exposed so tests hold every path to the portable
+// one and benchmarks can compare them.
+enum class CorrectivePath { kPortable, kAvx2F16c, kAvx512 };
+bool corrective_path_available(CorrectivePath path);
+CorrectivePath best_corrective_path();
+// `path` must be available (corrective_path_available).
+void add_joint_corrective_on(CorrectivePath path, const JointCorrectiveView& corrective,
+                             const float feature[kCorrectiveFeaturesPerJoint], float* offsets,
+                             std::uint32_t num_vertices);
 // vertices[v][c] += offsets[c][v] (planar offsets into the (V, 3) mesh).
 void add_planar_offsets(const float* offsets, std::uint32_t num_vertices, float* vertices);
 

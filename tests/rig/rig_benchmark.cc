@@ -8,10 +8,12 @@
 // frame is also timed on that rig, with and without its pose correctives.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/motion/forward_kinematics.h"
@@ -19,6 +21,7 @@
 #include "runtime/rig/rig.h"
 #include "runtime/rig/rig_builder.h"
 #include "runtime/rig/rig_driver.h"
+#include "runtime/rig/skinning_kernels.h"
 
 namespace t2mx::rig {
 namespace {
@@ -205,6 +208,33 @@ BENCHMARK(BM_RigDriverSkinned)
     ->Arg(static_cast<int>(Correctives::kDenseFp16))
     ->Arg(static_cast<int>(Correctives::kLocalFp16))
     ->Unit(benchmark::kMillisecond);
+
+// The pose-corrective pass alone (all 54 joints of the dense rig into planar offsets), per
+// implementation: args = (value type 0 fp32 / 1 fp16, path 0 portable / 1 AVX2+F16C / 2 AVX-512).
+void BM_CorrectivePass(benchmark::State& state) {
+  const bool fp16 = state.range(0) == 1;
+  const auto path = static_cast<CorrectivePath>(state.range(1));
+  if (!corrective_path_available(path)) {
+    state.SkipWithError("path not available on this CPU");
+    return;
+  }
+  Fixture fixture(fp16 ? Correctives::kDenseFp16 : Correctives::kDenseFp32, /*skin=*/true);
+  std::vector<float> offsets(kVertices * 3);
+  const float feature[9] = {0.1f, -0.2f, 0.05f, 0.2f, -0.1f, 0.02f, -0.03f, 0.1f, -0.05f};
+  for (auto _ : state) {
+    std::fill(offsets.begin(), offsets.end(), 0.0f);
+    for (int n = 0; n < fixture.rig->num_joint_correctives(); ++n) {
+      add_joint_corrective_on(path, fixture.rig->joint_corrective(n), feature, offsets.data(),
+                              kVertices);
+    }
+    benchmark::DoNotOptimize(offsets.data());
+    benchmark::ClobberMemory();
+  }
+  static const char* const kPaths[] = {"portable", "avx2+f16c", "avx512"};
+  state.SetLabel(std::string(fp16 ? "fp16 " : "fp32 ") + kPaths[state.range(1)]);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * fixture.corrective_bytes));
+}
+BENCHMARK(BM_CorrectivePass)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 // Memory bandwidth in the same run, for the corrective GB/s above: a vectorised sum over 64 MB
 // (more than any cache), 8 independent accumulators.

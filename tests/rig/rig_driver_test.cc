@@ -271,29 +271,35 @@ TEST(RigDriver, PosingAFrameDoesNotAllocate) {
 namespace t2mx::rig {
 namespace {
 
-TEST(SkinningKernels, FastCorrectivePathMatchesThePortableLoops) {
-  for (const int variant : {0, 1, 2, 3}) {
-    const bool fp16 = variant % 2 == 1;
-    testing::RandomRigOptions options;
-    options.num_vertices = 100;  // supports of every size, partial last blocks included
-    options.correctives_fp16 = fp16;
-    options.dense_correctives = variant >= 2;  // consecutive blocks: the vector-add path
-    const testing::RandomRig random = testing::make_random_rig(options);
-    testing::LoadedRig loaded = testing::load_rig(random.source);
-    ASSERT_NE(loaded.rig, nullptr);
-    const float feature[9] = {0.3f, -0.2f, 0.1f, 0.05f, -0.4f, 0.2f, -0.1f, 0.15f, -0.25f};
-    std::vector<float> fast(300, 0.0f), portable(300, 0.0f);
-    for (int n = 0; n < loaded.rig->num_joint_correctives(); ++n) {
-      add_joint_corrective(loaded.rig->joint_corrective(n), feature, fast.data(), 100);
-      add_joint_corrective_portable(loaded.rig->joint_corrective(n), feature, portable.data(), 100);
+TEST(SkinningKernels, EveryCorrectivePathMatchesThePortableLoops) {
+  int paths_checked = 0;
+  for (const CorrectivePath path : {CorrectivePath::kAvx2F16c, CorrectivePath::kAvx512}) {
+    if (!corrective_path_available(path)) continue;
+    ++paths_checked;
+    for (const int variant : {0, 1, 2, 3}) {
+      testing::RandomRigOptions options;
+      options.num_vertices = 100;  // supports of every size, partial last blocks included
+      options.correctives_fp16 = variant % 2 == 1;
+      options.dense_correctives = variant >= 2;  // consecutive blocks: the vector-add path
+      const testing::RandomRig random = testing::make_random_rig(options);
+      testing::LoadedRig loaded = testing::load_rig(random.source);
+      ASSERT_NE(loaded.rig, nullptr);
+      const float feature[9] = {0.3f, -0.2f, 0.1f, 0.05f, -0.4f, 0.2f, -0.1f, 0.15f, -0.25f};
+      std::vector<float> fast(300, 0.0f), portable(300, 0.0f);
+      for (int n = 0; n < loaded.rig->num_joint_correctives(); ++n) {
+        add_joint_corrective_on(path, loaded.rig->joint_corrective(n), feature, fast.data(), 100);
+        add_joint_corrective_on(CorrectivePath::kPortable, loaded.rig->joint_corrective(n), feature,
+                                portable.data(), 100);
+      }
+      double largest = 0.0;
+      for (std::size_t i = 0; i < fast.size(); ++i) {
+        EXPECT_NEAR(fast[i], portable[i], 1e-6f) << i;
+        largest = testing::worse_of(largest, std::fabs(fast[i]));
+      }
+      EXPECT_GT(largest, 1e-3);
     }
-    float largest = 0.0f;
-    for (std::size_t i = 0; i < fast.size(); ++i) {
-      EXPECT_NEAR(fast[i], portable[i], 1e-6f) << i;
-      largest = testing::worse_of(largest, std::fabs(fast[i]));
-    }
-    EXPECT_GT(largest, 1e-3f);
   }
+  if (paths_checked == 0) GTEST_SKIP() << "no SIMD corrective path on this CPU";
 }
 
 }  // namespace
