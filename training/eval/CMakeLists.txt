@@ -1,0 +1,9 @@
+# training/eval: the evaluator. t2mx_eval_core is torch-free (Guo et al.'s metrics on Eigen
+# matrices, the token sampler's rules, label windows and accuracy) so its tests build in seconds.
+add_library(t2mx_eval_core STATIC
+  metrics.cc
+  token_sampler.cc
+  label_windows.cc
+  label_accuracy.cc)
+target_link_libraries(t2mx_eval_core PUBLIC t2mx_data Eigen3::Eigen)
+t2mx_warnings(t2mx_eval_core)
