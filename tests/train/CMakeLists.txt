@@ -12,3 +12,11 @@ t2mx_add_test(train_test HOST_ONLY
 if(TARGET train_test)
   target_precompile_headers(train_test PRIVATE <torch/torch.h>)
 endif()
+
+# End-to-end stage runs on a small synthetic packed dataset, and the t2mx-train command line.
+t2mx_add_test(train_stages_test HOST_ONLY
+  SOURCES vq_stage_test.cc
+  LIBS t2mx_train_stages t2mx_synth)
+if(TARGET train_stages_test)
+  target_precompile_headers(train_stages_test PRIVATE <torch/torch.h>)
+endif()

@@ -147,7 +147,7 @@ TEST(Trainer, LossFallsAndTheRunFilesAreWritten) {
   for (const LogRow& row : outcome->rows) {
     if (row.phase == "val") val.push_back(row.values[0]);
   }
-  ASSERT_EQ(val.size(), 15u);  // every 4 steps, the last at 60
+  ASSERT_EQ(val.size(), 16u);  // the untrained baseline at step 0, then every 4 steps to 60
   EXPECT_LT(val.back(), 0.2 * val.front());
   EXPECT_TRUE(std::filesystem::exists(checkpoint_path(out, "regression")));
   EXPECT_TRUE(std::filesystem::exists(loss_curve_path(out, "regression")));

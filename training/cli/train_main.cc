@@ -7,6 +7,7 @@
 
 namespace t2mx::train_cli {
 int run_data(int argc, char** argv);
+int run_train_vq(int argc, char** argv);
 }  // namespace t2mx::train_cli
 
 namespace {
@@ -14,6 +15,7 @@ namespace {
 const t2mx::cli::Subcommand kSubcommands[] = {
     {"data", "import, inspect and generate training data (import, stats, jitter, synth)",
      t2mx::train_cli::run_data},
+    {"vq", "train one VQ-VAE expert (--modality body|hand|face)", t2mx::train_cli::run_train_vq},
 };
 
 }  // namespace

@@ -15,3 +15,13 @@ add_library(t2mx_train STATIC
 target_link_libraries(t2mx_train PUBLIC t2mx_train_support t2mx_model_config ${TORCH_LIBRARIES})
 t2mx_warnings(t2mx_train)
 target_precompile_headers(t2mx_train PRIVATE <torch/torch.h>)
+
+# t2mx_train_stages: the stages on packed data and models, and the subcommands' work.
+add_library(t2mx_train_stages STATIC
+  feature_normalizer.cc
+  stage_data.cc
+  vq_stage.cc
+  stage_runs.cc)
+target_link_libraries(t2mx_train_stages PUBLIC t2mx_train t2mx_models t2mx_data)
+t2mx_warnings(t2mx_train_stages)
+target_precompile_headers(t2mx_train_stages PRIVATE <torch/torch.h>)

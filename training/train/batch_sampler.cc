@@ -19,7 +19,8 @@ std::mt19937_64 seeded_generator(std::uint64_t seed, std::uint64_t stream, std::
   return std::mt19937_64(sequence);
 }
 
-// Uniform in [0, n) by rejection (std::uniform_int_distribution differs between libraries).
+}  // namespace
+
 std::size_t uniform_below(std::mt19937_64& rng, std::size_t n) {
   const std::uint64_t range = static_cast<std::uint64_t>(n);
   const std::uint64_t limit = UINT64_MAX - (UINT64_MAX % range);
@@ -27,8 +28,6 @@ std::size_t uniform_below(std::mt19937_64& rng, std::size_t n) {
   while (draw >= limit) draw = rng();
   return static_cast<std::size_t>(draw % range);
 }
-
-}  // namespace
 
 std::string sampler_state_to_text(const SamplerState& state) {
   char text[96];

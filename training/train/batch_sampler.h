@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,10 @@ struct SamplerState {
     return epoch == o.epoch && position == o.position && batches_drawn == o.batches_drawn;
   }
 };
+
+// Uniform in [0, n), n > 0, by rejection: the same numbers with every standard library
+// (std::uniform_int_distribution's algorithm is the library's choice).
+std::size_t uniform_below(std::mt19937_64& rng, std::size_t n);
 
 std::string sampler_state_to_text(const SamplerState& state);  // "epoch position batches"
 Result<SamplerState> sampler_state_from_text(const std::string& text);

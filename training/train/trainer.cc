@@ -239,6 +239,28 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
     if (outcome.first_step > 0) {
       progress.message("resumed " + name + " at step " + std::to_string(outcome.first_step));
     }
+    const auto validate = [&](std::int64_t at_step, double lr) {
+      stage.set_training(false);
+      LossTerms validation;
+      {
+        torch::NoGradGuard no_grad;
+        validation = stage.validation_losses();
+      }
+      if (validation.empty()) return;
+      LogRow val;
+      val.step = at_step;
+      val.phase = "val";
+      for (const auto& term : validation) val.values.push_back(term.second.item<double>());
+      val.lr = lr;
+      val.seconds = seconds_now();
+      char text[96];
+      std::snprintf(text, sizeof(text), "step %lld: val %s %.6g", static_cast<long long>(at_step),
+                    names.front().c_str(), val.values.front());
+      progress.message(text);
+      append_row(std::move(val));
+    };
+    // A fresh run first measures the untrained model, the baseline of the validation curve.
+    if (outcome.first_step == 0) validate(0, learning_rate_at(options, 0));
     std::vector<torch::Tensor> parameters = stage.parameters();
     std::int64_t step = outcome.first_step;
     while (step < options.steps) {
@@ -281,25 +303,7 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
       const bool last = step == options.steps;
       const bool stop = g_stop_requested != 0;
       if (last || (options.validate_every > 0 && step % options.validate_every == 0)) {
-        stage.set_training(false);
-        LossTerms validation;
-        {
-          torch::NoGradGuard no_grad;
-          validation = stage.validation_losses();
-        }
-        if (!validation.empty()) {
-          LogRow val;
-          val.step = step;
-          val.phase = "val";
-          for (const auto& term : validation) val.values.push_back(term.second.item<double>());
-          val.lr = lr;
-          val.seconds = seconds_now();
-          char text[96];
-          std::snprintf(text, sizeof(text), "step %lld: val %s %.6g", static_cast<long long>(step),
-                        names.front().c_str(), val.values.front());
-          progress.message(text);
-          append_row(std::move(val));
-        }
+        validate(step, lr);
       }
       if (last || stop || (options.checkpoint_every > 0 && step % options.checkpoint_every == 0)) {
         T2MX_RETURN_IF_ERROR(save(step));

@@ -1,0 +1,80 @@
+// Fixtures for the stage tests: a small synthetic packed dataset (training/data/synth, every
+// subset: body, face-only, body+hand, whole-body lower quality) and a tiny model config written
+// as a key=value file, both in a fresh temp folder per test binary.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "training/data/synth/synth_dataset_writer.h"
+#include "training/models/model_config.h"
+
+namespace t2mx::train {
+
+inline models::ModelConfig tiny_config() {
+  models::ModelConfig c = models::small_config();
+  c.name = "tiny";
+  for (models::VqConfig* v : {&c.body, &c.hand, &c.face}) {
+    v->width = 16;
+    v->code_dim = 16;
+    v->codebook_size = 32;
+    v->depth = 1;
+    v->down_t = 2;
+  }
+  c.text.width = 16;
+  c.text.layers = 1;
+  c.text.heads = 2;
+  c.text.output_dim = 16;
+  c.text.trainable = true;
+  c.gpt.codebook_size = 32;
+  c.gpt.code_dim = 16;
+  c.gpt.condition_dim = 16;
+  c.gpt.embed_dim = 16;
+  c.gpt.heads = 2;
+  c.gpt.base_layers = 1;
+  c.gpt.branch_layers = 1;
+  c.gpt.block_size = 33;
+  c.consistency.hidden_dim = 8;
+  c.consistency.feature_dim = 8;
+  c.optim.batch_size = 6;
+  c.optim.learning_rate = 2e-3f;
+  c.optim.warmup_steps = 2;
+  c.optim.lr_step_every = 0;
+  c.optim.window_frames = 32;
+  return c;
+}
+
+class TinyRunTest : public testing::Test {
+ public:
+  static void SetUpTestSuite() {
+    folder_ = new std::string(testing::TempDir() + "/t2mx_tiny_run_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(*folder_);
+    std::filesystem::create_directories(*folder_);
+    synth::SynthOptions options;
+    options.seed = 11;
+    synth::SynthWriteOptions write;
+    write.path = data_path();
+    write.count = 48;
+    write.threads = 1;
+    const Status status = synth::write_synth_dataset(options, write);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    std::ofstream(config_path()) << models::config_to_text(tiny_config());
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*folder_);
+    delete folder_;
+  }
+  static std::string data_path() { return *folder_ + "/synth.t2mxdata"; }
+  static std::string config_path() { return *folder_ + "/tiny_config.txt"; }
+  static std::string run_dir(const char* name) { return *folder_ + "/" + name; }
+
+  static std::string* folder_;
+};
+
+inline std::string* TinyRunTest::folder_ = nullptr;
+
+}  // namespace t2mx::train

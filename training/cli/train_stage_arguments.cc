@@ -1,0 +1,121 @@
+// Shared options of the training subcommands (see train_stage_arguments.h).
+#include "training/cli/train_stage_arguments.h"
+
+#include <cstdio>
+
+namespace t2mx::train_cli {
+
+const char* const kTrainOptionsHelp =
+    "  --data PACKED        packed dataset (t2mx-train data import / data synth)\n"
+    "  --config NAME|FILE   small (default), paper, humanml3d, or a key=value config file\n"
+    "  --out RUN_DIR        run folder: <stage>.ckpt, <stage>_log.csv, <stage>_loss.png,\n"
+    "                       <stage>_config.txt\n"
+    "  --seed S             seed of weights, batches and crops (default 1)\n"
+    "  --steps N            optimizer steps to reach (default per stage)\n"
+    "  --device cpu|cuda    where to train (default cpu)\n"
+    "  --resume             continue RUN_DIR's checkpoint (same seed, config, threads)\n"
+    "  --threads N          LibTorch threads (default: LibTorch's choice)\n"
+    "  --validate-every N   validation interval in steps (default steps / 10)\n"
+    "  --checkpoint-every N checkpoint interval in steps (default steps / 10)\n"
+    "  --quiet              no progress line\n"
+    "  -h, --help           this help\n"
+    "\n"
+    "Progress goes to stderr (redrawn on a terminal, plain lines otherwise). SIGINT/SIGTERM\n"
+    "writes a checkpoint and stops; --resume continues with identical losses.\n"
+    "Exit status: 0 trained, 1 failure, 2 usage error.\n";
+
+std::vector<OptionSpec> train_option_specs(const std::vector<OptionSpec>& extra) {
+  std::vector<OptionSpec> specs = {{"--data", nullptr, true},
+                                   {"--config", nullptr, true},
+                                   {"--out", nullptr, true},
+                                   {"--seed", nullptr, true},
+                                   {"--steps", nullptr, true},
+                                   {"--device", nullptr, true},
+                                   {"--resume", nullptr, false},
+                                   {"--threads", nullptr, true},
+                                   {"--validate-every", nullptr, true},
+                                   {"--checkpoint-every", nullptr, true},
+                                   {"--quiet", nullptr, false},
+                                   {"--help", "-h", false}};
+  specs.insert(specs.end(), extra.begin(), extra.end());
+  return specs;
+}
+
+bool read_train_options(const Arguments& args, train::StageRunOptions* options,
+                        std::string* error) {
+  options->data = args.get("--data");
+  options->out = args.get("--out");
+  options->config = args.get("--config", "small");
+  options->device = args.get("--device", "cpu");
+  options->resume = args.has("--resume");
+  options->clip = args.get("--clip");
+  if (args.has("--quiet")) options->progress = train::TrainingProgress::Mode::kQuiet;
+  if (options->data.empty()) {
+    *error = "--data PACKED is required";
+    return false;
+  }
+  if (options->out.empty()) {
+    *error = "--out RUN_DIR is required";
+    return false;
+  }
+  unsigned long long value = 0;
+  if (args.has("--seed")) {
+    if (!parse_uint64(args.get("--seed"), &value)) {
+      *error = "--seed '" + args.get("--seed") + "' is not an unsigned integer";
+      return false;
+    }
+    options->seed = value;
+  }
+  const std::pair<const char*, std::int64_t*> counts[] = {
+      {"--steps", &options->steps},
+      {"--validate-every", &options->validate_every},
+      {"--checkpoint-every", &options->checkpoint_every}};
+  for (const auto& [name, target] : counts) {
+    if (!args.has(name)) continue;
+    if (!parse_uint64(args.get(name), &value) || value == 0) {
+      *error = std::string(name) + " '" + args.get(name) + "' is not a positive integer";
+      return false;
+    }
+    *target = static_cast<std::int64_t>(value);
+  }
+  if (args.has("--threads")) {
+    if (!parse_uint64(args.get("--threads"), &value) || value == 0 || value > 1024) {
+      *error = "--threads '" + args.get("--threads") + "' is not a thread count";
+      return false;
+    }
+    options->threads = static_cast<int>(value);
+  }
+  if (options->device != "cpu" && options->device != "cuda") {
+    *error = "--device '" + options->device + "' is not cpu or cuda";
+    return false;
+  }
+  return true;
+}
+
+int handle_usage(const char* command, const char* usage, int argc, char** argv,
+                 const std::vector<OptionSpec>& specs, Arguments* args,
+                 train::StageRunOptions* options) {
+  std::string error;
+  if (!parse_arguments(argc, argv, specs, args, &error)) {
+    std::fprintf(stderr, "t2mx-train %s: %s\n\n%s%s", command, error.c_str(), usage,
+                 kTrainOptionsHelp);
+    return 2;
+  }
+  if (args->has("--help")) {
+    std::printf("%s%s", usage, kTrainOptionsHelp);
+    return 0;
+  }
+  if (!args->positional.empty()) {
+    std::fprintf(stderr, "t2mx-train %s: unexpected argument '%s'\n\n%s%s", command,
+                 args->positional[0].c_str(), usage, kTrainOptionsHelp);
+    return 2;
+  }
+  if (!read_train_options(*args, options, &error)) {
+    std::fprintf(stderr, "t2mx-train %s: %s\n\n%s%s", command, error.c_str(), usage,
+                 kTrainOptionsHelp);
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace t2mx::train_cli

@@ -1,0 +1,115 @@
+// The training subcommands' work, in-process (see stage_runs.h).
+#include "training/train/stage_runs.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <torch/torch.h>
+
+#include "training/data/packed/packed_dataset.h"
+#include "training/train/trainer.h"
+#include "training/train/vq_stage.h"
+
+namespace t2mx::train {
+namespace {
+
+TrainerOptions trainer_options(const StageRunOptions& run, const models::ModelConfig& config,
+                               const std::string& stage) {
+  TrainerOptions options;
+  options.out_dir = run.out;
+  options.steps = run.steps > 0 ? run.steps : default_steps(stage);
+  options.seed = run.seed;
+  options.config_text = models::config_to_text(config);
+  options.learning_rate = config.optim.learning_rate;
+  options.beta1 = config.optim.beta1;
+  options.beta2 = config.optim.beta2;
+  options.weight_decay = config.optim.weight_decay;
+  options.warmup_steps = config.optim.warmup_steps;
+  options.lr_step_every = config.optim.lr_step_every;
+  options.lr_step_gamma = config.optim.lr_step_gamma;
+  const std::int64_t tenth = std::max<std::int64_t>(1, options.steps / 10);
+  options.validate_every = run.validate_every > 0 ? run.validate_every : tenth;
+  options.checkpoint_every = run.checkpoint_every > 0 ? run.checkpoint_every : tenth;
+  options.resume = run.resume;
+  options.progress = run.progress;
+  return options;
+}
+
+// Seeds torch and fixes the thread count before any module is built.
+void prepare_torch(const StageRunOptions& run) {
+  if (run.threads > 0) torch::set_num_threads(run.threads);
+  torch::manual_seed(run.seed);
+}
+
+Status report(const Result<TrainingOutcome>& outcome, const std::string& stage,
+              const StageRunOptions& run) {
+  if (!outcome.ok()) return outcome.status();
+  double last_train = 0.0;
+  for (const LogRow& row : outcome->rows) {
+    if (row.phase == "train") last_train = row.values.front();
+  }
+  std::fprintf(stderr, "%s: step %lld%s, loss %.6g; %s\n", stage.c_str(),
+               static_cast<long long>(outcome->final_step),
+               outcome->interrupted ? " (interrupted)" : "", last_train,
+               checkpoint_path(run.out, stage).c_str());
+  return Status::ok();
+}
+
+}  // namespace
+
+Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
+  if (name_or_path == "paper" || name_or_path == "small" || name_or_path == "humanml3d") {
+    return models::named_config(name_or_path);
+  }
+  std::ifstream in(name_or_path);
+  if (!in) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "--config '%s' is neither paper, small, humanml3d nor a readable file",
+                         name_or_path.c_str());
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  Result<models::ModelConfig> config = models::config_from_text(text.str());
+  if (!config.ok()) return config.status().with_context("--config %s", name_or_path.c_str());
+  const Status valid = models::validate_config(*config);
+  if (!valid.is_ok()) return valid.with_context("--config %s", name_or_path.c_str());
+  return config;
+}
+
+Status check_device(const std::string& device) {
+  if (device == "cpu") return Status::ok();
+  if (device == "cuda") {
+    if (torch::cuda::is_available()) return Status::ok();
+    return Status::error(StatusCode::kInvalidArgument,
+                         "--device cuda: this LibTorch has no usable CUDA device "
+                         "(torch::cuda::is_available() is false); use --device cpu");
+  }
+  return Status::error(StatusCode::kInvalidArgument, "--device '%s' is not cpu or cuda",
+                       device.c_str());
+}
+
+std::int64_t default_steps(const std::string& stage) {
+  if (stage == "gpt") return 20000;
+  if (stage == "text") return 5000;
+  return 10000;  // each VQ expert
+}
+
+Status run_vq(const StageRunOptions& run, models::Modality modality) {
+  T2MX_RETURN_IF_ERROR(check_device(run.device));
+  T2MX_ASSIGN_OR_RETURN(const models::ModelConfig config, resolve_config(run.config));
+  Result<data::PackedDataset> dataset = data::PackedDataset::open(run.data);
+  if (!dataset.ok()) return dataset.status().with_context("--data %s", run.data.c_str());
+  prepare_torch(run);
+  VqStageOptions options;
+  options.modality = modality;
+  options.dataset = &dataset.value();
+  options.config = config;
+  options.seed = run.seed;
+  options.device = torch::Device(run.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage, VqStage::create(options));
+  return report(run_training(*stage, trainer_options(run, config, stage->name())), stage->name(),
+                run);
+}
+
+}  // namespace t2mx::train

@@ -1,0 +1,46 @@
+// What each `t2mx-train` training subcommand does, callable in-process (the CLI files in
+// training/cli only parse arguments): open the packed dataset, resolve the config (a name, or a
+// key=value file as written by models::config_to_text), check the device, seed torch, build the
+// stage and run the one training loop (trainer.h) into RUN_DIR.
+//
+// `all` runs vq body, vq hand, vq face, text, gpt in order; a stage whose checkpoint already
+// reached --steps is skipped when resuming, and a modality the dataset lacks is skipped with a
+// message (the GPT then trains without that branch's data).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "runtime/core/result.h"
+#include "training/models/model_config.h"
+#include "training/train/training_progress.h"
+
+namespace t2mx::train {
+
+struct StageRunOptions {
+  std::string data;              // --data: packed dataset file
+  std::string config = "small";  // --config: paper | small | humanml3d | path to a key=value file
+  std::string out;               // --out: RUN_DIR
+  std::uint64_t seed = 1;        // --seed
+  std::int64_t steps = 0;        // --steps (0: the stage's default, default_steps())
+  std::string device = "cpu";    // --device cpu | cuda
+  bool resume = false;           // --resume
+  int threads = 0;               // --threads (0: LibTorch's default)
+  std::int64_t validate_every = 0;    // 0: steps / 10
+  std::int64_t checkpoint_every = 0;  // 0: steps / 10
+  std::string clip;  // --clip: TorchScript CLIP text weights (frozen text encoders)
+  TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
+};
+
+// The config by name or file. Errors name --config.
+Result<models::ModelConfig> resolve_config(const std::string& name_or_path);
+
+// cpu, or cuda when LibTorch has it; a clear kInvalidArgument otherwise.
+Status check_device(const std::string& device);
+
+// Steps a stage runs when --steps is not given.
+std::int64_t default_steps(const std::string& stage);
+
+Status run_vq(const StageRunOptions& options, models::Modality modality);
+
+}  // namespace t2mx::train

@@ -1,0 +1,145 @@
+// The VQ-VAE expert stage (see vq_stage.h).
+#include "training/train/vq_stage.h"
+
+#include "training/train/stage_data.h"
+
+namespace t2mx::train {
+
+Result<std::unique_ptr<VqStage>> VqStage::create(const VqStageOptions& options) {
+  const models::Modality modality = options.modality;
+  const char* modality_text = models::modality_name(modality);
+  const models::VqConfig& vq = options.config.vq(modality);
+  const int window = options.config.optim.window_frames;
+  const int unit = 1 << vq.down_t;
+  if (window <= 0 || window % unit != 0) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "optim.window_frames %d must be a positive multiple of 2^down_t = %d",
+                         window, unit);
+  }
+  const data::PackedDataset& dataset = *options.dataset;
+  const std::size_t dim = modality_dim(dataset.header(), modality);
+  if (static_cast<int>(dim) != vq.input_dim) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "dataset %s features have %zu dims, config %s.input_dim is %d",
+                         modality_text, dim, modality_text, vq.input_dim);
+  }
+  std::vector<std::size_t> pool =
+      select_samples(dataset, data::Split::kTrain, modality, /*high_quality_only=*/true, window);
+  if (pool.empty()) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "--data has no high-quality train sample with %s of at least %d frames",
+                         modality_text, window);
+  }
+  const std::vector<ModalityBits> bits(pool.size(), ModalityBits{1});
+  T2MX_ASSIGN_OR_RETURN(
+      BatchSampler sampler,
+      BatchSampler::create(pool, bits, options.config.optim.batch_size, options.seed));
+  std::unique_ptr<VqStage> stage(new VqStage(options, std::move(sampler)));
+  stage->train_count_ = pool.size();
+  T2MX_RETURN_IF_ERROR(
+      stage->normalizer_->set_stats(modality_stats(dataset.stats(), modality), modality_text));
+  stage->normalizer_->to(options.device);
+  stage->validation_ =
+      select_samples(dataset, data::Split::kVal, modality, /*high_quality_only=*/true, window);
+  return stage;
+}
+
+VqStage::VqStage(const VqStageOptions& options, BatchSampler sampler)
+    : options_(options),
+      vq_(options_.config.vq(options.modality)),
+      dim_(modality_dim(options.dataset->header(), options.modality)),
+      window_(options.config.optim.window_frames),
+      model_(models::VqVae(options_.config.vq(options.modality))),
+      normalizer_(FeatureNormalizer(static_cast<int>(dim_))),
+      sampler_(std::move(sampler)),
+      crop_(options.seed ^ 0x7f4a7c159e3779b9ull) {
+  model_->to(options.device);
+}
+
+std::string VqStage::name() const {
+  return std::string("vq_") + models::modality_name(options_.modality);
+}
+
+std::vector<std::string> VqStage::loss_names() const {
+  return {"loss", "reconstruction", "commitment", "velocity", "perplexity"};
+}
+
+std::vector<torch::Tensor> VqStage::parameters() {
+  return model_->parameters();
+}
+
+void VqStage::set_training(bool training) {
+  model_->train(training);
+}
+
+LossTerms VqStage::losses(const torch::Tensor& motion) {
+  const torch::Tensor x = normalizer_->normalize(motion.to(options_.device));
+  const models::VqOutput output = model_->forward(x);
+  const models::VqLoss loss = models::vq_loss(vq_, x, output);
+  return {{"loss", loss.total},
+          {"reconstruction", loss.reconstruction.detach()},
+          {"commitment", loss.commitment.detach()},
+          {"velocity", loss.velocity.detach()},
+          {"perplexity", output.quantizer.perplexity.detach()}};
+}
+
+LossTerms VqStage::train_losses() {
+  const std::vector<std::size_t> batch = sampler_.next_batch();
+  std::vector<torch::Tensor> crops;
+  crops.reserve(batch.size());
+  for (std::size_t index : batch) {
+    const data::PackedSampleView sample = options_.dataset->sample(index);
+    const int begin = static_cast<int>(
+        uniform_below(crop_, static_cast<std::size_t>(sample.num_frames - window_ + 1)));
+    crops.push_back(copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
+  }
+  return losses(torch::stack(crops));
+}
+
+LossTerms VqStage::validation_losses() {
+  if (validation_.empty()) return {};
+  const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
+  const std::size_t count = std::min(
+      validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
+  std::vector<double> sums(loss_names().size(), 0.0);
+  for (std::size_t first = 0; first < count; first += batch_size) {
+    std::vector<torch::Tensor> crops;
+    for (std::size_t i = first; i < std::min(count, first + batch_size); ++i) {
+      const data::PackedSampleView sample = options_.dataset->sample(validation_[i]);
+      const int begin = (sample.num_frames - window_) / 2;
+      crops.push_back(copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
+    }
+    const LossTerms terms = losses(torch::stack(crops));
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      sums[k] += terms[k].second.item<double>() * static_cast<double>(crops.size());
+    }
+  }
+  LossTerms mean;
+  const std::vector<std::string> names = loss_names();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    mean.emplace_back(names[k], torch::tensor(sums[k] / static_cast<double>(count)));
+  }
+  return mean;
+}
+
+void VqStage::add_checkpoint_parts(CheckpointParts* parts) {
+  const std::string modality = models::modality_name(options_.modality);
+  parts->modules.emplace_back("vq_" + modality, model_.ptr().get());
+  parts->modules.emplace_back("norm_" + modality, normalizer_.ptr().get());
+  parts->generators.emplace_back("crop", &crop_);
+}
+
+void VqStage::save_notes(std::map<std::string, std::string>* notes) const {
+  (*notes)["sampler"] = sampler_state_to_text(sampler_.state());
+}
+
+Status VqStage::restore_notes(const std::map<std::string, std::string>& notes) {
+  const auto it = notes.find("sampler");
+  if (it == notes.end()) {
+    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
+  }
+  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
+  return sampler_.restore(state);
+}
+
+}  // namespace t2mx::train
