@@ -7,3 +7,10 @@ add_library(t2mx_eval_core STATIC
   label_accuracy.cc)
 target_link_libraries(t2mx_eval_core PUBLIC t2mx_data Eigen3::Eigen)
 t2mx_warnings(t2mx_eval_core)
+
+# t2mx_eval: the LibTorch parts (the label classifier).
+add_library(t2mx_eval STATIC
+  label_classifier.cc)
+target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train ${TORCH_LIBRARIES})
+t2mx_warnings(t2mx_eval)
+target_precompile_headers(t2mx_eval PRIVATE <torch/torch.h>)
