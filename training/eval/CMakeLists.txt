@@ -4,7 +4,8 @@ add_library(t2mx_eval_core STATIC
   metrics.cc
   token_sampler.cc
   label_windows.cc
-  label_accuracy.cc)
+  label_accuracy.cc
+  token_sequence.cc)
 target_link_libraries(t2mx_eval_core PUBLIC t2mx_data Eigen3::Eigen)
 t2mx_warnings(t2mx_eval_core)
 
