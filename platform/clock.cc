@@ -1,3 +1,4 @@
+// CLOCK_MONOTONIC behind platform/clock.h.
 #include "platform/clock.h"
 
 #include <time.h>

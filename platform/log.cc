@@ -1,5 +1,7 @@
+// The process-wide log sink and level behind platform/log.h.
 #include "platform/log.h"
 
+#include <atomic>
 #include <cstdarg>
 #include <cstdio>
 
@@ -8,12 +10,15 @@ namespace {
 
 void stderr_sink(LogLevel level, const char* line, void*) {
   static const char* const kNames[] = {"debug", "info", "warning", "error"};
-  std::fprintf(stderr, "t2mx %s: %s\n", kNames[static_cast<int>(level)], line);
+  int index = static_cast<int>(level);
+  if (index < 0 || index > 3) index = 3;
+  std::fprintf(stderr, "t2mx %s: %s\n", kNames[index], line);
 }
 
-LogSink g_sink = stderr_sink;
-void* g_user = nullptr;
-LogLevel g_level = LogLevel::kWarning;
+// Atomics: log() may run on any thread while an app installs its sink or level.
+std::atomic<LogSink> g_sink{stderr_sink};
+std::atomic<void*> g_user{nullptr};
+std::atomic<LogLevel> g_level{LogLevel::kWarning};
 
 }  // namespace
 
@@ -33,7 +38,7 @@ void log(LogLevel level, const char* format, ...) {
   va_start(args, format);
   std::vsnprintf(line, sizeof line, format, args);
   va_end(args);
-  g_sink(level, line, g_user);
+  g_sink.load()(level, line, g_user.load());
 }
 
 }  // namespace t2mx::platform

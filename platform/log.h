@@ -9,7 +9,8 @@ enum class LogLevel { kDebug = 0, kInfo = 1, kWarning = 2, kError = 3 };
 
 using LogSink = void (*)(LogLevel level, const char* line, void* user);
 
-// Replaces the sink (null restores stderr). Not thread-safe against concurrent log calls.
+// Replaces the sink (null restores stderr). Safe to call while other threads log; a line
+// logged during the switch goes to the old or the new sink.
 void set_log_sink(LogSink sink, void* user);
 // Lines below this level are dropped (default kWarning).
 void set_log_level(LogLevel level);

@@ -1,3 +1,4 @@
+// The SMPL-X joint tables (vchoutas/smplx order) and name lookup.
 #include "runtime/motion/skeleton.h"
 
 #include <cstring>
