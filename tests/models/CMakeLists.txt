@@ -10,3 +10,9 @@ if(TARGET models_test)
   # Own header precompiled: executables build with -fPIE, the library with -fPIC.
   target_precompile_headers(models_test PRIVATE <torch/torch.h>)
 endif()
+
+# Forward+backward step time of the small and paper configurations (not run by ctest).
+if(NOT T2MX_RUNTIME_ONLY)
+  # One translation unit: no precompiled header (gtest's flags differ from this one's).
+  t2mx_add_benchmark(models_step_benchmark SOURCES models_step_benchmark.cc LIBS t2mx_models)
+endif()

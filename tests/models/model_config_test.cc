@@ -101,7 +101,7 @@ TEST(ModelConfig, UnknownKeyOrBadValueIsRejectedWithTheKeyNamed) {
 
 TEST(ModelConfig, ValidationNamesTheInconsistentField) {
   ModelConfig c = small_config();
-  c.gpt.heads = 5;  // does not divide 192
+  c.gpt.heads = 5;  // does not divide 128
   Status status = validate_config(c);
   ASSERT_FALSE(status.is_ok());
   EXPECT_NE(std::string(status.message()).find("gpt.heads"), std::string::npos);

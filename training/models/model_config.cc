@@ -244,12 +244,12 @@ ModelConfig small_config() {
   c.gpt.codebook_size = 256;
   c.gpt.code_dim = 64;
   c.gpt.condition_dim = 128;
-  c.gpt.embed_dim = 192;
+  c.gpt.embed_dim = 128;
   c.gpt.heads = 4;
-  c.gpt.base_layers = 3;
-  c.gpt.branch_layers = 2;
+  c.gpt.base_layers = 2;
+  c.gpt.branch_layers = 1;
   c.gpt.block_size = 65;  // 64 tokens = 256 frames = 8.5 s at 30 fps
-  c.consistency.hidden_dim = 96;
+  c.consistency.hidden_dim = 64;
   c.consistency.feature_dim = 64;
   c.optim.batch_size = 32;
   c.optim.learning_rate = 5e-4f;

@@ -1,6 +1,7 @@
 // CLIP's text transformer and the loader of its weights from a TorchScript export.
 #include "training/models/text_encoder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -108,7 +109,10 @@ torch::Tensor ClipTextEncoderImpl::token_features(const torch::Tensor& ids) {
 
 torch::Tensor ClipTextEncoderImpl::forward(const torch::Tensor& ids,
                                            const torch::Tensor& eot_index) {
-  const torch::Tensor features = token_features(ids);
+  // Causal attention: positions after the last EOT cannot change any feature taken at an EOT,
+  // so only the first max(eot) + 1 columns are computed (exact, and ~5x cheaper for captions).
+  const int64_t used = std::min<int64_t>(ids.size(1), eot_index.max().item<int64_t>() + 1);
+  const torch::Tensor features = token_features(ids.slice(1, 0, used));
   const torch::Tensor rows = torch::arange(ids.size(0), eot_index.options());
   return features.index({rows, eot_index}).matmul(text_projection);
 }

@@ -1,0 +1,111 @@
+// Forward + backward + AdamW step time of one batch for the `small` and `paper` configurations:
+// each VQ-VAE expert on a window of optim.window_frames frames, and the text encoder + GPT +
+// consistency on block_size - 1 tokens. Batch = the config's optim.batch_size unless
+// T2MX_STEP_BATCH is set (the paper GPT at 256 takes minutes on 2 cores). Threads: 2, or
+// T2MX_STEP_THREADS. Inputs are random: time does not depend on values.
+//
+//   build/<dir>/tests/models/models_step_benchmark --benchmark_filter=small
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "training/models/consistency.h"
+#include "training/models/text_encoder.h"
+#include "training/models/vq_vae.h"
+
+namespace t2mx::models {
+namespace {
+
+int env_int(const char* name, int fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? std::atoi(value) : fallback;
+}
+
+int batch_of(const ModelConfig& config) {
+  return env_int("T2MX_STEP_BATCH", config.optim.batch_size);
+}
+
+void vq_step(benchmark::State& state, ModelConfig config, Modality modality) {
+  torch::manual_seed(0);
+  const VqConfig& vc = config.vq(modality);
+  VqVae vq(vc);
+  vq->train();
+  torch::optim::AdamW optimizer(vq->parameters(), torch::optim::AdamWOptions(2e-4));
+  const int batch = batch_of(config);
+  const torch::Tensor motion = torch::randn({batch, config.optim.window_frames, vc.input_dim});
+  for (auto _ : state) {
+    const VqLoss loss = vq_loss(vc, motion, vq(motion));
+    optimizer.zero_grad();
+    loss.total.backward();
+    optimizer.step();
+    benchmark::DoNotOptimize(loss.total.item<float>());
+  }
+  state.counters["batch"] = batch;
+}
+
+void gpt_step(benchmark::State& state, ModelConfig config) {
+  torch::manual_seed(0);
+  const GptConfig& g = config.gpt;
+  ClipTextEncoder text(config.text);
+  MultiIndexGpt gpt(g);
+  ConsistencyExtractors extractors(g.codebook_size, config.consistency);
+  gpt->train();
+  std::vector<torch::Tensor> parameters = gpt->parameters();
+  for (const auto& p : extractors->parameters()) parameters.push_back(p);
+  if (config.text.trainable) {
+    for (const auto& p : text->parameters()) parameters.push_back(p);
+  }
+  torch::optim::AdamW optimizer(
+      parameters, torch::optim::AdamWOptions(2e-4).betas({config.optim.beta1, config.optim.beta2}));
+  const int batch = batch_of(config);
+  const int tokens = g.block_size - 1;
+  const torch::Tensor ids = torch::randint(1, config.text.vocab_size - 1,
+                                           {batch, config.text.context_length}, torch::kLong);
+  const torch::Tensor eot = torch::randint(2, 20, {batch}, torch::kLong);  // caption-like lengths
+  GptTargets targets;
+  targets.body = torch::randint(g.codebook_size, {batch, tokens + 1}, torch::kLong);
+  targets.hand = torch::randint(g.codebook_size, {batch, tokens + 1}, torch::kLong);
+  targets.face = torch::randint(g.codebook_size, {batch, tokens + 1}, torch::kLong);
+  targets.hand_mask = torch::rand({batch}) < 0.7;
+  targets.face_mask = torch::rand({batch}) < 0.7;
+  for (auto _ : state) {
+    const torch::Tensor input =
+        corrupt_input_tokens(targets.body.slice(1, 0, tokens), g.pkeep, g.codebook_size);
+    const GptLogits logits = gpt(text(ids, eot), input);
+    const FinalLoss loss = final_loss(g, config.consistency, &extractors, logits, targets);
+    optimizer.zero_grad();
+    loss.total.backward();
+    optimizer.step();
+    benchmark::DoNotOptimize(loss.total.item<float>());
+  }
+  state.counters["batch"] = batch;
+  state.counters["tokens"] = tokens;
+}
+
+void register_config(const ModelConfig& config, int iterations) {
+  for (Modality m : {Modality::kBody, Modality::kHand, Modality::kFace}) {
+    benchmark::RegisterBenchmark((config.name + "/vq_" + modality_name(m)).c_str(), vq_step, config,
+                                 m)
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::RegisterBenchmark((config.name + "/text_gpt_consistency").c_str(), gpt_step, config)
+      ->Iterations(iterations)
+      ->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+}  // namespace t2mx::models
+
+int main(int argc, char** argv) {
+  torch::set_num_threads(t2mx::models::env_int("T2MX_STEP_THREADS", 2));
+  t2mx::models::register_config(t2mx::models::small_config(), 3);
+  t2mx::models::register_config(t2mx::models::paper_config(), 1);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
