@@ -15,7 +15,13 @@ endif()
 
 # End-to-end stage runs on a small synthetic packed dataset, and the t2mx-train command line.
 t2mx_add_test(train_stages_test HOST_ONLY
-  SOURCES vq_stage_test.cc
+  SOURCES vq_stage_test.cc stage_pipeline_test.cc train_commands_test.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/train_stage_arguments.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/train_vq_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/train_text_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/train_gpt_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/train_all_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/arguments.cc
   LIBS t2mx_train_stages t2mx_synth)
 if(TARGET train_stages_test)
   target_precompile_headers(train_stages_test PRIVATE <torch/torch.h>)

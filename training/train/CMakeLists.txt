@@ -20,8 +20,13 @@ target_precompile_headers(t2mx_train PRIVATE <torch/torch.h>)
 add_library(t2mx_train_stages STATIC
   feature_normalizer.cc
   stage_data.cc
+  caption_tokens.cc
   vq_stage.cc
+  text_stage.cc
+  gpt_stage.cc
   stage_runs.cc)
-target_link_libraries(t2mx_train_stages PUBLIC t2mx_train t2mx_models t2mx_data)
+target_link_libraries(t2mx_train_stages PUBLIC t2mx_train t2mx_models t2mx_data t2mx_text_file)
+target_compile_definitions(t2mx_train_stages PRIVATE
+  T2MX_CLIP_MERGES="${PROJECT_SOURCE_DIR}/assets/clip/bpe_simple_vocab_16e6.txt.gz")
 t2mx_warnings(t2mx_train_stages)
 target_precompile_headers(t2mx_train_stages PRIVATE <torch/torch.h>)

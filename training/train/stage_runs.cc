@@ -8,6 +8,9 @@
 #include <torch/torch.h>
 
 #include "training/data/packed/packed_dataset.h"
+#include "training/train/gpt_stage.h"
+#include "training/train/stage_data.h"
+#include "training/train/text_stage.h"
 #include "training/train/trainer.h"
 #include "training/train/vq_stage.h"
 
@@ -56,6 +59,34 @@ Status report(const Result<TrainingOutcome>& outcome, const std::string& stage,
   return Status::ok();
 }
 
+// Stage creation builds LibTorch modules, which report errors by exception: keep them a Status.
+template <typename Make>
+auto create_stage(Make make) -> decltype(make()) {
+  try {
+    return make();
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::kInternal, "building the stage: %.200s", e.what());
+  }
+}
+
+struct Prepared {
+  models::ModelConfig config;
+  std::unique_ptr<data::PackedDataset> dataset;
+  torch::Device device = torch::kCPU;
+};
+
+Result<Prepared> prepare(const StageRunOptions& run) {
+  T2MX_RETURN_IF_ERROR(check_device(run.device));
+  Prepared prepared;
+  T2MX_ASSIGN_OR_RETURN(prepared.config, resolve_config(run.config));
+  Result<data::PackedDataset> dataset = data::PackedDataset::open(run.data);
+  if (!dataset.ok()) return dataset.status().with_context("--data %s", run.data.c_str());
+  prepared.dataset = std::make_unique<data::PackedDataset>(std::move(dataset).value());
+  prepared.device = torch::Device(run.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  prepare_torch(run);
+  return prepared;
+}
+
 }  // namespace
 
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
@@ -96,20 +127,66 @@ std::int64_t default_steps(const std::string& stage) {
 }
 
 Status run_vq(const StageRunOptions& run, models::Modality modality) {
-  T2MX_RETURN_IF_ERROR(check_device(run.device));
-  T2MX_ASSIGN_OR_RETURN(const models::ModelConfig config, resolve_config(run.config));
-  Result<data::PackedDataset> dataset = data::PackedDataset::open(run.data);
-  if (!dataset.ok()) return dataset.status().with_context("--data %s", run.data.c_str());
-  prepare_torch(run);
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
   VqStageOptions options;
   options.modality = modality;
-  options.dataset = &dataset.value();
-  options.config = config;
+  options.dataset = prepared.dataset.get();
+  options.config = prepared.config;
   options.seed = run.seed;
-  options.device = torch::Device(run.device == "cuda" ? torch::kCUDA : torch::kCPU);
-  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage, VqStage::create(options));
-  return report(run_training(*stage, trainer_options(run, config, stage->name())), stage->name(),
-                run);
+  options.device = prepared.device;
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
+                        create_stage([&] { return VqStage::create(options); }));
+  return report(run_training(*stage, trainer_options(run, prepared.config, stage->name())),
+                stage->name(), run);
+}
+
+Status run_text(const StageRunOptions& run) {
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  TextStageOptions options;
+  options.dataset = prepared.dataset.get();
+  options.config = prepared.config;
+  options.run_dir = run.out;
+  options.seed = run.seed;
+  options.device = prepared.device;
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<TextStage> stage,
+                        create_stage([&] { return TextStage::create(options); }));
+  return report(run_training(*stage, trainer_options(run, prepared.config, "text")), "text", run);
+}
+
+Status run_gpt(const StageRunOptions& run) {
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  GptStageOptions options;
+  options.dataset = prepared.dataset.get();
+  options.config = prepared.config;
+  options.run_dir = run.out;
+  options.clip = run.clip;
+  options.seed = run.seed;
+  options.device = prepared.device;
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<GptStage> stage,
+                        create_stage([&] { return GptStage::create(options); }));
+  return report(run_training(*stage, trainer_options(run, prepared.config, "gpt")), "gpt", run);
+}
+
+Status run_all(const StageRunOptions& run) {
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  for (models::Modality modality :
+       {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+    const bool wanted = modality == models::Modality::kBody ||
+                        (modality == models::Modality::kHand && prepared.config.gpt.hand_branch) ||
+                        (modality == models::Modality::kFace && prepared.config.gpt.face_branch);
+    if (!wanted) continue;
+    const Status status = run_vq(run, modality);
+    if (!status.is_ok()) return status.with_context("vq %s", models::modality_name(modality));
+  }
+  if (prepared.config.text.trainable) {
+    const Status status = run_text(run);
+    if (!status.is_ok()) return status.with_context("text");
+  } else {
+    std::fprintf(stderr, "text: frozen CLIP encoder in this config, stage skipped\n");
+  }
+  const Status status = run_gpt(run);
+  if (!status.is_ok()) return status.with_context("gpt");
+  return Status::ok();
 }
 
 }  // namespace t2mx::train

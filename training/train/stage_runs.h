@@ -42,5 +42,10 @@ Status check_device(const std::string& device);
 std::int64_t default_steps(const std::string& stage);
 
 Status run_vq(const StageRunOptions& options, models::Modality modality);
+Status run_text(const StageRunOptions& options);
+Status run_gpt(const StageRunOptions& options);
+// vq body, hand, face (those the dataset has high-quality samples of), text (when the config's
+// encoder trains), gpt; each to --steps (or its default).
+Status run_all(const StageRunOptions& options);
 
 }  // namespace t2mx::train

@@ -1,0 +1,33 @@
+// `t2mx-train text ...`: see training/train/stage_runs.h (run_text).
+#include <cstdio>
+
+#include "training/cli/train_stage_arguments.h"
+
+namespace t2mx::train_cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: t2mx-train text --data PACKED --out RUN_DIR [options]\n"
+    "\n"
+    "Trains the small text encoder (configs with text.trainable=1) contrastively against the\n"
+    "frozen body expert's motion features; needs RUN_DIR/vq_body.ckpt.\n"
+    "\n"
+    "  --clip PATH          TorchScript CLIP text weights (frozen-text configs such as paper)\n";
+
+}  // namespace
+
+int run_train_text(int argc, char** argv) {
+  Arguments args;
+  train::StageRunOptions options;
+  const int usage = handle_usage("text", kUsage, argc, argv,
+                                 train_option_specs({{"--clip", nullptr, true}}), &args, &options);
+  if (usage >= 0) return usage;
+  const Status status = train::run_text(options);
+  if (!status.is_ok()) {
+    std::fprintf(stderr, "t2mx-train text: %s\n", status.message());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace t2mx::train_cli

@@ -1,0 +1,293 @@
+// The multi-indexing GPT stage (see gpt_stage.h).
+#include "training/train/gpt_stage.h"
+
+#include <filesystem>
+
+#include "training/models/vq_vae.h"
+#include "training/train/feature_normalizer.h"
+#include "training/train/stage_data.h"
+
+namespace t2mx::train {
+namespace {
+
+struct FrozenExpert {
+  models::VqVae model{nullptr};
+  FeatureNormalizer normalizer{nullptr};
+};
+
+Result<FrozenExpert> load_expert(const GptStageOptions& options, models::Modality modality) {
+  const std::string name = models::modality_name(modality);
+  const std::string path = options.run_dir + "/vq_" + name + ".ckpt";
+  if (!std::filesystem::exists(path)) {
+    return Status::error(StatusCode::kNotFound,
+                         "%s is missing: run t2mx-train vq --modality %s first", path.c_str(),
+                         name.c_str());
+  }
+  FrozenExpert expert;
+  expert.model = models::VqVae(options.config.vq(modality));
+  expert.normalizer =
+      FeatureNormalizer(static_cast<int>(modality_dim(options.dataset->header(), modality)));
+  CheckpointParts parts;
+  parts.modules = {{"vq_" + name, expert.model.ptr().get()},
+                   {"norm_" + name, expert.normalizer.ptr().get()}};
+  parts.torch_cpu_generator = false;  // the GPT run's own generator stays as seeded
+  T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(path, parts, "vq_" + name));
+  (void)meta;
+  expert.model->eval();
+  return expert;
+}
+
+std::vector<std::int64_t> encode_sample(FrozenExpert& expert, const data::PackedSampleView& sample,
+                                        models::Modality modality, std::size_t dim, int unit) {
+  const int frames = sample.num_frames / unit * unit;
+  if (frames == 0) return {};
+  const torch::Tensor motion = copy_frames(modality_rows(sample, modality), dim, 0, frames);
+  const torch::Tensor codes =
+      expert.model->encode(expert.normalizer->normalize(motion).unsqueeze(0)).squeeze(0);
+  return std::vector<std::int64_t>(codes.data_ptr<std::int64_t>(),
+                                   codes.data_ptr<std::int64_t>() + codes.numel());
+}
+
+}  // namespace
+
+Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& options) {
+  const models::ModelConfig& config = options.config;
+  const data::PackedDataset& dataset = *options.dataset;
+  const int unit = 1 << config.body.down_t;
+  if ((config.gpt.hand_branch && config.hand.down_t != config.body.down_t) ||
+      (config.gpt.face_branch && config.face.down_t != config.body.down_t)) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "hand/face down_t must equal body.down_t (%d): branches predict tokens "
+                         "at the body's positions",
+                         config.body.down_t);
+  }
+  // Fail fast, before any module is built, when an expert is missing.
+  for (models::Modality modality :
+       {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+    if ((modality == models::Modality::kHand && !config.gpt.hand_branch) ||
+        (modality == models::Modality::kFace && !config.gpt.face_branch)) {
+      continue;
+    }
+    const std::string name = models::modality_name(modality);
+    const std::string path = options.run_dir + "/vq_" + name + ".ckpt";
+    if (!std::filesystem::exists(path)) {
+      return Status::error(StatusCode::kNotFound,
+                           "%s is missing: run t2mx-train vq --modality %s first", path.c_str(),
+                           name.c_str());
+    }
+  }
+  std::vector<std::size_t> train =
+      select_samples(dataset, data::Split::kTrain, models::Modality::kBody, false, unit);
+  if (train.empty()) {
+    return Status::error(StatusCode::kInvalidArgument, "--data has no body-bearing train sample");
+  }
+  std::vector<std::size_t> val =
+      select_samples(dataset, data::Split::kVal, models::Modality::kBody, false, unit);
+  std::vector<std::size_t> all = train;
+  all.insert(all.end(), val.begin(), val.end());
+  T2MX_ASSIGN_OR_RETURN(CaptionTokens captions, CaptionTokens::create(dataset, all));
+  std::unique_ptr<GptStage> stage(new GptStage(options, std::move(captions)));
+
+  {
+    torch::NoGradGuard no_grad;
+    T2MX_ASSIGN_OR_RETURN(FrozenExpert body, load_expert(options, models::Modality::kBody));
+    stage->gpt_->trans_base->set_body_codebook(body.model->quantizer->codebook);
+    FrozenExpert hand, face;
+    if (config.gpt.hand_branch) {
+      T2MX_ASSIGN_OR_RETURN(hand, load_expert(options, models::Modality::kHand));
+    }
+    if (config.gpt.face_branch) {
+      T2MX_ASSIGN_OR_RETURN(face, load_expert(options, models::Modality::kFace));
+    }
+    for (std::size_t index : all) {
+      const data::PackedSampleView sample = dataset.sample(index);
+      Tokens& tokens = stage->tokens_[index];
+      const auto header = dataset.header();
+      tokens.body = encode_sample(body, sample, models::Modality::kBody, header.body_dim, unit);
+      if (hand.model && has_modality(sample, models::Modality::kHand)) {
+        tokens.hand = encode_sample(hand, sample, models::Modality::kHand, header.hand_dim, unit);
+      }
+      if (face.model && has_modality(sample, models::Modality::kFace)) {
+        tokens.face = encode_sample(face, sample, models::Modality::kFace, header.face_dim, unit);
+      }
+    }
+  }
+
+  const std::string text_checkpoint = options.run_dir + "/text.ckpt";
+  if (std::filesystem::exists(text_checkpoint)) {
+    CheckpointParts parts;
+    parts.modules = {{"text", stage->text_.ptr().get()}};
+    parts.torch_cpu_generator = false;
+    T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta,
+                          load_checkpoint(text_checkpoint, parts, "text"));
+    (void)meta;
+  } else if (!options.clip.empty()) {
+    T2MX_RETURN_IF_ERROR(models::load_clip_text_torchscript(stage->text_, options.clip));
+  } else if (!config.text.trainable) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "the config's text encoder is frozen (text.trainable=0): give --clip "
+                         "CLIP_TEXT.pt or train it with t2mx-train text");
+  }
+
+  std::vector<ModalityBits> bits;
+  for (std::size_t index : train) {
+    const Tokens& tokens = stage->tokens_[index];
+    bits.push_back(static_cast<ModalityBits>(kBodyBit | (tokens.hand.empty() ? 0 : kHandBit) |
+                                             (tokens.face.empty() ? 0 : kFaceBit)));
+  }
+  T2MX_ASSIGN_OR_RETURN(BatchSampler sampler,
+                        BatchSampler::create(train, bits, config.optim.batch_size, options.seed));
+  stage->sampler_ = std::make_unique<BatchSampler>(std::move(sampler));
+  stage->validation_ = val;
+  stage->gpt_->to(options.device);
+  stage->text_->to(options.device);
+  if (stage->extractors_) stage->extractors_->to(options.device);
+  return stage;
+}
+
+GptStage::GptStage(const GptStageOptions& options, CaptionTokens captions)
+    : options_(options),
+      captions_(std::move(captions)),
+      gpt_(models::MultiIndexGpt(options.config.gpt)),
+      text_(models::ClipTextEncoder(options.config.text)),
+      crop_(options.seed ^ 0x2545f4914f6cdd1dull) {
+  if (options.config.consistency.enabled) {
+    extractors_ =
+        models::ConsistencyExtractors(options.config.gpt.codebook_size, options.config.consistency);
+  }
+}
+
+std::vector<std::string> GptStage::loss_names() const {
+  return {"loss", "body", "hand", "face", "consistency"};
+}
+
+std::vector<torch::Tensor> GptStage::parameters() {
+  std::vector<torch::Tensor> parameters;
+  for (const torch::Tensor& p : gpt_->parameters()) {
+    if (p.requires_grad()) parameters.push_back(p);
+  }
+  if (extractors_) {
+    for (const torch::Tensor& p : extractors_->parameters()) parameters.push_back(p);
+  }
+  if (options_.config.text.trainable) {
+    for (const torch::Tensor& p : text_->parameters()) parameters.push_back(p);
+  }
+  return parameters;
+}
+
+void GptStage::set_training(bool training) {
+  gpt_->train(training);
+  text_->train(training && options_.config.text.trainable);
+  if (extractors_) extractors_->train(training);
+}
+
+LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
+  const models::GptConfig& g = options_.config.gpt;
+  const std::int64_t end = g.codebook_size, pad = g.codebook_size + 1;
+  const std::size_t batch = samples.size();
+  // Per sample: the target window start and length (of "codes, END").
+  std::vector<std::size_t> starts(batch), widths(batch);
+  std::vector<text::ClipContext> contexts;
+  std::size_t longest = 1;
+  for (std::size_t b = 0; b < batch; ++b) {
+    const Tokens& tokens = tokens_.at(samples[b]);
+    const std::size_t sequence = tokens.body.size() + 1;
+    widths[b] = std::min<std::size_t>(sequence, static_cast<std::size_t>(g.block_size));
+    starts[b] = train ? uniform_below(crop_, sequence - widths[b] + 1) : 0;
+    longest = std::max(longest, widths[b]);
+    const std::vector<text::ClipContext>& captions = captions_.of(samples[b]);
+    contexts.push_back(captions[train ? uniform_below(crop_, captions.size()) : 0]);
+  }
+  const auto targets_of = [&](std::vector<std::int64_t> Tokens::*member, torch::Tensor* mask) {
+    torch::Tensor targets = torch::full(
+        {static_cast<std::int64_t>(batch), static_cast<std::int64_t>(longest)}, pad, torch::kLong);
+    auto t = targets.accessor<std::int64_t, 2>();
+    std::vector<std::uint8_t> present(batch, 0);
+    for (std::size_t b = 0; b < batch; ++b) {
+      const std::vector<std::int64_t>& codes = tokens_.at(samples[b]).*member;
+      if (codes.empty()) continue;
+      present[b] = 1;
+      for (std::size_t i = 0; i < widths[b]; ++i) {
+        const std::size_t at = starts[b] + i;
+        t[b][i] = at < codes.size() ? codes[at] : (at == codes.size() ? end : pad);
+      }
+    }
+    if (mask != nullptr) {
+      *mask = torch::tensor(std::vector<std::int64_t>(present.begin(), present.end()))
+                  .to(torch::kBool)
+                  .to(options_.device);
+    }
+    return targets.to(options_.device);
+  };
+  models::GptTargets targets;
+  targets.body = targets_of(&Tokens::body, nullptr);
+  targets.hand = targets_of(&Tokens::hand, &targets.hand_mask);
+  targets.face = targets_of(&Tokens::face, &targets.face_mask);
+  torch::Tensor inputs = targets.body.slice(1, 0, static_cast<std::int64_t>(longest) - 1);
+  if (train) inputs = models::corrupt_input_tokens(inputs, g.pkeep, g.codebook_size);
+
+  const models::ClipBatch text = models::clip_batch(contexts);
+  torch::Tensor features;
+  if (options_.config.text.trainable) {
+    features = text_->forward(text.ids.to(options_.device), text.eot_index.to(options_.device));
+  } else {
+    torch::NoGradGuard no_grad;
+    features = text_->forward(text.ids.to(options_.device), text.eot_index.to(options_.device));
+  }
+  const models::GptLogits logits = gpt_->forward(features, inputs);
+  const models::FinalLoss loss = models::final_loss(
+      g, options_.config.consistency, extractors_ ? &extractors_ : nullptr, logits, targets);
+  return {{"loss", loss.total},
+          {"body", loss.gpt.body.detach()},
+          {"hand", loss.gpt.hand.detach()},
+          {"face", loss.gpt.face.detach()},
+          {"consistency", loss.consistency.total.detach()}};
+}
+
+LossTerms GptStage::train_losses() {
+  return batch_losses(sampler_->next_batch(), true);
+}
+
+LossTerms GptStage::validation_losses() {
+  if (validation_.empty()) return {};
+  const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
+  const std::size_t count = std::min(
+      validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
+  std::vector<double> sums(loss_names().size(), 0.0);
+  for (std::size_t first = 0; first < count; first += batch_size) {
+    const std::vector<std::size_t> samples(
+        validation_.begin() + first, validation_.begin() + std::min(count, first + batch_size));
+    const LossTerms terms = batch_losses(samples, false);
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      sums[k] += terms[k].second.item<double>() * static_cast<double>(samples.size());
+    }
+  }
+  LossTerms mean;
+  const std::vector<std::string> names = loss_names();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    mean.emplace_back(names[k], torch::tensor(sums[k] / static_cast<double>(count)));
+  }
+  return mean;
+}
+
+void GptStage::add_checkpoint_parts(CheckpointParts* parts) {
+  parts->modules.emplace_back("gpt", gpt_.ptr().get());
+  parts->modules.emplace_back("text", text_.ptr().get());
+  if (extractors_) parts->modules.emplace_back("consistency", extractors_.ptr().get());
+  parts->generators.emplace_back("crop", &crop_);
+}
+
+void GptStage::save_notes(std::map<std::string, std::string>* notes) const {
+  (*notes)["sampler"] = sampler_state_to_text(sampler_->state());
+}
+
+Status GptStage::restore_notes(const std::map<std::string, std::string>& notes) {
+  const auto it = notes.find("sampler");
+  if (it == notes.end()) {
+    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
+  }
+  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
+  return sampler_->restore(state);
+}
+
+}  // namespace t2mx::train
