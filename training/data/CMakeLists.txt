@@ -4,6 +4,7 @@ add_library(t2mx_data STATIC
   motion_sample.cc
   readers/text_file.cc
   readers/modality_detection.cc
+  readers/smplx_sample.cc
   readers/npz_fields.cc
   readers/motionx_reader.cc
   readers/amass_reader.cc

@@ -11,8 +11,8 @@
 #include "training/data/readers/bvh_reader.h"
 #include "training/data/readers/face_reader.h"
 #include "training/data/readers/humanml3d_reader.h"
-#include "training/data/readers/modality_detection.h"
 #include "training/data/readers/motionx_reader.h"
+#include "training/data/readers/smplx_sample.h"
 #include "training/data/readers/text_file.h"
 
 namespace t2mx::data {
@@ -42,26 +42,6 @@ std::string id_below(const fs::path& root, const fs::path& file) {
   if (rel.empty() || rel.native()[0] == '.') rel = file.filename();
   rel.replace_extension();
   return rel.generic_string();
-}
-
-// A whole-body SMPL-X sequence as a sample (modalities by movement, the body always).
-Status sample_from_sequence(motion::SmplxSequence sequence, const SourceItem& item,
-                            const std::vector<std::string>& texts, const ReaderContext& context,
-                            std::vector<MotionSample>* out) {
-  if (sequence.frames.size() < 2) {
-    return Status::error(StatusCode::kInvalidFile, "%s: %zu frames, need at least 2",
-                         item.path.c_str(), sequence.frames.size());
-  }
-  MotionSample sample;
-  sample.id = item.id;
-  sample.source = context.source;
-  sample.quality = context.quality;
-  sample.texts = texts;
-  sample.smplx = std::move(sequence);
-  sample.modalities = detect_moving_modalities(sample.smplx);
-  sample.modalities.body = true;
-  out->push_back(std::move(sample));
-  return Status::ok();
 }
 
 }  // namespace
@@ -161,7 +141,7 @@ Status read_source_item(const SourceScan& scan, const SourceItem& item,
       // t2mx's own SMPL-X motion npz (runtime/export/smplx_motion_files.h).
       T2MX_ASSIGN_OR_RETURN(motion::SmplxSequence sequence,
                             exporter::t2mx_motion_from_npz(npz, item.path.c_str()));
-      return sample_from_sequence(std::move(sequence), item, texts, context, out);
+      return append_smplx_sample(std::move(sequence), item.path, item.id, texts, context, out);
     }
     if (format == SourceFormat::kFace || (format == SourceFormat::kAuto && is_face_archive(npz))) {
       return read_face_archive(npz, item.path, item.id, texts, context, out);

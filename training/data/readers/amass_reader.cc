@@ -4,11 +4,12 @@
 #include "training/data/readers/amass_reader.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "runtime/export/npz.h"
 #include "runtime/export/smplx_motion_files.h"
-#include "training/data/readers/modality_detection.h"
 #include "training/data/readers/npz_fields.h"
+#include "training/data/readers/smplx_sample.h"
 
 namespace t2mx::data {
 namespace {
@@ -113,20 +114,7 @@ Status read_amass_archive(const exporter::NpzArchive& npz, const std::string& pa
     T2MX_ASSIGN_OR_RETURN(sequence, sequence_from_split_keys(npz, path));
     exporter::rotate_sequence_up_axis(&sequence, pelvis, /*to_z_up=*/false);
   }
-  if (sequence.frames.size() < 2) {
-    return Status::error(StatusCode::kInvalidFile, "%s: %zu frames, need at least 2", path.c_str(),
-                         sequence.frames.size());
-  }
-  MotionSample sample;
-  sample.id = id;
-  sample.source = context.source;
-  sample.quality = context.quality;
-  sample.texts = texts;
-  sample.smplx = std::move(sequence);
-  sample.modalities = detect_moving_modalities(sample.smplx);
-  sample.modalities.body = true;
-  out->push_back(std::move(sample));
-  return Status::ok();
+  return append_smplx_sample(std::move(sequence), path, id, texts, context, out);
 }
 
 }  // namespace t2mx::data

@@ -2,9 +2,11 @@
 // motionx_from_npy; this adds the sample's texts, source and modalities.
 #include "training/data/readers/motionx_reader.h"
 
+#include <utility>
+
 #include "runtime/export/npy.h"
 #include "runtime/export/smplx_motion_files.h"
-#include "training/data/readers/modality_detection.h"
+#include "training/data/readers/smplx_sample.h"
 
 namespace t2mx::data {
 
@@ -20,20 +22,8 @@ Status read_motionx_array(const exporter::NpyArray& array, const std::string& pa
                           const ReaderContext& context, std::vector<MotionSample>* out) {
   T2MX_ASSIGN_OR_RETURN(motion::SmplxSequence sequence,
                         exporter::motionx_from_npy(array, path.c_str()));
-  if (sequence.frames.size() < 2) {
-    return Status::error(StatusCode::kInvalidFile, "%s: %zu frames, need at least 2", path.c_str(),
-                         sequence.frames.size());
-  }
-  MotionSample sample;
-  sample.id = id;
-  sample.source = context.source;
-  sample.quality = context.quality;
-  sample.texts = texts;
-  sample.smplx = std::move(sequence);
-  sample.modalities = detect_moving_modalities(sample.smplx);
-  sample.modalities.body = true;  // Motion-X always captures the body
-  out->push_back(std::move(sample));
-  return Status::ok();
+  // Motion-X always captures the body.
+  return append_smplx_sample(std::move(sequence), path, id, texts, context, out);
 }
 
 }  // namespace t2mx::data
