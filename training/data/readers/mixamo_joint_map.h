@@ -10,6 +10,15 @@
 // the BVH's posed bone points. Leaves (feet, head, finger tips: aim_child -1) take their parent's
 // correction. The table says which bone aims each joint; the angles come from each file's
 // OFFSETs, so the correction fits whichever character was exported.
+//
+// Limitation: C_j is the shortest-arc rotation between two bone directions, so it fixes where
+// each bone points but not its twist about its own axis. An OFFSET says nothing about the rest
+// pose's roll, so a character whose rest-pose joint frames are rolled about the bone relative to
+// SMPL-X's (e.g. a forearm or thumb rest frame rotated about the bone) keeps that roll: bones
+// aim right, but the twist of each segment (and so the plane its children bend in, and a
+// skinned mesh's roll around the bone) can be off by the rest poses' roll difference. Fixing
+// that needs a second reference per joint (a rest-pose up vector or the rigged mesh), which BVH
+// does not carry.
 #pragma once
 
 namespace t2mx::data {
