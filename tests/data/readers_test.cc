@@ -195,6 +195,8 @@ TEST(HumanMl3dReader, CutsSubClipsHonoursSplitsAndMapsToBodyFeatures) {
   EXPECT_EQ(scan->format, SourceFormat::kHumanMl3d);
   ReaderContext context = context_for(&skeleton);
   context.notes = &notes;
+  // The 30-frame sub-clip is below HumanML3D's 40-frame window: this test keeps everything.
+  context.keep_all_humanml3d_clips = true;
   std::vector<MotionSample> samples;
   for (const SourceItem& item : scan->items) {
     ASSERT_TRUE(read_source_item(scan.value(), item, context, &samples).is_ok());
@@ -230,6 +232,77 @@ TEST(HumanMl3dReader, CutsSubClipsHonoursSplitsAndMapsToBodyFeatures) {
   ASSERT_EQ(notes.size(), 1u);  // 000002's one-frame sub-clip
   EXPECT_NE(notes[0].find("000002.txt"), std::string::npos);
   for (const MotionSample& s : samples) EXPECT_TRUE(validate_sample(s).is_ok()) << s.id;
+}
+
+// The ids read from a HumanML3D folder with `keep_all` set or not, and the notes left.
+std::vector<std::string> humanml3d_ids(const std::string& root, const motion::Skeleton& skeleton,
+                                       bool keep_all, std::vector<std::string>* notes) {
+  Result<SourceScan> scan = scan_source(root, SourceFormat::kHumanMl3d);
+  EXPECT_TRUE(scan.ok()) << scan.status().message();
+  std::vector<std::string> ids;
+  if (!scan.ok()) return ids;
+  ReaderContext context = context_for(&skeleton);
+  context.notes = notes;
+  context.keep_all_humanml3d_clips = keep_all;
+  std::vector<MotionSample> samples;
+  for (const SourceItem& item : scan->items) {
+    Status read = read_source_item(scan.value(), item, context, &samples);
+    EXPECT_TRUE(read.is_ok()) << read.message();
+  }
+  for (const MotionSample& s : samples) {
+    EXPECT_TRUE(validate_sample(s).is_ok()) << s.id;
+    ids.push_back(s.id + ":" + std::to_string(s.num_body_frames));
+  }
+  return ids;
+}
+
+TEST(HumanMl3dReader, DefaultKeepsHumanMl3dsLengthWindowAndEmptyEndZeroSubClips) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const struct {
+    const char* name;
+    int frames;  // of the 263-dim clip (one less than the motion it is computed from)
+  } kClips[] = {{"000001", 60}, {"000002", 30}, {"000003", 200}, {"000004", 199}};
+  for (const auto& clip : kClips) {
+    int frames = 0;
+    const std::vector<float> features = testing::humanml3d_features(
+        testing::whole_body_motion(clip.frames + 1, 20.0f, 5), skeleton, &frames);
+    ASSERT_EQ(frames, clip.frames);
+    ASSERT_TRUE(exporter::write_npy_file(
+                    dir.file(std::string("new_joint_vecs/") + clip.name + ".npy").c_str(),
+                    exporter::make_float32_array({frames, 263}, features))
+                    .is_ok());
+  }
+  testing::write_text(dir.file("texts/000001.txt"),
+                      "whole#x#0.0#0.0\n"
+                      "short#x#1.0#2.5\n"        // frames [20, 50): 30
+                      "to zero#x#0.5#0.0\n"      // HumanML3D: empty; keep-all: [10, 60)
+                      "inside#x#0.5#3.0\n"       // [10, 60): 50
+                      "past end#x#0.25#9.0\n");  // HumanML3D clamps to [5, 60); keep-all: out
+  testing::write_text(dir.file("texts/000002.txt"), "too short clip#x#0#0\nsub#x#0.1#1.5\n");
+  testing::write_text(dir.file("texts/000003.txt"), "too long clip#x#0#0\n");
+  testing::write_text(dir.file("texts/000004.txt"), "longest kept#x#0#0\n");
+  const auto at30 = [](int frames) {
+    return ":" + std::to_string(motion::humanml3d_body_frames_at_30fps(frames));
+  };
+
+  std::vector<std::string> notes;
+  EXPECT_EQ(humanml3d_ids(dir.path(), skeleton, /*keep_all=*/false, &notes),
+            (std::vector<std::string>{"000001" + at30(60), "000001#0.5-3" + at30(50),
+                                      "000001#0.25-9" + at30(55), "000004" + at30(199)}));
+  // 000001's 30-frame and empty sub-clips, the whole of 000002 and 000003.
+  ASSERT_EQ(notes.size(), 4u);
+  EXPECT_NE(notes[2].find("000002.npy: 30 frames"), std::string::npos) << notes[2];
+  EXPECT_NE(notes[3].find("000003.npy: 200 frames"), std::string::npos) << notes[3];
+
+  notes.clear();
+  EXPECT_EQ(humanml3d_ids(dir.path(), skeleton, /*keep_all=*/true, &notes),
+            (std::vector<std::string>{"000001" + at30(60), "000001#1-2.5" + at30(30),
+                                      "000001#0.5-0" + at30(50), "000001#0.5-3" + at30(50),
+                                      "000002" + at30(30), "000002#0.1-1.5" + at30(28),
+                                      "000003" + at30(200), "000004" + at30(199)}));
+  ASSERT_EQ(notes.size(), 1u);  // the sub-clip past the clip's end
+  EXPECT_NE(notes[0].find("[0.25, 9)"), std::string::npos) << notes[0];
 }
 
 const char* mixamo_name_of(int smplx_joint) {

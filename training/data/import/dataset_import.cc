@@ -46,6 +46,7 @@ Status import_dataset(const std::string& src, const std::string& out, const Impo
   context.canonical = options.canonical;
   context.source = options.source.empty() ? scan.default_source : options.source;
   context.notes = &report->notes;
+  context.keep_all_humanml3d_clips = options.keep_all_humanml3d_clips;
 
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<PackedDatasetWriter> writer,
                         PackedDatasetWriter::create(out, options.canonical));

@@ -33,6 +33,9 @@ struct ImportOptions {
   bool mirror = true;
   SmoothingMode smoothing = SmoothingMode::kAuto;
   float smoothing_cutoff_hz = kDefaultSmoothingCutoffHz;
+  // HumanML3D: keep every clip, not only HumanML3D's [40, 200)-frame window
+  // (ReaderContext::keep_all_humanml3d_clips).
+  bool keep_all_humanml3d_clips = false;
   std::uint64_t seed = 1;                       // the split's seed
   const motion::Skeleton* canonical = nullptr;  // borrowed, required
 };

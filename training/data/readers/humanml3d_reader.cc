@@ -1,6 +1,7 @@
 // HumanML3D folder reader (see humanml3d_reader.h).
 #include "training/data/readers/humanml3d_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +42,10 @@ struct CaptionGroup {
   double end = 0.0;
   std::vector<std::string> captions;
 };
+
+bool in_window(int frames) {
+  return frames >= kHumanMl3dWindowMinFrames && frames < kHumanMl3dWindowEndFrames;
+}
 
 }  // namespace
 
@@ -95,6 +100,16 @@ Status read_humanml3d_clip(const std::string& root, const std::string& name,
     group->captions.push_back(line->caption);
   }
 
+  const bool keep_all = context.keep_all_humanml3d_clips;
+  if (!keep_all && !in_window(frames)) {
+    if (context.notes != nullptr) {
+      char note[160];
+      std::snprintf(note, sizeof(note), ": %d frames, outside HumanML3D's [%d, %d); left out",
+                    frames, kHumanMl3dWindowMinFrames, kHumanMl3dWindowEndFrames);
+      context.notes->push_back(motion_path + note);
+    }
+    return Status::ok();
+  }
   const auto split = splits.find(name);
   for (const CaptionGroup& group : groups) {
     int begin = 0;
@@ -102,12 +117,21 @@ Status read_humanml3d_clip(const std::string& root, const std::string& name,
     std::string id = name;
     if (group.start != 0.0 || group.end != 0.0) {
       begin = static_cast<int>(std::floor(group.start * motion::kHumanMl3dFps));
-      end = group.end > 0.0 ? static_cast<int>(std::floor(group.end * motion::kHumanMl3dFps))
-                            : frames;
+      end = static_cast<int>(std::floor(group.end * motion::kHumanMl3dFps));
+      if (keep_all) {
+        if (group.end <= 0.0) end = frames;
+      } else {
+        // HumanML3D slices motion[begin:end]: both ends clamp to the clip.
+        begin = std::clamp(begin, 0, frames);
+        end = std::clamp(end, begin, frames);
+      }
       char suffix[64];
       std::snprintf(suffix, sizeof(suffix), "#%g-%g", group.start, group.end);
       id += suffix;
-      if (begin < 0 || end > frames || end - begin < kHumanMl3dMinClipFrames) {
+      const bool kept = keep_all
+                            ? begin >= 0 && end <= frames && end - begin >= kHumanMl3dMinClipFrames
+                            : in_window(end - begin);
+      if (!kept) {
         if (context.notes != nullptr) {
           char note[160];
           std::snprintf(note, sizeof(note),

@@ -3,7 +3,16 @@
 // optionally the official `train.txt`, `val.txt`, `test.txt` (one name per line), which set the
 // split. Captions whose start/end are 0 describe the whole clip and share one sample; a caption
 // with a non-zero start or end cuts the sub-clip [start, end) seconds into a sample of its own
-// (id "<name>#<start>-<end>"), as HumanML3D's own loader does. Each sample enters as our 260-dim
+// (id "<name>#<start>-<end>"), as HumanML3D's own loader does.
+//
+// Which clips are kept follows HumanML3D's and T2M-GPT's dataset loaders by default: a clip
+// (the whole file) outside [kHumanMl3dWindowMinFrames, kHumanMl3dWindowEndFrames) frames is left
+// out with all its captions; a sub-clip is frames [floor(start * 20), floor(end * 20)) clamped to
+// the clip, as a Python slice is, so an end of 0 after a non-zero start is empty, and it too must
+// fall in the window. ReaderContext::keep_all_humanml3d_clips keeps everything instead: any clip
+// or sub-clip of at least kHumanMl3dMinClipFrames, an end of 0 running to the clip's end, a
+// sub-clip reaching past the clip left out. Every clip left out is noted. Each sample enters as
+// our 260-dim
 // body features at 30 fps (form kHumanMl3dBody, body only). HumanML3D ships its own mirrored
 // clips (names starting with 'M'); they are flagged `mirrored` and the import does not mirror
 // this source again.
@@ -19,7 +28,11 @@
 
 namespace t2mx::data {
 
-inline constexpr int kHumanMl3dMinClipFrames = 2;  // at 20 fps; shorter sub-clips are noted
+// At 20 fps. HumanML3D's window (its loaders keep lengths in [40, 200)), and the least any clip
+// may have when keep_all_humanml3d_clips is set.
+inline constexpr int kHumanMl3dWindowMinFrames = 40;
+inline constexpr int kHumanMl3dWindowEndFrames = 200;  // exclusive
+inline constexpr int kHumanMl3dMinClipFrames = 2;
 
 // True when `folder` has a `new_joint_vecs/` subfolder.
 bool is_humanml3d_folder(const std::string& folder);
@@ -29,8 +42,8 @@ Result<std::map<std::string, Split>> read_humanml3d_splits(const std::string& ro
 
 // Reads root/new_joint_vecs/<name>.npy with root/texts/<name>.txt into one or more samples.
 // `splits` from read_humanml3d_splits. Errors (kInvalidFile) name the file: a missing text file,
-// shape not (T, 263), fewer than 2 frames, a malformed caption line, non-finite values. A
-// sub-clip outside the clip or shorter than kHumanMl3dMinClipFrames is noted and left out.
+// shape not (T, 263), fewer than 2 frames, a malformed caption line, non-finite values. Clips
+// and sub-clips the rule above leaves out are noted (context.notes) and skipped.
 Status read_humanml3d_clip(const std::string& root, const std::string& name,
                            const std::map<std::string, Split>& splits, const ReaderContext& context,
                            std::vector<MotionSample>* out);
