@@ -11,6 +11,8 @@
 #include <initializer_list>
 #include <utility>
 
+#include "training/data/synth/envelope.h"
+
 namespace t2mx::synth {
 namespace {
 
@@ -57,17 +59,6 @@ void add_side(BodyPose& p, int left_joint, Side side, float x, float y, float z,
               float weight = 1.0f) {
   if (has_left(side)) add(p, left_joint, x, y, z, weight);
   if (has_right(side)) add(p, right_of(left_joint), x, -y, -z, weight);
-}
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3.0f - 2.0f * x);
-}
-
-// 0 -> 1 over `ramp` seconds at the start, 1 -> 0 over the last `ramp` seconds.
-float envelope(float t, float duration, float ramp) {
-  ramp = std::min(ramp, 0.5f * duration);
-  return smoothstep(t / ramp) * smoothstep((duration - t) / ramp);
 }
 
 // Piecewise smoothstep through (u, value) keys; constant outside the first and last key.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "training/data/synth/envelope.h"
 #include "training/data/synth/joint_limits.h"
 
 namespace t2mx::synth {
@@ -52,11 +53,6 @@ FingerShape lerp(const FingerShape& a, const FingerShape& b, float w) {
   for (int k = 0; k < 3; ++k) s.curl[k] = a.curl[k] + w * (b.curl[k] - a.curl[k]);
   s.spread = a.spread + w * (b.spread - a.spread);
   return s;
-}
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3.0f - 2.0f * x);
 }
 
 }  // namespace

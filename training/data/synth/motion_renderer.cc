@@ -7,6 +7,7 @@
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/rotation.h"
 #include "training/data/synth/body_actions.h"
+#include "training/data/synth/envelope.h"
 #include "training/data/synth/face_expressions.h"
 #include "training/data/synth/hand_gestures.h"
 
@@ -16,16 +17,6 @@ namespace {
 constexpr int kBodyJoints = 22;
 constexpr float kHandRamp = 0.2f;
 constexpr float kFaceRamp = 0.3f;
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3.0f - 2.0f * x);
-}
-
-float envelope(float t, float duration, float ramp) {
-  ramp = std::min(ramp, 0.5f * duration);
-  return smoothstep(t / ramp) * smoothstep((duration - t) / ramp);
-}
 
 // The label of `part` active at `frame`, or null (labels of a part never overlap).
 const SynthLabel* active(const std::vector<SynthLabel>& labels, Part part, int frame) {
