@@ -16,12 +16,15 @@ if [ "$(id -u)" -ne 0 ]; then
   SUDO=sudo
 fi
 
+# libopenblas0-pthread: LibTorch calls the system BLAS (libblas.so.3 alternative); without it
+# that is the netlib reference BLAS, several times slower for training.
 HOST_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format
   libtorch-dev libxnnpack-dev libflatbuffers-dev flatbuffers-compiler
   libeigen3-dev libcamera-dev libpthreadpool-dev libcpuinfo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-torch zlib1g-dev libutf8proc-dev
+  libopenblas0-pthread
   g++-aarch64-linux-gnu qemu-user
 )
 # Multiarch-safe arm64 packages for the cross build (installed after the host
