@@ -4,5 +4,8 @@ t2mx_add_test(eval_core_test HOST_ONLY
   LIBS t2mx_eval_core)
 
 t2mx_add_test(eval_test HOST_ONLY
-  SOURCES label_classifier_test.cc
+  SOURCES label_classifier_test.cc generate_test.cc
   LIBS t2mx_eval t2mx_synth)
+if(TARGET eval_test)
+  target_precompile_headers(eval_test PRIVATE <torch/torch.h>)
+endif()

@@ -11,7 +11,9 @@ t2mx_warnings(t2mx_eval_core)
 
 # t2mx_eval: the LibTorch parts (the label classifier).
 add_library(t2mx_eval STATIC
-  label_classifier.cc)
-target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train ${TORCH_LIBRARIES})
+  label_classifier.cc
+  generate.cc
+  eval_run.cc)
+target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train_stages t2mx_models t2mx_train ${TORCH_LIBRARIES})
 t2mx_warnings(t2mx_eval)
 target_precompile_headers(t2mx_eval PRIVATE <torch/torch.h>)
