@@ -10,7 +10,11 @@ add_executable(t2mx-train
   progress_bar.cc
   canonical_skeleton.cc
   train_stage_arguments.cc
-  train_vq_command.cc)
+  train_vq_command.cc
+  train_text_command.cc
+  train_gpt_command.cc
+  train_all_command.cc
+  eval_command.cc)
 target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_train_stages t2mx_synth)
 target_compile_definitions(t2mx-train PRIVATE
   T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")

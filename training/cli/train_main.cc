@@ -8,6 +8,9 @@
 namespace t2mx::train_cli {
 int run_data(int argc, char** argv);
 int run_train_vq(int argc, char** argv);
+int run_train_text(int argc, char** argv);
+int run_train_gpt(int argc, char** argv);
+int run_train_all(int argc, char** argv);
 int run_eval(int argc, char** argv);
 }  // namespace t2mx::train_cli
 
@@ -17,6 +20,10 @@ const t2mx::cli::Subcommand kSubcommands[] = {
     {"data", "import, inspect and generate training data (import, stats, jitter, synth)",
      t2mx::train_cli::run_data},
     {"vq", "train one VQ-VAE expert (--modality body|hand|face)", t2mx::train_cli::run_train_vq},
+    {"text", "train the small text encoder against motion features", t2mx::train_cli::run_train_text},
+    {"gpt", "train the multi-indexing GPT on the frozen experts' tokens", t2mx::train_cli::run_train_gpt},
+    {"all", "run every training stage in order (vq body/hand/face, text, gpt)",
+     t2mx::train_cli::run_train_all},
     {"eval", "score generated motion per part with the label classifier (accuracy vs chance)",
      t2mx::train_cli::run_eval},
 };
