@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "platform/file_mapping.h"
+#include "runtime/core/printable.h"
 #include "runtime/export/bvh.h"
 
 namespace t2mx::exporter {
@@ -99,8 +100,10 @@ class BvhParser {
       return Status::error(StatusCode::kInvalidFile, "%s: at the end of the file: %s", what_,
                            problem);
     }
+    char shown[64];  // a token of binary junk is shown escaped (and cut short)
+    escape_unprintable(tokens_[index].text.data(), tokens_[index].text.size(), shown, sizeof shown);
     return Status::error(StatusCode::kInvalidFile, "%s: line %d at '%s': %s", what_,
-                         tokens_[index].line, tokens_[index].text.c_str(), problem);
+                         tokens_[index].line, shown, problem);
   }
   Status fail(const char* problem) const { return fail_at(pos_, problem); }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "runtime/core/printable.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/verify_context.h"
 
@@ -20,15 +21,8 @@ Status verify_header(const std::uint8_t* data, std::size_t size, fb::SchemaVersi
                          "file: %zu bytes, shorter than the %zu-byte flatbuffer header", size,
                          kHeaderBytes);
   if (!fb::ModelBufferHasIdentifier(data)) {
-    char shown[17] = {};
-    std::size_t used = 0;
-    for (int i = 0; i < 4; ++i) {
-      const unsigned char c = data[4 + i];
-      int n = c >= 0x20 && c < 0x7f && c != '\\'
-                  ? std::snprintf(shown + used, sizeof shown - used, "%c", c)
-                  : std::snprintf(shown + used, sizeof shown - used, "\\x%02x", c);
-      if (n > 0) used += static_cast<std::size_t>(n);
-    }
+    char shown[17];
+    escape_unprintable(reinterpret_cast<const char*>(data + 4), 4, shown, sizeof shown);
     return Status::error(StatusCode::kInvalidFile, "file identifier: '%s', expected '%s'", shown,
                          fb::ModelIdentifier());
   }

@@ -183,6 +183,15 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndToken) {
   }
 }
 
+TEST(Bvh, BinaryJunkIsShownEscapedInTheMessage) {
+  const std::string npy("\x93NUMPY\x01\x00v\x00{'descr': '<f4'}", 29);
+  auto r = parse_bvh(npy.data(), npy.size(), "motion.npy");
+  ASSERT_FALSE(r.ok());
+  const std::string message = r.status().message();
+  EXPECT_NE(message.find("line 1 at '\\x93NUMPY\\x01\\x00v\\x00{'"), std::string::npos) << message;
+  for (unsigned char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << message;
+}
+
 TEST(Bvh, EveryTruncationIsAnErrorNeverACrash) {
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   auto made = make_bvh_motion(skeleton, testing::random_animation(skeleton, 2));
