@@ -9,6 +9,7 @@
 #include "runtime/include/t2mx/t2mx.h"
 #include "runtime/model/model.h"
 #include "runtime/model/model_version.h"
+#include "runtime/model/tensor_view.h"
 
 struct t2mx_model {
   t2mx::model::Model model;
@@ -51,18 +52,6 @@ t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded, t2mx_model
     error->message[0] = '\0';
   }
   return T2MX_OK;
-}
-
-const char* modality_name(t2mx::fb::ModalityKind kind) {
-  switch (kind) {
-    case t2mx::fb::ModalityKind::BODY:
-      return "body";
-    case t2mx::fb::ModalityKind::HAND:
-      return "hand";
-    case t2mx::fb::ModalityKind::FACE:
-      return "face";
-  }
-  return nullptr;
 }
 
 const t2mx::fb::Modality* modality_at(const t2mx_model* model, uint32_t index) {
@@ -131,7 +120,7 @@ uint32_t t2mx_model_num_modalities(const t2mx_model* model) {
 }
 const char* t2mx_model_modality_name(const t2mx_model* model, uint32_t index) {
   const auto* m = modality_at(model, index);
-  return m ? modality_name(m->kind()) : nullptr;
+  return m ? t2mx::model::modality_name(m->kind()) : nullptr;
 }
 uint32_t t2mx_model_modality_feature_dim(const t2mx_model* model, uint32_t index) {
   const auto* m = modality_at(model, index);
@@ -147,7 +136,7 @@ const char* t2mx_model_branch_name(const t2mx_model* model, uint32_t index) {
 }
 const char* t2mx_model_branch_modality(const t2mx_model* model, uint32_t index) {
   const auto* b = branch_at(model, index);
-  return b ? modality_name(b->modality()) : nullptr;
+  return b ? t2mx::model::modality_name(b->modality()) : nullptr;
 }
 
 }  // extern "C"

@@ -31,6 +31,18 @@ const char* dtype_name(fb::DType dtype) {
   return "unknown";
 }
 
+const char* modality_name(fb::ModalityKind kind) {
+  switch (kind) {
+    case fb::ModalityKind::BODY:
+      return "body";
+    case fb::ModalityKind::HAND:
+      return "hand";
+    case fb::ModalityKind::FACE:
+      return "face";
+  }
+  return "unknown";
+}
+
 TensorView view_of(const fb::Tensor* tensor) {
   TensorView v;
   if (tensor == nullptr) return v;

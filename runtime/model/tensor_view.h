@@ -14,6 +14,8 @@ namespace t2mx::model {
 std::size_t dtype_size(fb::DType dtype);
 // "int8", "int32", "fp16", "fp32", or "unknown".
 const char* dtype_name(fb::DType dtype);
+// "body", "hand", "face", or "unknown" (a verified model holds only the first three).
+const char* modality_name(fb::ModalityKind kind);
 
 struct TensorView {
   fb::DType dtype = fb::DType::FP32;

@@ -52,18 +52,6 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-const char* modality_name(fb::ModalityKind kind) {
-  switch (kind) {
-    case fb::ModalityKind::BODY:
-      return "body";
-    case fb::ModalityKind::HAND:
-      return "hand";
-    case fb::ModalityKind::FACE:
-      return "face";
-  }
-  return "unknown";
-}
-
 std::string dilations_text(const fb::VqDecoder& d) {
   std::string s = "[";
   for (flatbuffers::uoffset_t i = 0; i < d.dilations()->size(); ++i) {
@@ -144,11 +132,11 @@ void write_text(const model::Model& m, const char* path, std::FILE* out) {
                fb::EnumNameBodyTokenInput(g.body_token_input()), g.base_blocks()->size());
   for (const fb::GptBranch* b : *g.branches())
     std::fprintf(out, "  branch %-6s modality %s, blocks %u, head [%u,%u]\n", b->name()->c_str(),
-                 modality_name(b->modality()), b->blocks()->size(),
+                 model::modality_name(b->modality()), b->blocks()->size(),
                  b->head()->weight()->shape()->Get(0), b->head()->weight()->shape()->Get(1));
   for (const fb::Modality* mod : *f.modalities()) {
     const fb::VqDecoder& d = *mod->decoder();
-    std::fprintf(out, "modality %s\n  feature_dim %u:", modality_name(mod->kind()),
+    std::fprintf(out, "modality %s\n  feature_dim %u:", model::modality_name(mod->kind()),
                  mod->feature_dim());
     for (const fb::FeatureSegment* s : *mod->segments())
       std::fprintf(out, " %s[%u+%u]", s->name()->c_str(), s->offset(), s->length());
@@ -275,7 +263,7 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
   for (const fb::GptBranch* b : *g.branches()) {
     j += "{";
     text("name", str(b->name()));
-    text("modality", modality_name(b->modality()));
+    text("modality", model::modality_name(b->modality()));
     num("blocks", b->blocks()->size());
     num("head_outputs", b->head()->weight()->shape()->Get(0));
     close('}');
@@ -288,7 +276,7 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
   for (const fb::Modality* mod : *f.modalities()) {
     const fb::VqDecoder& d = *mod->decoder();
     j += "{";
-    text("kind", modality_name(mod->kind()));
+    text("kind", model::modality_name(mod->kind()));
     num("feature_dim", mod->feature_dim());
     key("segments");
     j += "[";
