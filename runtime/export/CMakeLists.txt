@@ -5,6 +5,7 @@ add_library(t2mx_export STATIC
   bvh_writer.cc
   export_inputs.cc
   gltf_writer.cc
+  json_text.cc
   npy.cc
   npz.cc
   smplx_motion_files.cc)

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "runtime/export/gltf.h"
+#include "runtime/export/json_text.h"
 #include "runtime/export/npy.h"
 #include "runtime/motion/rotation.h"
 
@@ -18,24 +19,6 @@ constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    unsigned char u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof(buffer), "\\u%04x", u);
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 std::string json_number(double v) {
   if (v == 0.0) return "0";  // also turns -0 into 0

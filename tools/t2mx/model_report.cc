@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/export/json_text.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/tensor_view.h"
 #include "runtime/model/tensor_walk.h"
@@ -35,22 +36,7 @@ std::string str(const flatbuffers::String* s) {
   return s ? std::string(s->c_str(), s->size()) : "";
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
+using exporter::json_string;
 
 std::string dilations_text(const fb::VqDecoder& d) {
   std::string s = "[";

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 
+#include "runtime/export/json_text.h"
 #include "training/data/readers/text_file.h"
 
 namespace t2mx::data {
@@ -50,22 +51,7 @@ std::string duration(double hours) {
   return out;
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
-      out += esc;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
+using exporter::json_string;
 
 std::string json_row(const SourceStats& s) {
   char buffer[512];
