@@ -8,8 +8,8 @@ target_link_libraries(t2mx_data_fixtures PUBLIC t2mx_data t2mx_motion_fixtures t
 t2mx_warnings(t2mx_data_fixtures)
 
 t2mx_add_test(data_test
-  SOURCES readers_test.cc preprocess_test.cc packed_test.cc
-  LIBS t2mx_data_fixtures t2mx_data t2mx_export_rig
+  SOURCES readers_test.cc preprocess_test.cc packed_test.cc numpy_fixtures_test.cc
+  LIBS t2mx_data_fixtures t2mx_data t2mx_export_rig t2mx_export_test_support
   HOST_ONLY)
 
 t2mx_add_test(data_cli_test
