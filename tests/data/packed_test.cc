@@ -35,8 +35,8 @@ std::vector<MotionSample> source_samples(const motion::Skeleton& skeleton) {
     s.texts = {"text " + std::to_string(i), "a second description"};
     s.mirrored = i == 2;
     if (i == 1)
-      s.labels = {{LabelTrack::kBodyAction, "walk", 0, 5},
-                  {LabelTrack::kFaceExpression, "smile", 3, 13}};
+      s.labels = {{LabelTrack::kBodyAction, "walk", 0, 5, 0.375f},
+                  {LabelTrack::kFaceExpression, "smile", 3, 13}};  // intensity 1 by default
     samples.push_back(std::move(s));
   }
   MotionSample face;
@@ -99,6 +99,7 @@ TEST(PackedDataset, ReadsBackEqualToItsSource) {
       EXPECT_EQ(v.labels[k].label, s.labels[k].label);
       EXPECT_EQ(v.labels[k].begin_frame, s.labels[k].begin_frame);
       EXPECT_EQ(v.labels[k].end_frame, s.labels[k].end_frame);
+      EXPECT_EQ(v.labels[k].intensity, s.labels[k].intensity);
     }
     EXPECT_EQ(v.modalities, s.modalities) << s.id;
     EXPECT_EQ(v.form, s.form);
@@ -232,7 +233,9 @@ TEST(PackedDataset, CorruptFileIsRejectedWithTheFieldNamed) {
   };
   const Case cases[] = {
       {"magic", [](auto* b) { (*b)[0] = 'X'; }, "header.magic", StatusCode::kInvalidFile},
-      {"version", [](auto* b) { poke<std::uint32_t>(b, 8, 2); }, "header.version",
+      {"version 1 (no label intensity)", [](auto* b) { poke<std::uint32_t>(b, 8, 1); },
+       "header.version 1", StatusCode::kUnsupportedVersion},
+      {"future version", [](auto* b) { poke<std::uint32_t>(b, 8, 3); }, "header.version 3",
        StatusCode::kUnsupportedVersion},
       {"truncated", [](auto* b) { b->resize(b->size() - 4); }, "file_size",
        StatusCode::kInvalidFile},
@@ -257,6 +260,12 @@ TEST(PackedDataset, CorruptFileIsRejectedWithTheFieldNamed) {
          poke<std::uint32_t>(b, label0 + offsetof(PackedLabelRecord, end_frame), 99);
        },
        "sample[1].label[0]", StatusCode::kInvalidFile},
+      {"label intensity above 1",
+       [&](auto* b) {
+         poke<float>(b, label0 + sizeof(PackedLabelRecord) + offsetof(PackedLabelRecord, intensity),
+                     1.5f);
+       },
+       "sample[1].label[1].intensity", StatusCode::kInvalidFile},
       {"split", [&](auto* b) { (*b)[index + offsetof(PackedIndexRecord, split)] = 9; },
        "sample[0].split", StatusCode::kInvalidFile},
   };

@@ -113,6 +113,11 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
     for (std::size_t k = 0; k < v.labels.size(); ++k) {
       EXPECT_EQ(v.labels[k].label, expected.labels[k].label);
       EXPECT_EQ(v.labels[k].begin_frame, expected.labels[k].begin_frame);
+      // The generator's intensity, as labels.jsonl has it, survives the packed file.
+      EXPECT_EQ(expected.labels[k].intensity, samples[i].labels[k].intensity);
+      EXPECT_EQ(v.labels[k].intensity, samples[i].labels[k].intensity);
+      EXPECT_GT(v.labels[k].intensity, 0.0f);
+      EXPECT_LE(v.labels[k].intensity, 1.0f);
     }
   }
   // The labels file has one line per sample, in order.
@@ -121,6 +126,13 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
   for (std::size_t nl; (nl = jsonl.find('\n', at)) != std::string::npos; at = nl + 1, ++lines) {
     const std::string prefix = "{\"id\": \"" + samples[lines].id + "\"";
     EXPECT_EQ(jsonl.compare(at, prefix.size(), prefix), 0);
+    const std::string line = jsonl.substr(at, nl - at);
+    for (const SynthLabel& l : samples[lines].labels) {
+      char intensity[48];
+      std::snprintf(intensity, sizeof(intensity), "\"intensity\": %.4f",
+                    static_cast<double>(l.intensity));
+      EXPECT_NE(line.find(intensity), std::string::npos) << line;
+    }
   }
   EXPECT_EQ(lines, 40u);
   for (const std::string& p : {write.path, parallel.path}) {

@@ -95,6 +95,11 @@ Status validate_sample(const MotionSample& sample) {
                            "sample.labels[%zu] spans [%d, %d), outside the %d frames", i,
                            span.begin_frame, span.end_frame, frames);
     }
+    if (!(span.intensity >= 0.0f && span.intensity <= 1.0f)) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "sample.labels[%zu].intensity is %g, want [0, 1]", i,
+                           static_cast<double>(span.intensity));
+    }
   }
   return Status::ok();
 }

@@ -55,10 +55,13 @@ struct LabelSpan {
   std::string label;  // e.g. "walk", "wave", "smile"
   int begin_frame = 0;
   int end_frame = 0;
+  // How strongly the label was performed, in [0, 1] (the synthetic benchmark's rendering
+  // amplitude); 1 for sources that do not say.
+  float intensity = 1.0f;
 
   bool operator==(const LabelSpan& o) const {
     return track == o.track && label == o.label && begin_frame == o.begin_frame &&
-           end_frame == o.end_frame;
+           end_frame == o.end_frame && intensity == o.intensity;
   }
 };
 

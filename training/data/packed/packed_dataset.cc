@@ -45,9 +45,11 @@ Status verify_packed_bytes(const std::uint8_t* bytes, std::size_t size) {
     return bad("header.magic is not T2MXPACK");
   }
   if (h.version != kPackedVersion) {
-    return Status::error(StatusCode::kUnsupportedVersion,
-                         "packed dataset: header.version %u, this build reads %u", h.version,
-                         kPackedVersion);
+    return Status::error(
+        StatusCode::kUnsupportedVersion,
+        "packed dataset: header.version %u, this build reads only %u (version 2 added "
+        "label intensity; pack older files again)",
+        h.version, kPackedVersion);
   }
   if (h.header_size != kPackedHeaderSize) return bad("header.header_size is %u", h.header_size);
   const std::uint32_t crc = static_cast<std::uint32_t>(
@@ -169,6 +171,10 @@ Status verify_packed_bytes(const std::uint8_t* bytes, std::size_t size) {
         return bad("sample[%llu].label[%u] spans [%u, %u), outside %u frames", n, k, l.begin_frame,
                    l.end_frame, r.motion_frames);
       }
+      if (!(l.intensity >= 0.0f && l.intensity <= 1.0f)) {
+        return bad("sample[%llu].label[%u].intensity is %g, want [0, 1]", n, k,
+                   static_cast<double>(l.intensity));
+      }
     }
   }
   return Status::ok();
@@ -220,7 +226,7 @@ PackedSampleView PackedDataset::sample(std::size_t index) const {
         load<PackedLabelRecord>(base + header_.sections[kSectionLabels].offset +
                                 (r.first_label + k) * sizeof(PackedLabelRecord));
     v.labels.push_back({static_cast<LabelTrack>(l.track), next(), static_cast<int>(l.begin_frame),
-                        static_cast<int>(l.end_frame)});
+                        static_cast<int>(l.end_frame), l.intensity});
   }
   v.modalities.body = (r.modalities & kMaskBody) != 0;
   v.modalities.hand = (r.modalities & kMaskHand) != 0;

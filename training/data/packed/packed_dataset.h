@@ -26,6 +26,7 @@ struct PackedLabelView {
   std::string_view label;
   int begin_frame;
   int end_frame;
+  float intensity;  // LabelSpan::intensity
 };
 
 // One sample, borrowed from the mapping.

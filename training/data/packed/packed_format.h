@@ -24,7 +24,9 @@
 // its rows there are contiguous: [row, row + num_frames). HumanML3D samples (form 1) have body
 // rows whose rotation block is HumanML3D's IK (motion_sample.h).
 //
-// Version history: 1 = this layout.
+// Version history: 1 = the first layout (PackedLabelRecord's last 4 bytes reserved, zero);
+// 2 = this layout: those bytes are the label's intensity (f32). Readers accept only
+// kPackedVersion: a version-1 file must be packed again.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +34,7 @@
 namespace t2mx::data {
 
 inline constexpr char kPackedMagic[8] = {'T', '2', 'M', 'X', 'P', 'A', 'C', 'K'};
-inline constexpr std::uint32_t kPackedVersion = 1;
+inline constexpr std::uint32_t kPackedVersion = 2;
 inline constexpr std::uint32_t kPackedHeaderSize = 256;
 inline constexpr std::uint64_t kPackedAlignment = 64;
 inline constexpr std::uint64_t kNoRows = ~std::uint64_t{0};  // modality absent
@@ -108,7 +110,7 @@ struct PackedLabelRecord {
   std::uint8_t reserved[3];   // zero
   std::uint32_t begin_frame;  // [begin, end) in motion frames (30 fps), end <= motion_frames
   std::uint32_t end_frame;
-  std::uint32_t reserved2;  // zero
+  float intensity;  // LabelSpan::intensity, in [0, 1] (version 2)
 };
 static_assert(sizeof(PackedLabelRecord) == 16, "PackedLabelRecord must be 16 bytes");
 

@@ -162,6 +162,7 @@ Status PackedDatasetWriter::add(const MotionSample& sample) {
     lr.track = static_cast<std::uint8_t>(l.track);
     lr.begin_frame = static_cast<std::uint32_t>(l.begin_frame);
     lr.end_frame = static_cast<std::uint32_t>(l.end_frame);
+    lr.intensity = l.intensity;
     labels_.push_back(lr);
   }
   records_.push_back(r);

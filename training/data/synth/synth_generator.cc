@@ -130,6 +130,7 @@ data::MotionSample to_motion_sample(const SynthSample& s) {
     data::LabelSpan span;
     span.begin_frame = l.start_frame;
     span.end_frame = l.end_frame;
+    span.intensity = l.intensity;
     span.label = label_name(l);
     switch (l.part) {
       case Part::kBody:

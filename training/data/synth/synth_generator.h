@@ -56,7 +56,8 @@ std::vector<SynthSample> generate_samples(const SynthOptions& options, std::uint
 
 // The sample as the data pipeline's type: source "synth/<subset>", the subset's modalities and
 // quality, the caption as its one text, and the labels as LabelSpans whose label is the name,
-// with ":<side>" for sided body actions ("wave:left"), and the hand as "<gesture>:left_hand".
+// with ":<side>" for sided body actions ("wave:left"), and the hand as "<gesture>:left_hand";
+// each span carries its label's intensity (as labels.jsonl has it).
 data::MotionSample to_motion_sample(const SynthSample& sample);
 
 }  // namespace t2mx::synth
