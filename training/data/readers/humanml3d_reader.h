@@ -11,11 +11,11 @@
 // the clip, as a Python slice is, so an end of 0 after a non-zero start is empty, and it too must
 // fall in the window. ReaderContext::keep_all_humanml3d_clips keeps everything instead: any clip
 // or sub-clip of at least kHumanMl3dMinClipFrames, an end of 0 running to the clip's end, a
-// sub-clip reaching past the clip left out. Every clip left out is noted. Each sample enters as
-// our 260-dim
-// body features at 30 fps (form kHumanMl3dBody, body only). HumanML3D ships its own mirrored
-// clips (names starting with 'M'); they are flagged `mirrored` and the import does not mirror
-// this source again.
+// sub-clip reaching past the clip left out. Every clip left out is noted.
+//
+// Each sample enters as our 260-dim body features at 30 fps (form kHumanMl3dBody, body only).
+// HumanML3D ships its own mirrored clips (names starting with 'M'); they are flagged `mirrored`
+// and the import does not mirror this source again.
 #pragma once
 
 #include <map>
