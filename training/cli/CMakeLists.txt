@@ -14,8 +14,10 @@ add_executable(t2mx-train
   train_text_command.cc
   train_gpt_command.cc
   train_all_command.cc
-  eval_command.cc)
+  eval_command.cc
+  import_t2mgpt_command.cc)
 target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_train_stages t2mx_synth)
+target_link_libraries(t2mx-train PRIVATE t2mx_import_t2mgpt)  # import-t2mgpt
 target_compile_definitions(t2mx-train PRIVATE
   T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
 target_link_libraries(t2mx-train PRIVATE t2mx_eval)  # eval

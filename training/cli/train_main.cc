@@ -12,6 +12,7 @@ int run_train_text(int argc, char** argv);
 int run_train_gpt(int argc, char** argv);
 int run_train_all(int argc, char** argv);
 int run_eval(int argc, char** argv);
+int run_import_t2mgpt(int argc, char** argv);
 }  // namespace t2mx::train_cli
 
 namespace {
@@ -26,6 +27,8 @@ const t2mx::cli::Subcommand kSubcommands[] = {
      t2mx::train_cli::run_train_all},
     {"eval", "score generated motion per part with the label classifier (accuracy vs chance)",
      t2mx::train_cli::run_eval},
+    {"import-t2mgpt", "T2M-GPT's released VQ-VAE and GPT checkpoints -> our checkpoints",
+     t2mx::train_cli::run_import_t2mgpt},
 };
 
 }  // namespace

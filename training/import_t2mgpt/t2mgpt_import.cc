@@ -78,6 +78,9 @@ Result<ImportedModels> import_t2mgpt_models(const std::string& vq_path, const st
                          gpt_path.c_str(), out.config.gpt.codebook_size, vq_path.c_str(),
                          out.config.body.codebook_size);
   }
+  // Unused experts, kept consistent with the GPT's token space so the config validates.
+  out.config.hand.codebook_size = out.config.body.codebook_size;
+  out.config.face.codebook_size = out.config.body.codebook_size;
   Status valid = models::validate_config(out.config);
   if (!valid.is_ok())
     return valid.with_context("config inferred from %s and %s", vq_path.c_str(), gpt_path.c_str());

@@ -1,0 +1,17 @@
+# import-t2mgpt tests: T2M-GPT-format files written by Debian's python3-torch
+# (make_t2mgpt_fixtures.py, run by the test itself) read back without Python. Host only.
+if(NOT TARGET t2mx_import_t2mgpt)
+  return()
+endif()
+t2mx_add_test(import_t2mgpt_test
+  SOURCES import_t2mgpt_test.cc train_executable.cc
+  LIBS t2mx_import_t2mgpt
+  HOST_ONLY)
+if(TARGET import_t2mgpt_test)
+  # (No REUSE_FROM of the library's precompiled header: it is built -fPIC, the test -fPIE.)
+  set_source_files_properties(train_executable.cc PROPERTIES
+    COMPILE_DEFINITIONS "T2MX_TRAIN_EXE=\"$<TARGET_FILE:t2mx-train>\"")
+  if(TARGET t2mx-train)
+    add_dependencies(import_t2mgpt_test t2mx-train)
+  endif()
+endif()
