@@ -1,5 +1,4 @@
-// Where the t2mx-train binary under test was built (a compile definition of this file only, so
-// the suite's other file can share the importer's precompiled header).
+// Where the t2mx-train binary under test was built (a compile definition of this file only).
 #include "tests/import_t2mgpt/train_executable.h"
 
 namespace t2mx::import_t2mgpt {
