@@ -184,7 +184,8 @@ TEST(Bvh, MalformedFilesAreRejectedWithLineAndToken) {
 }
 
 TEST(Bvh, BinaryJunkIsShownEscapedInTheMessage) {
-  const std::string npy("\x93NUMPY\x01\x00v\x00{'descr': '<f4'}", 29);
+  static const char kNpyStart[] = "\x93NUMPY\x01\x00v\x00{'descr': '<f4'}";
+  const std::string npy(kNpyStart, sizeof(kNpyStart) - 1);
   auto r = parse_bvh(npy.data(), npy.size(), "motion.npy");
   ASSERT_FALSE(r.ok());
   const std::string message = r.status().message();
