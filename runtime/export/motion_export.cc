@@ -9,6 +9,7 @@
 #include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/rotation.h"
+#include "runtime/rig/shaped_joints.h"
 #include "schemas/t2mx_rig_generated.h"
 
 namespace t2mx::exporter {
@@ -26,13 +27,9 @@ std::size_t used_betas(const rig::Rig& rig, const std::vector<float>& betas) {
 }  // namespace
 
 void pelvis_rest_from_rig(const rig::Rig& rig, const std::vector<float>& betas, float pelvis[3]) {
-  const float* j = rig.template_joints();
-  for (int k = 0; k < 3; ++k) pelvis[k] = j[k];
-  const float* dirs = rig.joint_shape_dirs();
-  for (std::size_t b = 0; b < used_betas(rig, betas); ++b) {
-    for (std::size_t k = 0; k < 3; ++k)
-      pelvis[k] += betas[b] * dirs[b * motion::kNumJoints * 3 + k];
-  }
+  float joints[motion::kNumJoints * 3];
+  rig::shaped_rest_joints(rig, betas.data(), static_cast<std::uint32_t>(betas.size()), joints);
+  for (int k = 0; k < 3; ++k) pelvis[k] = joints[k];
 }
 
 ExportSkeleton skeleton_from_rest(const motion::Skeleton& rest) {
@@ -48,17 +45,8 @@ ExportSkeleton skeleton_from_rest(const motion::Skeleton& rest) {
 
 ExportSkeleton skeleton_from_rig(const rig::Rig& rig, const std::vector<float>& betas) {
   motion::Skeleton rest;
-  const float* joints = rig.template_joints();
-  const float* dirs = rig.joint_shape_dirs();
-  for (std::size_t j = 0; j < static_cast<std::size_t>(motion::kNumJoints); ++j) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      float v = joints[j * 3 + k];
-      for (std::size_t b = 0; b < used_betas(rig, betas); ++b) {
-        v += betas[b] * dirs[(b * motion::kNumJoints + j) * 3 + k];
-      }
-      rest.rest_joints[j][k] = v;
-    }
-  }
+  rig::shaped_rest_joints(rig, betas.data(), static_cast<std::uint32_t>(betas.size()),
+                          &rest.rest_joints[0][0]);
   return skeleton_from_rest(rest);
 }
 

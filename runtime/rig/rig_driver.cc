@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "runtime/motion/forward_kinematics.h"
+#include "runtime/rig/shaped_joints.h"
 #include "runtime/rig/skinning_kernels.h"
 
 namespace t2mx::rig {
@@ -104,12 +105,7 @@ Status RigDriver::set_shape(const float* betas, std::uint32_t num_betas) {
     return Status::error(StatusCode::kInvalidArgument,
                          "rig driver: argument 'betas' is not finite");
   }
-  // J_shaped = J_template + J_shapedirs betas (55 x 3 x used).
-  std::memcpy(shaped_joints_, rig_->template_joints(), motion::kNumJoints * 3 * sizeof(float));
-  for (std::uint32_t k = 0; k < used; ++k) {
-    const float* dirs = rig_->joint_shape_dirs() + std::size_t{k} * motion::kNumJoints * 3;
-    for (int i = 0; i < motion::kNumJoints * 3; ++i) shaped_joints_[i] += betas[k] * dirs[i];
-  }
+  shaped_rest_joints(*rig_, betas, used, shaped_joints_);
   if (options_.skin_vertices) {
     std::memcpy(shaped_vertices_, rig_->template_vertices(),
                 std::size_t{rig_->num_vertices()} * 3 * sizeof(float));
