@@ -3,17 +3,14 @@
 
 #include <new>
 
+#include "runtime/arena/arena_checks.h"
+
 namespace t2mx {
 namespace arena {
 namespace {
 
-bool is_power_of_two(std::size_t x) {
-  return x != 0 && (x & (x - 1)) == 0;
-}
-
-const char* name_or_unnamed(const char* name) {
-  return name != nullptr ? name : "(unnamed)";
-}
+using detail::is_power_of_two;
+using detail::name_or_unnamed;
 
 Status check_base_alignment(std::size_t base_alignment) {
   if (!is_power_of_two(base_alignment) || base_alignment < Arena::kBaseAlignment) {

@@ -7,17 +7,14 @@
 #include <cstdint>
 #include <new>
 
+#include "runtime/arena/arena_checks.h"
+
 namespace t2mx {
 namespace arena {
 namespace {
 
-bool is_power_of_two(std::size_t x) {
-  return x != 0 && (x & (x - 1)) == 0;
-}
-
-const char* name_or_unnamed(const char* name) {
-  return name != nullptr ? name : "(unnamed)";
-}
+using detail::is_power_of_two;
+using detail::name_or_unnamed;
 
 bool lifetimes_intersect(const BufferRequest& a, const BufferRequest& b) {
   return a.first_use <= b.last_use && b.first_use <= a.last_use;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "runtime/export/bvh.h"
+#include "runtime/export/file_suffix.h"
 #include "runtime/export/gltf.h"
 #include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/forward_kinematics.h"
@@ -14,11 +15,6 @@
 
 namespace t2mx::exporter {
 namespace {
-
-bool ends_with(const std::string& s, const char* suffix) {
-  std::size_t n = std::strlen(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
 
 std::size_t used_betas(const rig::Rig& rig, const std::vector<float>& betas) {
   return std::min<std::size_t>(betas.size(), rig.shape().num_components);

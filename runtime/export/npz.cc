@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "platform/file_mapping.h"
+#include "runtime/export/file_suffix.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -37,11 +38,6 @@ std::uint64_t le(const std::uint8_t* p, int bytes) {
 
 void put_le(std::vector<std::uint8_t>* out, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i) out->push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-
-bool ends_with(const std::string& s, const char* suffix) {
-  std::size_t n = std::strlen(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
 struct CentralEntry {

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "runtime/export/bvh.h"
+#include "runtime/export/file_suffix.h"
 #include "runtime/motion/rotation.h"
 
 namespace t2mx::exporter {
@@ -17,11 +18,6 @@ using motion::SmplxSequence;
 // Z up -> Y up: (x, y, z) -> (x, z, -y), a -90 degree turn about X.
 constexpr float kZUpToYUp[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
 constexpr float kYUpToZUp[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0};
-
-bool ends_with(const std::string& s, const char* suffix) {
-  std::size_t n = std::strlen(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
 
 std::string shape_text(const std::vector<std::int64_t>& shape) {
   std::string s = "(";
