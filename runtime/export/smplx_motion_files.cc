@@ -114,6 +114,18 @@ void rotate_sequence_up_axis(SmplxSequence* sequence, const float pelvis_rest[3]
   }
 }
 
+void move_z_up_to_y_up_pivot(SmplxSequence* sequence, const float applied_pivot[3],
+                             const float pivot[3]) {
+  // Turning about pivot c gives q (c + t) - c; the difference between two pivots is
+  // (q - I)(c1 - c0), the same on every frame.
+  float d[3], qd[3];
+  for (int k = 0; k < 3; ++k) d[k] = pivot[k] - applied_pivot[k];
+  motion::rotate(kZUpToYUp, d, qd);
+  for (SmplxFrame& frame : sequence->frames) {
+    for (int k = 0; k < 3; ++k) frame.translation[k] += qd[k] - d[k];
+  }
+}
+
 Result<NpzArchive> make_amass_npz(const SmplxSequence& input, const std::string& gender,
                                   const float pelvis_rest[3]) {
   T2MX_RETURN_IF_ERROR(check_sequence(input, "AMASS export"));

@@ -59,6 +59,13 @@ enum class SmplxFileLayout {
 void rotate_sequence_up_axis(motion::SmplxSequence* sequence, const float pelvis_rest[3],
                              bool to_z_up);
 
+// Moves the pivot of a Z-up -> Y-up turn already applied to `sequence` (e.g. by reading an
+// AMASS file with pelvis_rest = `applied_pivot`) to `pivot`: only the translations change
+// (t += (q - I) (pivot - applied_pivot)), so an archive read once with a zero pivot can take
+// the rest pelvis of the betas it carried.
+void move_z_up_to_y_up_pivot(motion::SmplxSequence* sequence, const float applied_pivot[3],
+                             const float pivot[3]);
+
 // --- AMASS ---
 Result<NpzArchive> make_amass_npz(const motion::SmplxSequence& sequence, const std::string& gender,
                                   const float pelvis_rest[3]);

@@ -234,6 +234,88 @@ TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
   EXPECT_EQ(archive->find("gender")->string_at(0).value(), "female");
 }
 
+TEST(ExportCommand, A60FpsAmassFileIsResampledTo30FpsForBvhUnlessFpsSaysOtherwise) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  auto rig = rig::Rig::open(fx.path.c_str());
+  ASSERT_TRUE(rig.ok());
+  SmplxSequence s = small_sequence(7);  // 0.1 s at 60 fps
+  s.fps = 60.0f;
+  float pelvis[3];
+  pelvis_rest_from_rig(*rig, s.betas, pelvis);
+  std::string amass = testing::temp_path("in_amass60.npz");
+  ASSERT_TRUE(write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, pelvis).is_ok());
+
+  std::string bvh = testing::temp_path("amass60.bvh");
+  CommandRun run = run_export_command({amass, "-o", bvh, "--rig", fx.path});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("7 frames at 60 fps (AMASS)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("resampled: 4 frames at 30 fps"), std::string::npos) << run.out;
+  std::FILE* f = std::fopen(bvh.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::string text = read_all(f);  // closes f
+  EXPECT_NE(text.find("Frames: 4\nFrame Time: 0.033333"), std::string::npos);
+  // 30 fps frame k lies on 60 fps frame 2k, so its values are the source's.
+  auto back = read_smplx_motion_file(bvh.c_str(), pelvis);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  ASSERT_EQ(back->frames.size(), 4u);
+  EXPECT_NEAR(back->fps, 30.0f, 1e-3f);
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    const motion::SmplxFrame& want = s.frames[static_cast<std::size_t>(2 * k)];
+    const motion::SmplxFrame& got = back->frames[static_cast<std::size_t>(k)];
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got.translation[c], want.translation[c], 1e-4f);
+      EXPECT_NEAR(got.global_orient[c], want.global_orient[c], 1e-4f);
+    }
+    EXPECT_NEAR(got.body_pose[3][0], 0.4f, 1e-4f);
+  }
+
+  // --fps 0 keeps the source's 60 fps; --fps 20 takes every third frame.
+  ASSERT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "0"}).exit_code, 0);
+  auto kept = read_smplx_motion_file(bvh.c_str(), pelvis);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->frames.size(), 7u);
+  EXPECT_NEAR(kept->fps, 60.0f, 1e-2f);
+  ASSERT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "20"}).exit_code, 0);
+  auto third = read_smplx_motion_file(bvh.c_str(), pelvis);
+  ASSERT_TRUE(third.ok());
+  ASSERT_EQ(third->frames.size(), 3u);
+  EXPECT_NEAR(third->frames[2].translation[0], s.frames[6].translation[0], 1e-4f);
+  EXPECT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "-1"}).exit_code, 2);
+  EXPECT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "x"}).exit_code, 2);
+  // The npz output keeps the source's rate by default.
+  std::string npz = testing::temp_path("amass60_out.npz");
+  ASSERT_EQ(run_export_command({amass, "-o", npz, "--rig", fx.path}).exit_code, 0);
+  auto same = read_smplx_motion_file(npz.c_str(), pelvis);
+  ASSERT_TRUE(same.ok());
+  EXPECT_EQ(same->frames.size(), 7u);
+  EXPECT_EQ(same->fps, 60.0f);
+}
+
+TEST(ExportCommand, RigSearchIsEnvThenBesideTheExecutableThenTheSourceTree) {
+  const std::vector<std::string> candidates = tools::standin_rig_candidates();
+  ASSERT_EQ(candidates.size(), 2u);
+  const std::string beside = "/../share/t2mx/standin.t2mxrig";
+  ASSERT_GE(candidates[0].size(), beside.size());
+  EXPECT_EQ(candidates[0].substr(candidates[0].size() - beside.size()), beside);
+  EXPECT_EQ(candidates[0][0], '/');
+  const std::string source = "/assets/standin.t2mxrig";
+  EXPECT_EQ(candidates[1].substr(candidates[1].size() - source.size()), source);
+  // $T2MX_RIG wins, and a missing one is reported by its path.
+  const std::string missing = testing::temp_path("no_such.t2mxrig");
+  ::setenv("T2MX_RIG", missing.c_str(), 1);
+  EXPECT_EQ(tools::default_rig_path(), missing);
+  SmplxSequence s = small_sequence(2);
+  std::string motion = testing::temp_path("env_rig_in.npy");
+  const float zero[3] = {0, 0, 0};
+  ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  CommandRun run = run_export_command({motion, "-o", testing::temp_path("env_rig.bvh")});
+  ::unsetenv("T2MX_RIG");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(missing), std::string::npos) << run.err;
+}
+
 TEST(ExportCommand, TheStandInRigIsTheDefaultAndGivesAValidGlb) {
   ::unsetenv("T2MX_RIG");
   const std::string rig_path = tools::default_rig_path();
@@ -299,6 +381,8 @@ TEST(ExportCommand, BadInputsExitOneAndUsageErrorsExitTwo) {
   CommandRun help = run_export_command({"--help"});
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("usage: t2mx export MOTION"), std::string::npos);
+  EXPECT_NE(help.out.find("--fps F"), std::string::npos);
+  EXPECT_NE(help.out.find("share/t2mx/standin.t2mxrig"), std::string::npos);
 }
 
 }  // namespace

@@ -16,3 +16,10 @@ add_executable(t2mx
   inspect_command.cc)
 target_link_libraries(t2mx PRIVATE t2mx_cli t2mx_model_report t2mx_export_command)
 t2mx_warnings(t2mx)
+
+# Installed as <prefix>/bin/t2mx with the stand-in rig at <prefix>/share/t2mx/, where
+# `t2mx export` looks for it beside the executable.
+install(TARGETS t2mx RUNTIME DESTINATION bin)
+if(EXISTS "${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+  install(FILES "${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig" DESTINATION share/t2mx)
+endif()

@@ -2,13 +2,18 @@
 // and writing the chosen format through runtime/export.
 #include "tools/t2mx/export_command.h"
 
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "runtime/export/motion_export.h"
 #include "runtime/export/smplx_motion_files.h"
+#include "runtime/motion/resample.h"
 #include "runtime/rig/rig.h"
 
 namespace t2mx::tools {
@@ -16,7 +21,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: t2mx export MOTION -o OUT.glb|OUT.bvh|OUT.npz|OUT.npy [--rig RIG.t2mxrig]\n"
-    "                   [--npz-layout amass|t2mx] [--gender NAME] [--bvh-units m|cm]\n";
+    "                   [--npz-layout amass|t2mx] [--gender NAME] [--bvh-units m|cm] [--fps F]\n";
 
 constexpr const char* kHelp =
     "Converts a SMPL-X motion file into an export format on a rig, e.g. to preview motion data.\n"
@@ -28,8 +33,12 @@ constexpr const char* kHelp =
     "         .bvh: 55-joint BVH (Z/X/Y rotation channels, degrees; metres unless --bvh-units cm)\n"
     "         .npz: AMASS layout (Z up), or t2mx's own with --npz-layout t2mx\n"
     "         .npy: Motion-X 322-dim layout\n"
-    "--rig    the rig to pose (default: $T2MX_RIG, else the stand-in rig %s)\n"
+    "--rig    the rig to pose (default: $T2MX_RIG, else the stand-in rig found first of\n"
+    "         %s)\n"
     "--gender 'gender' written into AMASS files (default neutral)\n"
+    "--fps F  frame rate written, resampling (joint rotations slerped, translation and\n"
+    "         expression linear); default 30 for .bvh and .glb, the source's rate for\n"
+    "         .npz and .npy; 0 keeps the source's rate\n"
     "Exit status: 0 done, 1 bad input or output file, 2 bad usage.\n";
 
 bool file_exists(const char* path) {
@@ -39,6 +48,9 @@ bool file_exists(const char* path) {
   return true;
 }
 
+// The rate BVH and glb animations are written at by default (the features' and issue 3's).
+constexpr float kDefaultAnimationFps = 30.0f;
+
 int usage_error(std::FILE* err, const char* message, const char* argument) {
   std::fprintf(err, "t2mx export: %s%s%s\n%s", message, argument != nullptr ? " " : "",
                argument != nullptr ? argument : "", kUsage);
@@ -47,10 +59,31 @@ int usage_error(std::FILE* err, const char* message, const char* argument) {
 
 }  // namespace
 
-const char* default_rig_path() {
+std::vector<std::string> standin_rig_candidates() {
+  std::vector<std::string> candidates;
+  // An installed tool: <prefix>/bin/t2mx next to <prefix>/share/t2mx/standin.t2mxrig.
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    std::string dir(exe, static_cast<std::size_t>(n));
+    const std::size_t slash = dir.rfind('/');
+    if (slash != std::string::npos) {
+      dir.resize(slash);
+      candidates.push_back(dir + "/../share/t2mx/standin.t2mxrig");
+    }
+  }
+  // Last resort: the source tree the tool was built from.
+  candidates.push_back(T2MX_STANDIN_RIG_PATH);
+  return candidates;
+}
+
+std::string default_rig_path() {
   const char* env = std::getenv("T2MX_RIG");
   if (env != nullptr && env[0] != '\0') return env;
-  return T2MX_STANDIN_RIG_PATH;
+  for (const std::string& candidate : standin_rig_candidates()) {
+    if (file_exists(candidate.c_str())) return candidate;
+  }
+  return "";
 }
 
 int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
@@ -59,12 +92,16 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   const char* rig_path = nullptr;
   exporter::MotionExportOptions options;
   bool t2mx_npz = false;
+  float fps = -1.0f;  // < 0: the format's default
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
       std::fprintf(out, "%s", kUsage);
-      std::fprintf(out, kHelp, default_rig_path());
+      std::string tried;
+      for (const std::string& c : standin_rig_candidates())
+        tried += (tried.empty() ? "" : ", ") + c;
+      std::fprintf(out, kHelp, tried.c_str());
       return 0;
     } else if (std::strcmp(a, "-o") == 0 || std::strcmp(a, "--output") == 0) {
       if ((output_path = value()) == nullptr) return usage_error(err, "missing file after", a);
@@ -87,6 +124,14 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
         return usage_error(err, "--bvh-units takes m or cm, not", u != nullptr ? u : "nothing");
       }
       options.bvh_units_per_metre = std::strcmp(u, "cm") == 0 ? 100.0f : 1.0f;
+    } else if (std::strcmp(a, "--fps") == 0) {
+      const char* f = value();
+      char* end = nullptr;
+      fps = f != nullptr ? std::strtof(f, &end) : -1.0f;
+      if (f == nullptr || end == f || *end != '\0' || !std::isfinite(fps) || fps < 0.0f) {
+        return usage_error(err, "--fps takes a frame rate >= 0 (0: the source's), not",
+                           f != nullptr ? f : "nothing");
+      }
     } else if (a[0] == '-' && a[1] != '\0') {
       return usage_error(err, "unknown option", a);
     } else if (motion_path == nullptr) {
@@ -105,10 +150,20 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
       chosen == exporter::ExportFormat::kGlb || chosen == exporter::ExportFormat::kBvh;
 
   // The rig: required for glb/bvh; for npz/npy only the pelvis rest position comes from it.
+  // --rig, then $T2MX_RIG, then the stand-in rig beside the executable or in the source tree.
   std::optional<rig::Rig> rig;
-  const char* rig_file = rig_path != nullptr ? rig_path : default_rig_path();
-  if (rig_path != nullptr || needs_rig || file_exists(rig_file)) {
-    Result<rig::Rig> loaded = rig::Rig::open(rig_file);
+  const std::string rig_file = rig_path != nullptr ? std::string(rig_path) : default_rig_path();
+  if (rig_file.empty() && needs_rig) {
+    std::string tried;
+    for (const std::string& c : standin_rig_candidates()) tried += (tried.empty() ? "" : ", ") + c;
+    std::fprintf(err,
+                 "t2mx export: rig: no --rig given, $T2MX_RIG unset and no stand-in rig at %s\n"
+                 "t2mx export: pass a rig with --rig RIG.t2mxrig\n",
+                 tried.c_str());
+    return 1;
+  }
+  if (rig_path != nullptr || needs_rig || file_exists(rig_file.c_str())) {
+    Result<rig::Rig> loaded = rig::Rig::open(rig_file.c_str());
     if (!loaded.ok()) {
       std::fprintf(err, "t2mx export: rig: %s\n", loaded.status().message());
       if (rig_path == nullptr)
@@ -118,30 +173,38 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     rig.emplace(std::move(loaded).value());
   }
 
+  // Read once, turning Z up into Y up about the origin; an AMASS file's turn belongs about the
+  // rest pelvis, which depends on the betas just read, so move its pivot there afterwards.
   const float origin[3] = {0.0f, 0.0f, 0.0f};
   exporter::SmplxFileLayout layout;
-  Result<motion::SmplxSequence> first =
+  Result<motion::SmplxSequence> read =
       exporter::read_smplx_motion_file(motion_path, origin, &layout);
-  if (!first.ok()) {
-    std::fprintf(err, "t2mx export: %s\n", first.status().message());
+  if (!read.ok()) {
+    std::fprintf(err, "t2mx export: %s\n", read.status().message());
     return 1;
   }
-  motion::SmplxSequence sequence = std::move(first).value();
+  motion::SmplxSequence sequence = std::move(read).value();
   if (layout == exporter::SmplxFileLayout::kAmass && rig.has_value()) {
-    // Turning Z up into Y up rotates about the rest pelvis, which depends on the betas just read.
     float pelvis[3];
     exporter::pelvis_rest_from_rig(*rig, sequence.betas, pelvis);
-    Result<motion::SmplxSequence> again =
-        exporter::read_smplx_motion_file(motion_path, pelvis, &layout);
-    if (!again.ok()) {
-      std::fprintf(err, "t2mx export: %s\n", again.status().message());
-      return 1;
-    }
-    sequence = std::move(again).value();
+    exporter::move_z_up_to_y_up_pivot(&sequence, origin, pelvis);
   }
   if (sequence.frames.empty()) {
     std::fprintf(err, "t2mx export: %s: the motion has no frames\n", motion_path);
     return 1;
+  }
+  // BVH and glb are written at 30 fps unless --fps says otherwise (0: the source's rate).
+  const float source_fps = sequence.fps;
+  const std::size_t source_frames = sequence.frames.size();
+  const float target_fps = fps >= 0.0f ? fps : (needs_rig ? kDefaultAnimationFps : 0.0f);
+  if (target_fps > 0.0f && target_fps != sequence.fps) {
+    motion::SmplxSequence resampled;
+    Status status = motion::resample_sequence(sequence.view(), target_fps, &resampled);
+    if (!status.is_ok()) {
+      std::fprintf(err, "t2mx export: %s: %s\n", motion_path, status.message());
+      return 1;
+    }
+    sequence = std::move(resampled);
   }
   Status written = exporter::export_motion(sequence, rig.has_value() ? &*rig : nullptr, chosen,
                                            output_path, options);
@@ -150,9 +213,14 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     return 1;
   }
   static const char* const kLayoutNames[] = {"t2mx", "AMASS", "Motion-X", "BVH"};
-  std::fprintf(out, "%s: %zu frames at %g fps (%s) -> %s\n", motion_path, sequence.frames.size(),
-               static_cast<double>(sequence.fps), kLayoutNames[static_cast<int>(layout)],
+  std::fprintf(out, "%s: %zu frames at %g fps (%s) -> %s", motion_path, source_frames,
+               static_cast<double>(source_fps), kLayoutNames[static_cast<int>(layout)],
                output_path);
+  if (sequence.frames.size() != source_frames || sequence.fps != source_fps) {
+    std::fprintf(out, " (resampled: %zu frames at %g fps)", sequence.frames.size(),
+                 static_cast<double>(sequence.fps));
+  }
+  std::fprintf(out, "\n");
   return 0;
 }
 

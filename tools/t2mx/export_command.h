@@ -4,12 +4,19 @@
 #pragma once
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 namespace t2mx::tools {
 
-// The rig used without --rig: $T2MX_RIG when set, else the stand-in rig of the source tree
-// the tool was built from (<source>/assets/standin.t2mxrig).
-const char* default_rig_path();
+// Where the stand-in rig is looked for, in order: beside the executable
+// (<dir of /proc/self/exe>/../share/t2mx/standin.t2mxrig), then the source tree the tool was
+// built from (<source>/assets/standin.t2mxrig).
+std::vector<std::string> standin_rig_candidates();
+
+// The rig used without --rig: $T2MX_RIG when set, else the first standin_rig_candidates()
+// entry that exists; empty when none does.
+std::string default_rig_path();
 
 // Runs the subcommand (argv[0] == "export"). Normal output goes to `out`, errors to `err`.
 // Returns 0 on success, 1 when an input is bad or unreadable or the output cannot be written,
