@@ -8,10 +8,10 @@ t2mx_add_test(motion_test
           feature_round_trip_test.cc humanml3d_test.cc mirror_test.cc
   LIBS t2mx_motion_fixtures t2mx_motion)
 
-# Its own binary: it replaces the global operator new to count allocations.
+# The per-frame paths under t2mx_test_support's allocation counter.
 t2mx_add_test(motion_no_heap_test
   SOURCES no_heap_test.cc
-  LIBS t2mx_motion_fixtures t2mx_motion)
+  LIBS t2mx_motion_fixtures t2mx_motion t2mx_test_support)
 
 t2mx_add_benchmark(motion_benchmark
   SOURCES motion_benchmark.cc

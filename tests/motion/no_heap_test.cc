@@ -1,11 +1,10 @@
 // The per-frame paths of the motion component never touch the heap: forward kinematics, the
-// streaming MotionAssembler and the feature encoder are run with a counting global operator
-// new (this test binary replaces it) and must allocate nothing.
+// streaming MotionAssembler and the feature encoder are run under t2mx_test_support's
+// AllocationCounter (every allocation of this thread, malloc family included) and must
+// allocate nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
 #include <vector>
 
 #include "runtime/motion/feature_encoder.h"
@@ -13,45 +12,19 @@
 #include "runtime/motion/motion_assembler.h"
 #include "runtime/motion/rotation.h"
 #include "tests/motion/motion_fixtures.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load()) g_allocations.fetch_add(1);
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) std::abort();
-  return p;
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "tests/support/allocation_counter.h"
 
 namespace t2mx::motion {
 namespace {
 
-// Counts operator new calls made while alive.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_allocations.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
-  long count() const { return g_allocations.load(); }
-};
+using test_support::AllocationCounter;
 
 TEST(NoHeap, CounterSeesAnAllocation) {
   AllocationCounter counter;
   std::vector<int>* v = new std::vector<int>(4);
-  const long seen = counter.count();
+  const std::size_t seen = counter.allocations();
   delete v;
-  EXPECT_GE(seen, 1);  // the counter works, so zero below means zero
+  EXPECT_GE(seen, 1u);  // the counter works, so zero below means zero
 }
 
 TEST(NoHeap, ForwardKinematicsEncoderAndAssemblerDoNotAllocate) {
@@ -64,7 +37,7 @@ TEST(NoHeap, ForwardKinematicsEncoderAndAssemblerDoNotAllocate) {
   MotionAssembler assembler(skeleton);
   float local[kNumJoints][9], world[kNumJoints][9], positions[kNumJoints][3];
   float pose[kNumJoints][3];
-  long allocations = -1;
+  std::size_t allocations = 1;
   {
     AllocationCounter counter;
     bool ok =
@@ -78,10 +51,10 @@ TEST(NoHeap, ForwardKinematicsEncoderAndAssemblerDoNotAllocate) {
       pose_to_local_rotations(pose, local);
       forward_kinematics(skeleton, local, out[t].translation, world, positions);
     }
-    allocations = counter.count();
+    allocations = counter.allocations();
     EXPECT_TRUE(ok);
   }
-  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(allocations, 0u);
 }
 
 }  // namespace

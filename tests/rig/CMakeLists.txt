@@ -5,8 +5,8 @@ target_link_libraries(t2mx_rig_test_support PUBLIC t2mx_rig_builder Eigen3::Eige
 t2mx_warnings(t2mx_rig_test_support)
 
 t2mx_add_test(rig_test
-  SOURCES rig_driver_test.cc rig_file_test.cc allocation_counter.cc
-  LIBS t2mx_rig_test_support)
+  SOURCES rig_driver_test.cc rig_file_test.cc
+  LIBS t2mx_rig_test_support t2mx_test_support)
 
 # The stand-in rig generator and the SMPL-X importer live in the converter (built in every
 # configuration).

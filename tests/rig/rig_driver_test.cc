@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "runtime/rig/skinning_kernels.h"
-#include "tests/rig/allocation_counter.h"
 #include "tests/rig/random_rig.h"
+#include "tests/support/allocation_counter.h"
 
 namespace t2mx::rig {
 namespace {
@@ -250,19 +250,19 @@ TEST(RigDriver, PosingAFrameDoesNotAllocate) {
   frame.expression = expression.data();
   frame.num_expression = 4;
   RigJoints joints;
-  const long before = testing::heap_allocations();
-  const Status shaped = subject.driver->set_shape(betas.data(), 6);
-  const Status posed =
-      subject.driver->pose(frame, &joints, subject.vertices.data(), subject.vertices.size());
-  const long after = testing::heap_allocations();
+  Status shaped = Status::ok();
+  Status posed = Status::ok();
+  EXPECT_NO_HEAP_ALLOCATION(shaped = subject.driver->set_shape(betas.data(), 6);
+                            posed = subject.driver->pose(frame, &joints, subject.vertices.data(),
+                                                         subject.vertices.size()));
   ASSERT_TRUE(shaped.is_ok());
   ASSERT_TRUE(posed.is_ok());
-  EXPECT_EQ(after, before);
   // The counter does see allocations (so the check above can fail).
+  const test_support::AllocationCounter counter;
   std::vector<float> probe(RigDriver::vertex_floats(*loaded.rig, {}));
   volatile float* touched = probe.data();
   touched[0] = 1.0f;
-  EXPECT_GT(testing::heap_allocations(), after);
+  EXPECT_GT(counter.allocations(), 0u);
 }
 
 }  // namespace
