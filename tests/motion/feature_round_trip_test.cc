@@ -1,7 +1,8 @@
-// SMPL-X -> T2M-X features -> SMPL-X: the round trip reproduces joint positions (1 mm) and
-// rotations (0.5 degrees) up to what the representation drops by design (initial heading and
-// XZ, floor height, last frame, eyes, expression past 50), and the assembler's leg solve does
-// what paper 3.4 asks (legs follow positions, upper body follows rotations).
+// SMPL-X -> T2M-X features -> SMPL-X: the round trip reproduces joint positions (1 mm; on
+// these exact features 0.01 mm) and rotations (0.5 degrees; here 0.001 degrees) up to what the
+// representation drops by design (initial heading and XZ, floor height, last frame, eyes,
+// expression past 50), and the assembler's leg solve does what paper 3.4 asks (legs follow
+// positions, upper body follows rotations).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,6 +151,10 @@ TEST(FeatureRoundTrip, ReproducesJointPositionsWithin1mmAndRotationsWithinHalfAD
                   seed, err.position_m * 1000.0f, err.rotation_rad / kDegree);
       EXPECT_LT(err.position_m, 1e-3f) << nr.name << " seed " << seed;
       EXPECT_LT(err.rotation_rad, 0.5f * kDegree) << nr.name << " seed " << seed;
+      // On exact features the trip is far tighter (measured <= 0.002 mm and 0.0002 degrees,
+      // host and aarch64): the README's "< 0.01 mm, < 0.001 degrees".
+      EXPECT_LT(err.position_m, 1e-5f) << nr.name << " seed " << seed;
+      EXPECT_LT(err.rotation_rad, 0.001f * kDegree) << nr.name << " seed " << seed;
     }
   }
 }
