@@ -2,7 +2,7 @@
 # the inspect report, and the real t2mx-convert / t2mx programs end to end.
 t2mx_add_test(model_test
   SOURCES model_round_trip_test.cc model_corruption_test.cc inspect_report_test.cc
-  LIBS t2mx_model t2mx_model_writer t2mx_model_report)
+  LIBS t2mx_model t2mx_model_writer t2mx_model_report t2mx_export_test_support)
 
 if(TARGET t2mx AND TARGET t2mx-convert)
   string(REPLACE ";" "|" _emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/export/host_programs.h"
 #include "tests/model/model_test_support.h"
 #include "tools/t2mx/model_report.h"
 
@@ -89,6 +90,33 @@ TEST(InspectReport, JsonHasTheSameFactsForPrograms) {
     ASSERT_GE(depth, 0);
   }
   EXPECT_EQ(depth, 0);
+  // A real JSON parser reads it, and the totals add up: every tensor row, the per-module and
+  // the per-dtype totals each sum to the total.
+  const std::string json_path = ::testing::TempDir() + "inspect_report.json";
+  std::FILE* f = std::fopen(json_path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs(c.out.c_str(), f);
+  std::fclose(f);
+  const exporter::testing::CommandResult parsed = exporter::testing::run_debian_python(
+      "import json\n"
+      "r = json.load(open('" +
+      json_path +
+      "'))\n"
+      "total = r['total']\n"
+      "assert total['tensors'] > 0 and total['bytes'] > 0, total\n"
+      "assert len(r['tensors']) == total['tensors'], (len(r['tensors']), total)\n"
+      "assert sum(t['bytes'] for t in r['tensors']) == total['bytes'], total\n"
+      "for key in ('totals_per_module', 'totals_per_dtype'):\n"
+      "    parts = r[key].values()\n"
+      "    assert sum(p['tensors'] for p in parts) == total['tensors'], (key, r[key], total)\n"
+      "    assert sum(p['bytes'] for p in parts) == total['bytes'], (key, r[key], total)\n"
+      "assert set(r['totals_per_dtype']) <= {'int8', 'int32', 'fp16', 'fp32'}, "
+      "r['totals_per_dtype']\n"
+      "assert 'gpt' in r['totals_per_module'], r['totals_per_module']\n"
+      "print('totals ok', total['tensors'], total['bytes'])\n");
+  EXPECT_EQ(parsed.exit_code, 0) << parsed.output;
+  EXPECT_NE(parsed.output.find("totals ok"), std::string::npos) << parsed.output;
+  std::remove(json_path.c_str());
   std::remove(path.c_str());
 }
 
