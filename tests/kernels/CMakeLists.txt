@@ -3,7 +3,6 @@
 # benchmark (host only).
 t2mx_add_test(kernels_test
   SOURCES reference_kernels_test.cc int8_parity_test.cc int8_operator_errors_test.cc
-          thread_pool_test.cc
   LIBS t2mx_kernels t2mx_platform)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "platform/thread_pool.h"
@@ -20,6 +21,32 @@ TEST(ThreadPool, ParallelForCoversEveryItemOnceAndCountsOneDispatch) {
   });
   for (auto& h : hits) ASSERT_EQ(h.load(), 1);
   EXPECT_EQ(pool.dispatch_count(), 1u);
+}
+
+TEST(ThreadPool, OddCountsAndTilesAreCoveredExactlyOnceOnOneAndThreeThreads) {
+  for (int threads : {1, 3}) {
+    ThreadPool pool(threads);
+    std::uint64_t calls = 0;
+    for (std::size_t count : {1u, 2u, 5u, 13u, 97u}) {
+      for (std::size_t tile : {0u, 1u, 3u, 7u, 200u}) {
+        SCOPED_TRACE(::testing::Message()
+                     << threads << " threads, count " << count << ", tile " << tile);
+        std::vector<std::atomic<int>> hits(count);
+        std::atomic<int> bad_ranges{0};
+        pool.parallel_for(count, tile, [&](std::size_t begin, std::size_t end) {
+          if (begin >= end || end > count) bad_ranges.fetch_add(1);
+          for (std::size_t i = begin; i < end && i < count; ++i) hits[i].fetch_add(1);
+        });
+        ++calls;
+        EXPECT_EQ(bad_ranges.load(), 0);
+        for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << "item " << i;
+        EXPECT_EQ(pool.dispatch_count(), calls);
+      }
+    }
+    // An empty range runs nothing and is not a dispatch.
+    pool.parallel_for(0, 4, [&](std::size_t, std::size_t) { ADD_FAILURE(); });
+    EXPECT_EQ(pool.dispatch_count(), calls);
+  }
 }
 
 TEST(ThreadPool, PerThreadSplitGivesOneContiguousRangePerThread) {
