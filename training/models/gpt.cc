@@ -11,19 +11,21 @@ namespace {
 namespace F = torch::nn::functional;
 
 // T2M-GPT's _init_weights: Linear and Embedding N(0, 0.02), zero biases, LayerNorm (1, 0).
+// Runs inside constructors, before a shared_ptr owns the module: apply() with a Module&
+// visitor walks the children without shared_from_this() (modules() would need it).
 void init_gpt_weights(torch::nn::Module& module) {
   torch::NoGradGuard no_grad;
-  for (auto& m : module.modules(/*include_self=*/false)) {
-    if (auto* linear = m->as<torch::nn::LinearImpl>()) {
+  module.apply([](torch::nn::Module& m) {
+    if (auto* linear = m.as<torch::nn::LinearImpl>()) {
       torch::nn::init::normal_(linear->weight, 0.0, 0.02);
       if (linear->bias.defined()) torch::nn::init::zeros_(linear->bias);
-    } else if (auto* embedding = m->as<torch::nn::EmbeddingImpl>()) {
+    } else if (auto* embedding = m.as<torch::nn::EmbeddingImpl>()) {
       torch::nn::init::normal_(embedding->weight, 0.0, 0.02);
-    } else if (auto* norm = m->as<torch::nn::LayerNormImpl>()) {
+    } else if (auto* norm = m.as<torch::nn::LayerNormImpl>()) {
       torch::nn::init::ones_(norm->weight);
       torch::nn::init::zeros_(norm->bias);
     }
-  }
+  });
 }
 
 torch::nn::Sequential make_blocks(const GptConfig& config, int layers) {
