@@ -1,7 +1,8 @@
 // The contract between t2mx's own int8 GEMM micro-kernels (x86/, arm/) and the operators
 // that call them: the packed weight layout, where input rows come from, and the epilogue.
 // Plain structs only (no inline code), because the SIMD files that include this header are
-// compiled with extra -m flags and must not emit shared inline functions.
+// compiled with extra -m flags and must not emit shared inline functions (the scalar code
+// they share is in int8_gemm_tile.h, internal to each of them).
 //
 // Packed layout, shared by every kernel: output channels in blocks of 16 (the last block
 // zero-padded), input channels padded to a multiple of 4 with zero weights; for block b,

@@ -8,16 +8,10 @@
 #include <cstring>
 
 #include "runtime/kernels/int8_gemm_kernel.h"
+#include "runtime/kernels/int8_gemm_tile.h"
 
 namespace t2mx::kernels::arm {
 namespace {
-
-const std::int8_t* row_pointer(const GemmRowSource& src, int r, int j) {
-  const long index =
-      static_cast<long>(r) * src.stride - src.padding + static_cast<long>(j) * src.dilation;
-  if (index < 0 || index >= src.input_rows) return src.zero_row;
-  return src.base + static_cast<std::size_t>(index) * src.row_bytes;
-}
 
 int8x16_t broadcast4(const std::int8_t* p) {
   std::int32_t v;
@@ -36,9 +30,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 
   for (int j = 0; j < g.taps; ++j) {
     const std::int8_t* x[NR];
-    for (int r = 0; r < NR; ++r) x[r] = row_pointer(src, r0 + r, j);
-    const std::int8_t* w = g.weights + (static_cast<std::size_t>(b) * g.taps + j) *
-                                           static_cast<std::size_t>(g.groups) * 64;
+    for (int r = 0; r < NR; ++r) x[r] = gemm_row_pointer(src, r0 + r, j);
+    const std::int8_t* w = gemm_tap_weights(g, b, j);
     int k = 0;
     for (; k + kSplit <= g.groups; k += kSplit) {
       for (int s = 0; s < kSplit; ++s) {
@@ -63,8 +56,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
   }
 
   const int o0 = b * kGemmBlockOutputs;
-  const int valid =
-      g.out_channels - o0 < kGemmBlockOutputs ? g.out_channels - o0 : kGemmBlockOutputs;
+  const int valid = gemm_block_outputs(g, b);
+  const Int8OutputClamp clamp = int8_output_clamp(out.zero_point);
   for (int r = 0; r < NR; ++r) {
     float values[kGemmBlockOutputs];
     std::int32_t rounded[kGemmBlockOutputs];
@@ -77,22 +70,15 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
         scale = vmulq_n_f32(scale, out.row_scales[r0 + r]);
       float32x4_t y = vmulq_f32(v, scale);
       if (out.int8) {
-        y = vmaxq_f32(y, vdupq_n_f32(static_cast<float>(-128 - out.zero_point)));
-        y = vminq_f32(y, vdupq_n_f32(static_cast<float>(127 - out.zero_point)));
+        y = vmaxq_f32(y, vdupq_n_f32(clamp.lo));
+        y = vminq_f32(y, vdupq_n_f32(clamp.hi));
         vst1q_s32(rounded + 4 * q, vcvtnq_s32_f32(y));  // round half to even
       } else {
         if (g.bias != nullptr) y = vaddq_f32(y, vld1q_f32(g.bias + o0 + 4 * q));
         vst1q_f32(values + 4 * q, y);
       }
     }
-    const std::size_t at = static_cast<std::size_t>(r0 + r) * g.out_channels + o0;
-    if (out.int8) {
-      std::int8_t* dst = static_cast<std::int8_t*>(out.data) + at;
-      for (int c = 0; c < valid; ++c)
-        dst[c] = static_cast<std::int8_t>(rounded[c] + out.zero_point);
-    } else {
-      std::memcpy(static_cast<float*>(out.data) + at, values, sizeof(float) * valid);
-    }
+    store_gemm_row(g, out, r0 + r, b, valid, values, rounded);
   }
 }
 
@@ -101,23 +87,9 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 void int8_gemm_neon_dotprod(const PackedInt8Gemm& gemm, const GemmRowSource& rows,
                             const GemmOutput& output, int row_begin, int row_end, int block_begin,
                             int block_end) {
-  for (int b = block_begin; b < block_end; ++b) {
-    int r = row_begin;
-    for (; r + 4 <= row_end; r += 4) compute_tile<4>(gemm, rows, output, r, b);
-    switch (row_end - r) {
-      case 3:
-        compute_tile<3>(gemm, rows, output, r, b);
-        break;
-      case 2:
-        compute_tile<2>(gemm, rows, output, r, b);
-        break;
-      case 1:
-        compute_tile<1>(gemm, rows, output, r, b);
-        break;
-      default:
-        break;
-    }
-  }
+  for_each_gemm_tile(row_begin, row_end, block_begin, block_end, [&](auto nr, int r, int b) {
+    compute_tile<decltype(nr)::value>(gemm, rows, output, r, b);
+  });
 }
 
 }  // namespace t2mx::kernels::arm

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 
+#include "runtime/kernels/attention_step_heads.h"
 #include "runtime/kernels/reference/attention_step.h"
 
 namespace t2mx::kernels::x86 {
@@ -61,29 +62,15 @@ void weighted_sum(const float* weights, const float* v, std::size_t stride, int 
     }
     _mm256_storeu_ps(out + d, a);
   }
-  for (; d < n; ++d) {
-    float a = 0.0f;
-    for (int p = 0; p < positions; ++p) a += weights[p] * v[p * stride + d];
-    out[d] = a;
-  }
+  weighted_sum_tail(weights, v, stride, positions, d, n, out);
 }
 
 }  // namespace
 
 void attention_step_avx2(const AttentionStepShape& shape, const float* q, const float* k_cache,
                          const float* v_cache, float* scores, float* out) {
-  const int hd = shape.head_dim;
-  const float scale = 1.0f / __builtin_sqrtf(static_cast<float>(hd));
-  for (int h = 0; h < shape.heads; ++h) {
-    const float* q_h = q + static_cast<std::size_t>(h) * hd;
-    const std::size_t head_base = static_cast<std::size_t>(h) * shape.max_len * hd;
-    for (int p = 0; p < shape.length; ++p) {
-      scores[p] = dot(q_h, k_cache + head_base + static_cast<std::size_t>(p) * hd, hd) * scale;
-    }
-    softmax_rows_avx2(scores, 1, shape.length, scores);
-    weighted_sum(scores, v_cache + head_base, static_cast<std::size_t>(hd), shape.length, hd,
-                 out + static_cast<std::size_t>(h) * hd);
-  }
+  attention_step_heads(shape, q, k_cache, v_cache, scores, out, dot, softmax_rows_avx2,
+                       weighted_sum);
 }
 
 }  // namespace t2mx::kernels::x86

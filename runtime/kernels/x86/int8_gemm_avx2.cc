@@ -9,16 +9,10 @@
 #include <cstring>
 
 #include "runtime/kernels/int8_gemm_kernel.h"
+#include "runtime/kernels/int8_gemm_tile.h"
 
 namespace t2mx::kernels::x86 {
 namespace {
-
-const std::int8_t* row_pointer(const GemmRowSource& src, int r, int j) {
-  const long index =
-      static_cast<long>(r) * src.stride - src.padding + static_cast<long>(j) * src.dilation;
-  if (index < 0 || index >= src.input_rows) return src.zero_row;
-  return src.base + static_cast<std::size_t>(index) * src.row_bytes;
-}
 
 __m256i dot4(__m256i acc, __m256i x, __m256i w, __m256i ones) {
   const __m256i products = _mm256_maddubs_epi16(_mm256_abs_epi8(x), _mm256_sign_epi8(w, x));
@@ -36,9 +30,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 
   for (int j = 0; j < g.taps; ++j) {
     const std::int8_t* x[NR];
-    for (int r = 0; r < NR; ++r) x[r] = row_pointer(src, r0 + r, j);
-    const std::int8_t* w = g.weights + (static_cast<std::size_t>(b) * g.taps + j) *
-                                           static_cast<std::size_t>(g.groups) * 64;
+    for (int r = 0; r < NR; ++r) x[r] = gemm_row_pointer(src, r0 + r, j);
+    const std::int8_t* w = gemm_tap_weights(g, b, j);
     int k = 0;
     for (; k + kSplit <= g.groups; k += kSplit) {
       for (int s = 0; s < kSplit; ++s) {
@@ -69,8 +62,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
   }
 
   const int o0 = b * kGemmBlockOutputs;
-  const int valid =
-      g.out_channels - o0 < kGemmBlockOutputs ? g.out_channels - o0 : kGemmBlockOutputs;
+  const int valid = gemm_block_outputs(g, b);
+  const Int8OutputClamp clamp = int8_output_clamp(out.zero_point);
   for (int r = 0; r < NR; ++r) {
     alignas(32) float values[kGemmBlockOutputs];
     for (int h = 0; h < 2; ++h) {
@@ -85,23 +78,15 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
       }
       __m256 y = _mm256_mul_ps(v, scale);
       if (out.int8) {
-        y = _mm256_max_ps(y, _mm256_set1_ps(static_cast<float>(-128 - out.zero_point)));
-        y = _mm256_min_ps(y, _mm256_set1_ps(static_cast<float>(127 - out.zero_point)));
+        y = _mm256_max_ps(y, _mm256_set1_ps(clamp.lo));
+        y = _mm256_min_ps(y, _mm256_set1_ps(clamp.hi));
         y = _mm256_round_ps(y, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
       } else if (g.bias != nullptr) {
         y = _mm256_add_ps(y, _mm256_loadu_ps(g.bias + o0 + 8 * h));
       }
       _mm256_store_ps(values + 8 * h, y);
     }
-    const std::size_t at = static_cast<std::size_t>(r0 + r) * g.out_channels + o0;
-    if (out.int8) {
-      std::int8_t* dst = static_cast<std::int8_t*>(out.data) + at;
-      for (int c = 0; c < valid; ++c) {
-        dst[c] = static_cast<std::int8_t>(static_cast<std::int32_t>(values[c]) + out.zero_point);
-      }
-    } else {
-      std::memcpy(static_cast<float*>(out.data) + at, values, sizeof(float) * valid);
-    }
+    store_gemm_row(g, out, r0 + r, b, valid, values, values);
   }
 }
 
@@ -109,23 +94,9 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 
 void int8_gemm_avx2(const PackedInt8Gemm& gemm, const GemmRowSource& rows, const GemmOutput& output,
                     int row_begin, int row_end, int block_begin, int block_end) {
-  for (int b = block_begin; b < block_end; ++b) {
-    int r = row_begin;
-    for (; r + 4 <= row_end; r += 4) compute_tile<4>(gemm, rows, output, r, b);
-    switch (row_end - r) {
-      case 3:
-        compute_tile<3>(gemm, rows, output, r, b);
-        break;
-      case 2:
-        compute_tile<2>(gemm, rows, output, r, b);
-        break;
-      case 1:
-        compute_tile<1>(gemm, rows, output, r, b);
-        break;
-      default:
-        break;
-    }
-  }
+  for_each_gemm_tile(row_begin, row_end, block_begin, block_end, [&](auto nr, int r, int b) {
+    compute_tile<decltype(nr)::value>(gemm, rows, output, r, b);
+  });
 }
 
 }  // namespace t2mx::kernels::x86

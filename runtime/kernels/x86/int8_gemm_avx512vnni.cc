@@ -12,16 +12,10 @@
 #include <cstring>
 
 #include "runtime/kernels/int8_gemm_kernel.h"
+#include "runtime/kernels/int8_gemm_tile.h"
 
 namespace t2mx::kernels::x86 {
 namespace {
-
-const std::int8_t* row_pointer(const GemmRowSource& src, int r, int j) {
-  const long index =
-      static_cast<long>(r) * src.stride - src.padding + static_cast<long>(j) * src.dilation;
-  if (index < 0 || index >= src.input_rows) return src.zero_row;
-  return src.base + static_cast<std::size_t>(index) * src.row_bytes;
-}
 
 __m512i broadcast_flipped(const std::int8_t* p, __m512i flip) {
   std::int32_t v;
@@ -40,9 +34,8 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 
   for (int j = 0; j < g.taps; ++j) {
     const std::int8_t* x[NR];
-    for (int r = 0; r < NR; ++r) x[r] = row_pointer(src, r0 + r, j);
-    const std::int8_t* w = g.weights + (static_cast<std::size_t>(b) * g.taps + j) *
-                                           static_cast<std::size_t>(g.groups) * 64;
+    for (int r = 0; r < NR; ++r) x[r] = gemm_row_pointer(src, r0 + r, j);
+    const std::int8_t* w = gemm_tap_weights(g, b, j);
     int k = 0;
     for (; k + kSplit <= g.groups; k += kSplit) {
       for (int s = 0; s < kSplit; ++s) {
@@ -63,22 +56,22 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
   }
 
   const int o0 = b * kGemmBlockOutputs;
-  const int valid =
-      g.out_channels - o0 < kGemmBlockOutputs ? g.out_channels - o0 : kGemmBlockOutputs;
+  const int valid = gemm_block_outputs(g, b);
   const __mmask16 mask = static_cast<__mmask16>((1u << valid) - 1u);
   const __m512i offset =
       _mm512_sub_epi32(_mm512_loadu_si512(g.acc_offset + o0),
                        _mm512_slli_epi32(_mm512_loadu_si512(g.weight_sums + o0), 7));
   const __m512 multiplier = _mm512_loadu_ps(g.out_multiplier + o0);
+  const Int8OutputClamp clamp = int8_output_clamp(out.zero_point);
   for (int r = 0; r < NR; ++r) {
     __m512i sum = acc[r][0];
     for (int s = 1; s < kSplit; ++s) sum = _mm512_add_epi32(sum, acc[r][s]);
     const __m512 v = _mm512_cvtepi32_ps(_mm512_add_epi32(sum, offset));
-    const std::size_t at = static_cast<std::size_t>(r0 + r) * g.out_channels + o0;
+    const std::size_t at = gemm_output_index(g, r0 + r, b);
     if (out.int8) {
       __m512 q = _mm512_mul_ps(v, multiplier);
-      q = _mm512_max_ps(q, _mm512_set1_ps(static_cast<float>(-128 - out.zero_point)));
-      q = _mm512_min_ps(q, _mm512_set1_ps(static_cast<float>(127 - out.zero_point)));
+      q = _mm512_max_ps(q, _mm512_set1_ps(clamp.lo));
+      q = _mm512_min_ps(q, _mm512_set1_ps(clamp.hi));
       const __m512i qi = _mm512_add_epi32(_mm512_cvtps_epi32(q), _mm512_set1_epi32(out.zero_point));
       _mm_mask_storeu_epi8(static_cast<std::int8_t*>(out.data) + at, mask,
                            _mm512_cvtepi32_epi8(qi));
@@ -98,23 +91,9 @@ void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmO
 void int8_gemm_avx512vnni(const PackedInt8Gemm& gemm, const GemmRowSource& rows,
                           const GemmOutput& output, int row_begin, int row_end, int block_begin,
                           int block_end) {
-  for (int b = block_begin; b < block_end; ++b) {
-    int r = row_begin;
-    for (; r + 4 <= row_end; r += 4) compute_tile<4>(gemm, rows, output, r, b);
-    switch (row_end - r) {
-      case 3:
-        compute_tile<3>(gemm, rows, output, r, b);
-        break;
-      case 2:
-        compute_tile<2>(gemm, rows, output, r, b);
-        break;
-      case 1:
-        compute_tile<1>(gemm, rows, output, r, b);
-        break;
-      default:
-        break;
-    }
-  }
+  for_each_gemm_tile(row_begin, row_end, block_begin, block_end, [&](auto nr, int r, int b) {
+    compute_tile<decltype(nr)::value>(gemm, rows, output, r, b);
+  });
 }
 
 }  // namespace t2mx::kernels::x86
