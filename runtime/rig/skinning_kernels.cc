@@ -50,14 +50,52 @@ inline bool block_is_consecutive(const std::uint32_t* support, std::uint32_t fir
          support[first + kCorrectiveBlock - 1] - support[first] == kCorrectiveBlock - 1;
 }
 
+// Block b of a joint's corrective, shared by every path (portable, AVX2, AVX-512): its 27 rows
+// of values, its first entry of view.vertices, how many vertices it holds (16, or fewer in
+// the last block), and whether they are consecutive.
+template <typename Value>
+struct CorrectiveBlock {
+  const Value* values;
+  std::uint32_t first;
+  std::uint32_t count;
+  bool consecutive;
+};
+
+inline std::uint32_t corrective_block_count(const JointCorrectiveView& view) {
+  return (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+}
+
+template <typename Value>
+inline CorrectiveBlock<Value> corrective_block(const JointCorrectiveView& view, const Value* values,
+                                               std::uint32_t b) {
+  const std::uint32_t first = b * kCorrectiveBlock;
+  const std::uint32_t left = view.num_vertices - first;
+  const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
+  return {values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock, first, count,
+          block_is_consecutive(view.vertices, first, count)};
+}
+
+// Adds a block's planar offsets (lanes [0, count)) into `offsets` vertex by vertex: the way
+// for a block whose vertices are not consecutive.
+inline void scatter_block_offsets(const JointCorrectiveView& view, std::uint32_t first,
+                                  std::uint32_t count, const float (*offset)[kCorrectiveBlock],
+                                  float* offsets, std::uint32_t num_vertices) {
+  for (std::uint32_t lane = 0; lane < count; ++lane) {
+    const std::uint32_t vertex = view.vertices[first + lane];
+    offsets[vertex] += offset[0][lane];
+    offsets[num_vertices + vertex] += offset[1][lane];
+    offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
+  }
+}
+
 template <typename Value>
 inline void corrective_blocks(const JointCorrectiveView& view, const Value* __restrict values,
                               const float* feature, float* __restrict offsets,
                               std::uint32_t num_vertices) {
-  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  const std::uint32_t blocks = corrective_block_count(view);
   for (std::uint32_t b = 0; b < blocks; ++b) {
-    const Value* __restrict block =
-        values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
+    const CorrectiveBlock<Value> span = corrective_block(view, values, b);
+    const Value* __restrict block = span.values;
     float offset[3][kCorrectiveBlock];
     for (int c = 0; c < 3; ++c) {
       for (std::uint32_t lane = 0; lane < kCorrectiveBlock; ++lane) offset[c][lane] = 0.0f;
@@ -70,23 +108,15 @@ inline void corrective_blocks(const JointCorrectiveView& view, const Value* __re
         }
       }
     }
-    const std::uint32_t first = b * kCorrectiveBlock;
-    const std::uint32_t left = view.num_vertices - first;
-    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
-    if (block_is_consecutive(view.vertices, first, count)) {
-      const std::uint32_t start = view.vertices[first];
+    if (span.consecutive) {
+      const std::uint32_t start = view.vertices[span.first];
       for (int c = 0; c < 3; ++c) {
         float* __restrict row = offsets + static_cast<std::size_t>(c) * num_vertices + start;
         for (std::uint32_t lane = 0; lane < kCorrectiveBlock; ++lane) row[lane] += offset[c][lane];
       }
       continue;
     }
-    for (std::uint32_t lane = 0; lane < count; ++lane) {
-      const std::uint32_t vertex = view.vertices[first + lane];
-      offsets[vertex] += offset[0][lane];
-      offsets[num_vertices + vertex] += offset[1][lane];
-      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
-    }
+    scatter_block_offsets(view, span.first, span.count, offset, offsets, num_vertices);
   }
 }
 
@@ -118,15 +148,12 @@ __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrect
                                                               const Value* values,
                                                               const float* feature, float* offsets,
                                                               std::uint32_t num_vertices) {
-  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  const std::uint32_t blocks = corrective_block_count(view);
   __m256 weight[kCorrectiveFeaturesPerJoint];
   for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) weight[e] = _mm256_set1_ps(feature[e]);
   for (std::uint32_t b = 0; b < blocks; ++b) {
-    const Value* block = values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
-    const std::uint32_t first = b * kCorrectiveBlock;
-    const std::uint32_t left = view.num_vertices - first;
-    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
-    const bool consecutive = block_is_consecutive(view.vertices, first, count);
+    const CorrectiveBlock<Value> span = corrective_block(view, values, b);
+    const Value* block = span.values;
     alignas(32) float offset[3][kCorrectiveBlock];
     for (int c = 0; c < 3; ++c) {
       __m256 low = _mm256_setzero_ps(), high = _mm256_setzero_ps();
@@ -135,8 +162,9 @@ __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrect
         low = _mm256_fmadd_ps(weight[e], load8(row), low);
         high = _mm256_fmadd_ps(weight[e], load8(row + 8), high);
       }
-      if (consecutive) {
-        float* target = offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[first];
+      if (span.consecutive) {
+        float* target =
+            offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[span.first];
         _mm256_storeu_ps(target, _mm256_add_ps(_mm256_loadu_ps(target), low));
         _mm256_storeu_ps(target + 8, _mm256_add_ps(_mm256_loadu_ps(target + 8), high));
       } else {
@@ -144,13 +172,8 @@ __attribute__((target("avx2,fma,f16c"))) void corrective_avx2(const JointCorrect
         _mm256_store_ps(offset[c] + 8, high);
       }
     }
-    if (consecutive) continue;
-    for (std::uint32_t lane = 0; lane < count; ++lane) {
-      const std::uint32_t vertex = view.vertices[first + lane];
-      offsets[vertex] += offset[0][lane];
-      offsets[num_vertices + vertex] += offset[1][lane];
-      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
-    }
+    if (span.consecutive) continue;
+    scatter_block_offsets(view, span.first, span.count, offset, offsets, num_vertices);
   }
 }
 
@@ -169,15 +192,12 @@ __attribute__((target("avx512f"))) void corrective_avx512(const JointCorrectiveV
                                                           const Value* values, const float* feature,
                                                           float* offsets,
                                                           std::uint32_t num_vertices) {
-  const std::uint32_t blocks = (view.num_vertices + kCorrectiveBlock - 1) / kCorrectiveBlock;
+  const std::uint32_t blocks = corrective_block_count(view);
   __m512 weight[kCorrectiveFeaturesPerJoint];
   for (int e = 0; e < kCorrectiveFeaturesPerJoint; ++e) weight[e] = _mm512_set1_ps(feature[e]);
   for (std::uint32_t b = 0; b < blocks; ++b) {
-    const Value* block = values + std::size_t{b} * kCorrectiveValuesPerVertex * kCorrectiveBlock;
-    const std::uint32_t first = b * kCorrectiveBlock;
-    const std::uint32_t left = view.num_vertices - first;
-    const std::uint32_t count = left < kCorrectiveBlock ? left : kCorrectiveBlock;
-    const bool consecutive = block_is_consecutive(view.vertices, first, count);
+    const CorrectiveBlock<Value> span = corrective_block(view, values, b);
+    const Value* block = span.values;
     alignas(64) float offset[3][kCorrectiveBlock];
     for (int c = 0; c < 3; ++c) {
       __m512 sum = _mm512_setzero_ps();
@@ -186,20 +206,16 @@ __attribute__((target("avx512f"))) void corrective_avx512(const JointCorrectiveV
             weight[e], load16(block + (c * kCorrectiveFeaturesPerJoint + e) * kCorrectiveBlock),
             sum);
       }
-      if (consecutive) {
-        float* target = offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[first];
+      if (span.consecutive) {
+        float* target =
+            offsets + static_cast<std::size_t>(c) * num_vertices + view.vertices[span.first];
         _mm512_storeu_ps(target, _mm512_add_ps(_mm512_loadu_ps(target), sum));
       } else {
         _mm512_store_ps(offset[c], sum);
       }
     }
-    if (consecutive) continue;
-    for (std::uint32_t lane = 0; lane < count; ++lane) {
-      const std::uint32_t vertex = view.vertices[first + lane];
-      offsets[vertex] += offset[0][lane];
-      offsets[num_vertices + vertex] += offset[1][lane];
-      offsets[2 * std::size_t{num_vertices} + vertex] += offset[2][lane];
-    }
+    if (span.consecutive) continue;
+    scatter_block_offsets(view, span.first, span.count, offset, offsets, num_vertices);
   }
 }
 
