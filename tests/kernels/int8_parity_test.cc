@@ -73,16 +73,33 @@ struct LinearSize {
 const LinearSize kLinearSizes[] = {{37, 29, 1},  {37, 29, 3}, {37, 29, 7}, {64, 48, 5},
                                    {129, 17, 2}, {1, 1, 1},   {200, 70, 9}};
 
+// A dynamic per-row linear spec over `layer` (which must outlive it): in -> out, no bias.
+LinearInt8Spec make_random_linear_spec(int in, int out, const RandomLayer& layer) {
+  LinearInt8Spec spec;
+  spec.in_features = in;
+  spec.out_features = out;
+  spec.weights = layer.weights.data();
+  spec.weight_scales = layer.weight_scales.data();
+  return spec;
+}
+
+// The same with a static per-tensor input (scale 0.02, `input_zero_point`) and layer.bias_q.
+LinearInt8Spec make_random_static_linear_spec(const LinearSize& size, const RandomLayer& layer,
+                                              std::int32_t input_zero_point) {
+  LinearInt8Spec spec = make_random_linear_spec(size.in, size.out, layer);
+  spec.input = InputQuantization::kStaticPerTensor;
+  spec.input_scale = 0.02f;
+  spec.input_zero_point = input_zero_point;
+  spec.bias_q = layer.bias_q.data();
+  return spec;
+}
+
 TEST_P(Int8BackendParity, DynamicPerRowLinearMatchesReferenceExactly) {
   std::mt19937 rng(1);
   platform::ThreadPool two(2), three(3);
   for (const LinearSize& size : kLinearSizes) {
     RandomLayer layer = make_layer(size.out, size.in, rng);
-    LinearInt8Spec spec;
-    spec.in_features = size.in;
-    spec.out_features = size.out;
-    spec.weights = layer.weights.data();
-    spec.weight_scales = layer.weight_scales.data();
+    LinearInt8Spec spec = make_random_linear_spec(size.in, size.out, layer);
     spec.bias = size.rows % 2 ? layer.bias.data() : nullptr;
     auto op = LinearInt8::create(spec, GetParam());
     if (is_xnnpack()) {
@@ -113,15 +130,7 @@ TEST_P(Int8BackendParity, StaticLinearWithFloatOutputMatchesReference) {
   platform::ThreadPool two(2);
   for (const LinearSize& size : kLinearSizes) {
     RandomLayer layer = make_layer(size.out, size.in, rng);
-    LinearInt8Spec spec;
-    spec.in_features = size.in;
-    spec.out_features = size.out;
-    spec.weights = layer.weights.data();
-    spec.weight_scales = layer.weight_scales.data();
-    spec.input = InputQuantization::kStaticPerTensor;
-    spec.input_scale = 0.02f;
-    spec.input_zero_point = -7;
-    spec.bias_q = layer.bias_q.data();
+    LinearInt8Spec spec = make_random_static_linear_spec(size, layer, -7);
     auto op = LinearInt8::create(spec, GetParam());
     ASSERT_TRUE(op.ok()) << op.status().message();
     std::vector<std::int8_t> x =
@@ -139,15 +148,7 @@ TEST_P(Int8BackendParity, StaticLinearWithInt8OutputMatchesReference) {
   const int tolerance = is_xnnpack() ? 1 : 0;
   for (const LinearSize& size : kLinearSizes) {
     RandomLayer layer = make_layer(size.out, size.in, rng);
-    LinearInt8Spec spec;
-    spec.in_features = size.in;
-    spec.out_features = size.out;
-    spec.weights = layer.weights.data();
-    spec.weight_scales = layer.weight_scales.data();
-    spec.input = InputQuantization::kStaticPerTensor;
-    spec.input_scale = 0.02f;
-    spec.input_zero_point = 5;
-    spec.bias_q = layer.bias_q.data();
+    LinearInt8Spec spec = make_random_static_linear_spec(size, layer, 5);
     spec.output = OutputType::kInt8;
     // A scale that spreads outputs over the int8 range and saturates a few.
     spec.output_scale =
@@ -346,11 +347,7 @@ TEST(DynamicLinearEndToEnd, QuantizedProductApproximatesTheFloatProduct) {
   std::vector<std::int8_t> xq(x.size() + kInt8InputPaddingBytes);
   std::vector<float> scales(rows), y(static_cast<std::size_t>(rows) * out);
   ASSERT_TRUE(quantize_rows(x.data(), rows, in, xq.data(), scales.data()).is_ok());
-  LinearInt8Spec spec;
-  spec.in_features = in;
-  spec.out_features = out;
-  spec.weights = layer.weights.data();
-  spec.weight_scales = layer.weight_scales.data();
+  const LinearInt8Spec spec = make_random_linear_spec(in, out, layer);
   auto op = LinearInt8::create(spec);
   ASSERT_TRUE(op.ok()) << op.status().message();
   ASSERT_TRUE(op->run(xq.data(), scales.data(), rows, y.data(), nullptr).is_ok());
