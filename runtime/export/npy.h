@@ -14,6 +14,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "runtime/core/result.h"
@@ -113,57 +116,38 @@ Status write_binary_file(const char* path, const std::vector<std::uint8_t>& byte
 
 // ---- template definitions ----
 namespace detail {
+// Stands for kFloat16, which has no C++ element type (typed<std::uint16_t>() is kUInt16 only).
+struct NoElementType {};
+// The element type of each numeric DType, in the enum's order.
+using NumericElementTypes =
+    std::tuple<bool, std::int8_t, std::uint8_t, std::int16_t, std::uint16_t, std::int32_t,
+               std::uint32_t, std::int64_t, std::uint64_t, NoElementType, float, double>;
+static_assert(static_cast<int>(DType::kFloat16) == 9 && static_cast<int>(DType::kFloat64) == 11,
+              "NumericElementTypes follows the order of DType");
+
+// Index of T in NumericElementTypes, or -1.
+template <typename T, std::size_t... I>
+constexpr int numeric_index(std::index_sequence<I...>) {
+  int found = -1;
+  ((found = std::is_same_v<T, std::tuple_element_t<I, NumericElementTypes>> ? static_cast<int>(I)
+                                                                            : found),
+   ...);
+  return found;
+}
+// The DType whose elements are T; a compile error when there is none.
 template <typename T>
-struct DTypeOf;
-template <>
-struct DTypeOf<bool> {
-  static constexpr DType value = DType::kBool;
-};
-template <>
-struct DTypeOf<std::int8_t> {
-  static constexpr DType value = DType::kInt8;
-};
-template <>
-struct DTypeOf<std::uint8_t> {
-  static constexpr DType value = DType::kUInt8;
-};
-template <>
-struct DTypeOf<std::int16_t> {
-  static constexpr DType value = DType::kInt16;
-};
-template <>
-struct DTypeOf<std::uint16_t> {
-  static constexpr DType value = DType::kUInt16;
-};
-template <>
-struct DTypeOf<std::int32_t> {
-  static constexpr DType value = DType::kInt32;
-};
-template <>
-struct DTypeOf<std::uint32_t> {
-  static constexpr DType value = DType::kUInt32;
-};
-template <>
-struct DTypeOf<std::int64_t> {
-  static constexpr DType value = DType::kInt64;
-};
-template <>
-struct DTypeOf<std::uint64_t> {
-  static constexpr DType value = DType::kUInt64;
-};
-template <>
-struct DTypeOf<float> {
-  static constexpr DType value = DType::kFloat32;
-};
-template <>
-struct DTypeOf<double> {
-  static constexpr DType value = DType::kFloat64;
-};
+constexpr DType dtype_of() {
+  constexpr int index =
+      numeric_index<T>(std::make_index_sequence<std::tuple_size_v<NumericElementTypes>>{});
+  static_assert(index >= 0 && !std::is_same_v<T, NoElementType>,
+                "NpyArray::typed<T>: T is not the element type of a numeric dtype");
+  return static_cast<DType>(index);
+}
 }  // namespace detail
 
 template <typename T>
 const T* NpyArray::typed() const {
-  if (dtype != detail::DTypeOf<T>::value || data.size() != element_count() * sizeof(T)) {
+  if (dtype != detail::dtype_of<T>() || data.size() != element_count() * sizeof(T)) {
     return nullptr;
   }
   return reinterpret_cast<const T*>(data.data());
