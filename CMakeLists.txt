@@ -6,10 +6,16 @@ option(T2MX_RUNTIME_ONLY "Build only the runtime, its tools and tests (no LibTor
 option(T2MX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(T2MX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(T2MX_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(T2MX_WITH_TORCH "Build the LibTorch parts of training/ (OFF: torch-free host code only)" ON)
 
 if(CMAKE_CROSSCOMPILING AND NOT T2MX_RUNTIME_ONLY)
   message(STATUS "t2mx: cross build, LibTorch parts are off (T2MX_RUNTIME_ONLY=ON)")
   set(T2MX_RUNTIME_ONLY ON CACHE BOOL "" FORCE)
+endif()
+# Runtime-only builds have no LibTorch either (a normal variable: shadows the cache option
+# for this configuration only). Everything below tests T2MX_WITH_TORCH alone.
+if(T2MX_RUNTIME_ONLY)
+  set(T2MX_WITH_TORCH OFF)
 endif()
 
 set(CMAKE_CXX_STANDARD 17)
@@ -42,7 +48,7 @@ foreach(component schemas runtime platform converter tools)
     add_subdirectory(${component})
   endif()
 endforeach()
-# Host-only, LibTorch: data, models, training.
+# Host-only: data, models, training (the LibTorch targets only with T2MX_WITH_TORCH).
 if(NOT T2MX_RUNTIME_ONLY AND EXISTS ${PROJECT_SOURCE_DIR}/training/CMakeLists.txt)
   add_subdirectory(training)
 endif()

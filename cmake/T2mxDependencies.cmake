@@ -36,6 +36,6 @@ if(T2MX_BUILD_BENCHMARKS AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark REQUIRED)
 endif()
 
-if(NOT T2MX_RUNTIME_ONLY)
+if(T2MX_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()

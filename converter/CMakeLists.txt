@@ -1,6 +1,6 @@
 # converter: t2mx-convert and the model writer library. The writer and the subcommands here
 # need no LibTorch (built in every configuration); LibTorch subcommands are added in their
-# own files, listed only when NOT T2MX_RUNTIME_ONLY.
+# own files, listed only when T2MX_WITH_TORCH.
 add_subdirectory(model_writer)
 
 add_executable(t2mx-convert

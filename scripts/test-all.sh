@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything, then builds and runs every test suite: host release, host debug
-# with ASan+UBSan (runtime only), and aarch64 under qemu-aarch64; plus the format check.
+# with ASan+UBSan (everything but LibTorch: T2MX_WITH_TORCH=OFF), and aarch64 under
+# qemu-aarch64; plus the format check.
 # Ends with one line "t2mx tests: N passed, N failed".
 set -uo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -1,14 +1,16 @@
 # Test suites: one GoogleTest executable per component folder (tests/<component>/), and
 # benchmarks under tests/benchmarks/. Runtime suites are built in every configuration,
-# including aarch64 (run through qemu-aarch64, the crosscompiling emulator); suites that
-# need LibTorch are added only when T2MX_RUNTIME_ONLY is off.
+# including aarch64 (run through qemu-aarch64, the crosscompiling emulator); host-tool suites
+# only when T2MX_RUNTIME_ONLY is off, and suites that need LibTorch only with T2MX_WITH_TORCH.
 include(GoogleTest)
 
-# t2mx_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [HOST_ONLY])
+# t2mx_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [HOST_ONLY] [TORCH])
 # HOST_ONLY: the suite tests host tools (converter, training) and is skipped in runtime-only builds.
+# TORCH: the suite needs LibTorch (links it, or runs t2mx-train); skipped without T2MX_WITH_TORCH
+# (which runtime-only builds imply).
 function(t2mx_add_test name)
-  cmake_parse_arguments(ARG "HOST_ONLY" "" "SOURCES;LIBS" ${ARGN})
-  if(ARG_HOST_ONLY AND T2MX_RUNTIME_ONLY)
+  cmake_parse_arguments(ARG "HOST_ONLY;TORCH" "" "SOURCES;LIBS" ${ARGN})
+  if((ARG_HOST_ONLY AND T2MX_RUNTIME_ONLY) OR (ARG_TORCH AND NOT T2MX_WITH_TORCH))
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})

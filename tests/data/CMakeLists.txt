@@ -15,7 +15,7 @@ t2mx_add_test(data_test
 t2mx_add_test(data_cli_test
   SOURCES cli_test.cc
   LIBS t2mx_data_fixtures t2mx_data
-  HOST_ONLY)
+  HOST_ONLY TORCH)
 if(TARGET data_cli_test)
   add_dependencies(data_cli_test t2mx-train)
   target_compile_definitions(data_cli_test PRIVATE T2MX_TRAIN_EXE="$<TARGET_FILE:t2mx-train>")

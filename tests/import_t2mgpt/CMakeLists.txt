@@ -6,7 +6,7 @@ endif()
 t2mx_add_test(import_t2mgpt_test
   SOURCES import_t2mgpt_test.cc train_executable.cc
   LIBS t2mx_import_t2mgpt
-  HOST_ONLY)
+  HOST_ONLY TORCH)
 if(TARGET import_t2mgpt_test)
   # (No REUSE_FROM of the library's precompiled header: it is built -fPIC, the test -fPIE.)
   set_source_files_properties(train_executable.cc PROPERTIES

@@ -5,14 +5,14 @@ t2mx_add_test(models_test
   SOURCES vq_vae_test.cc gpt_test.cc consistency_test.cc text_encoder_test.cc
           parameter_names_test.cc
   LIBS t2mx_models
-  HOST_ONLY)
+  HOST_ONLY TORCH)
 if(TARGET models_test)
   # Own header precompiled: executables build with -fPIE, the library with -fPIC.
   target_precompile_headers(models_test PRIVATE <torch/torch.h>)
 endif()
 
 # Forward+backward step time of the small and paper configurations (not run by ctest).
-if(NOT T2MX_RUNTIME_ONLY)
+if(T2MX_WITH_TORCH)
   # One translation unit: no precompiled header (gtest's flags differ from this one's).
   t2mx_add_benchmark(models_step_benchmark SOURCES models_step_benchmark.cc LIBS t2mx_models)
 endif()

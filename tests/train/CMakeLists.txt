@@ -4,7 +4,7 @@ t2mx_add_test(train_support_test HOST_ONLY
   SOURCES batch_sampler_test.cc loss_curve_png_test.cc training_progress_test.cc
   LIBS t2mx_train_support ZLIB::ZLIB)
 
-t2mx_add_test(train_test HOST_ONLY
+t2mx_add_test(train_test HOST_ONLY TORCH
   SOURCES checkpoint_test.cc trainer_test.cc
   LIBS t2mx_train)
 # Its own precompiled header: the library's is built -fPIC, executables are -fPIE (REUSE_FROM
@@ -22,7 +22,8 @@ t2mx_add_test(train_stages_test HOST_ONLY
           ${PROJECT_SOURCE_DIR}/training/cli/train_gpt_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_all_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/arguments.cc
-  LIBS t2mx_train_stages t2mx_synth)
+  LIBS t2mx_train_stages t2mx_synth
+  TORCH)
 if(TARGET train_stages_test)
   target_precompile_headers(train_stages_test PRIVATE <torch/torch.h>)
 endif()

@@ -1,4 +1,7 @@
-# training/cli: the t2mx-train executable (a table of subcommands, one file each).
+# training/cli: the t2mx-train executable (a table of subcommands, one file each). LibTorch.
+if(NOT T2MX_WITH_TORCH)
+  return()
+endif()
 add_executable(t2mx-train
   train_main.cc
   data_command.cc

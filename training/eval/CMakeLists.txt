@@ -10,6 +10,9 @@ target_link_libraries(t2mx_eval_core PUBLIC t2mx_data Eigen3::Eigen)
 t2mx_warnings(t2mx_eval_core)
 
 # t2mx_eval: the LibTorch parts (the label classifier).
+if(NOT T2MX_WITH_TORCH)
+  return()
+endif()
 add_library(t2mx_eval STATIC
   label_classifier.cc
   generate.cc

@@ -6,6 +6,9 @@ target_link_libraries(t2mx_torch_save_format PUBLIC t2mx_core)
 t2mx_warnings(t2mx_torch_save_format)
 
 # t2mx_import_t2mgpt: tensors, the key mapping and the import pipeline (LibTorch).
+if(NOT T2MX_WITH_TORCH)
+  return()
+endif()
 add_library(t2mx_import_t2mgpt STATIC torch_state_dict.cc t2mgpt_mapping.cc t2mgpt_import.cc)
 target_link_libraries(t2mx_import_t2mgpt
   PUBLIC t2mx_torch_save_format t2mx_models t2mx_train t2mx_export t2mx_platform ${TORCH_LIBRARIES})

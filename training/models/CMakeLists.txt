@@ -6,6 +6,9 @@ add_library(t2mx_model_config STATIC model_config.cc vq_lookahead.cc)
 target_link_libraries(t2mx_model_config PUBLIC t2mx_core)
 t2mx_warnings(t2mx_model_config)
 
+if(NOT T2MX_WITH_TORCH)
+  return()
+endif()
 add_library(t2mx_models STATIC
   vq_vae.cc
   text_encoder.cc

@@ -9,6 +9,9 @@ target_link_libraries(t2mx_train_support PUBLIC t2mx_core t2mx_platform PRIVATE 
 t2mx_warnings(t2mx_train_support)
 
 # t2mx_train: checkpoints and the loop (LibTorch).
+if(NOT T2MX_WITH_TORCH)
+  return()
+endif()
 add_library(t2mx_train STATIC
   checkpoint.cc
   trainer.cc)
