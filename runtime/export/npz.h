@@ -1,7 +1,7 @@
 // NumPy's .npz format: a zip archive of .npy arrays (np.savez stores them,
-// np.savez_compressed deflates them). The reader walks the zip central directory
-// (zip64 records included, as numpy writes them), inflates deflated entries with zlib
-// (raw deflate, windowBits -15), checks every CRC-32 and hands back each array in C
+// np.savez_compressed deflates them). The reader opens the zip with
+// runtime/export/zip_archive.h (zip64 records included, as numpy writes them; deflated
+// entries inflated with zlib; every CRC-32 checked) and hands back each array in C
 // order. Entries of Python objects (dtype '|O', which would need unpickling) are skipped
 // with a note in `skipped`; anything else that is malformed is an error naming the entry
 // and the field at fault.

@@ -1,4 +1,4 @@
-# tests/export: file formats (npy/npz, BVH, glTF binary, SMPL-X motion files).
+# tests/export: file formats (zip, npy/npz, BVH, glTF binary, SMPL-X motion files).
 add_library(t2mx_export_test_support STATIC fixtures.cc gltf_validator.cc host_programs.cc)
 target_link_libraries(t2mx_export_test_support PUBLIC t2mx_export t2mx_motion GTest::gtest)
 t2mx_warnings(t2mx_export_test_support)
@@ -6,7 +6,7 @@ target_compile_definitions(t2mx_export_test_support PRIVATE
   T2MX_EXPORT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 t2mx_add_test(export_test
-  SOURCES bvh_test.cc gltf_test.cc npz_test.cc smplx_motion_files_test.cc
+  SOURCES bvh_test.cc gltf_test.cc npz_test.cc smplx_motion_files_test.cc zip_archive_test.cc
   LIBS t2mx_export t2mx_motion t2mx_export_test_support ZLIB::ZLIB)
 
 # The rig adapters and `t2mx export`, run in-process (also under QEMU).

@@ -1,8 +1,9 @@
 # training/import_t2mgpt: reads T2M-GPT's released torch.save files (zip + pickle, without
 # Python) into our body expert and single-branch GPT, and writes our checkpoints.
-# t2mx_torch_save_format: the torch-free zip container and pickle subset (quick to compile).
+# t2mx_torch_save_format: the torch-free zip container (over runtime/export's zip reader)
+# and pickle subset (quick to compile).
 add_library(t2mx_torch_save_format STATIC torch_zip_archive.cc torch_pickle.cc)
-target_link_libraries(t2mx_torch_save_format PUBLIC t2mx_core)
+target_link_libraries(t2mx_torch_save_format PUBLIC t2mx_core PRIVATE t2mx_zip_archive)
 t2mx_warnings(t2mx_torch_save_format)
 
 # t2mx_import_t2mgpt: tensors, the key mapping and the import pipeline (LibTorch).

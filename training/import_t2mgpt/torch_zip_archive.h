@@ -2,9 +2,10 @@
 // uncompressed (PyTorch's writer never deflates, and pads each record to 64 bytes), under one
 // top folder named after the file it was first saved as ("archive/", "net_last/", ...).
 //
-// runtime/export/npz.h only hands back parsed .npy arrays, not raw members, so this is a
-// small reader of its own: central directory (zip64 records included), local headers, stored
-// members by name. Members are views into the caller's bytes (no copy).
+// The zip itself is read by runtime/export/zip_archive.h (central directory, zip64 records,
+// local headers, CRC-32); this layer adds what is torch.save's own: the legacy-format hint,
+// stored members only, the top folder, members by name relative to it. Members are views
+// into the caller's bytes (no copy), each CRC-checked when the archive is parsed.
 //
 // Ownership: TorchZipArchive borrows `bytes`; it and every view it returns live only as long
 // as the caller keeps those bytes (e.g. a platform::MappedFile) alive.
@@ -29,8 +30,10 @@ class TorchZipArchive {
  public:
   // Parses the central directory of `bytes`. `what` names the file in messages.
   // Errors (kInvalidFile): not a zip (with a hint when the bytes look like the legacy
-  // pre-1.6 torch.save format, a raw pickle), truncated records, bad signatures, members out
-  // of bounds; kUnsupportedVersion: a compressed or encrypted member (naming it).
+  // pre-1.6 torch.save format, a raw pickle), every exporter::ZipArchive::open error
+  // (truncated records, bad signatures, members out of bounds), a CRC-32 mismatch, no
+  // members, a first member outside a folder; kUnsupportedVersion: a compressed or encrypted
+  // member (naming it).
   static Result<TorchZipArchive> parse(const std::uint8_t* bytes, std::size_t size,
                                        const char* what);
 
