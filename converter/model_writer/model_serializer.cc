@@ -55,7 +55,7 @@ Status write_file_atomically(const std::string& path, const std::vector<std::uin
     return Status::error(StatusCode::kIoError, "%s: rename failed: %s", path.c_str(),
                          std::strerror(err));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status write_model_file(const std::string& path, const fb::ModelT& model) {

@@ -44,7 +44,7 @@ Status check_shape(const exporter::NpyArray& array, const char* key,
                          "SMPL-X model: key '%s' has shape %s, expected %s %s", key,
                          shape_text(array.shape).c_str(), shape_text(expected).c_str(), meaning);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Result<std::vector<float>> floats_of(const exporter::NpyArray& array, const char* key) {

@@ -18,7 +18,7 @@ Status check_base_alignment(std::size_t base_alignment) {
                          "base_alignment %zu is not a power of two >= %zu", base_alignment,
                          Arena::kBaseAlignment);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -93,7 +93,7 @@ Status Arena::reserve_planned(std::size_t bytes, const char* what) {
                          name_or_unnamed(what), bytes, tail_, capacity_, persistent_bytes());
   }
   planned_bytes_ = bytes;
-  return Status::ok();
+  return Status::success();
 }
 
 Result<void*> Arena::planned(std::size_t offset, std::size_t size, const char* what) const {
@@ -139,7 +139,7 @@ Status Arena::check_alignment(const void* address, std::size_t alignment, const 
                          "buffer '%s' at %p is not aligned to %zu bytes for its element type",
                          name_or_unnamed(what), address, alignment);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace arena

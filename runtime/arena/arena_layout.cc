@@ -36,7 +36,7 @@ Status ArenaLayout::plan() {
   offsets_.assign(entries_.size(), 0);
   T2MX_RETURN_IF_ERROR(plan_arena(requests.data(), requests.size(), offsets_.data(), &summary_));
   planned_ = true;
-  return Status::ok();
+  return Status::success();
 }
 
 std::size_t ArenaLayout::required_alignment() const {
@@ -94,7 +94,7 @@ Status ArenaLayout::check_id(BufferId id) const {
     return Status::error(StatusCode::kFailedPrecondition, "buffer '%s' read before plan()",
                          entries_[id].name.c_str());
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Result<void*> ArenaLayout::pointer(const Arena& arena, BufferId id) const {

@@ -48,7 +48,7 @@ Status validate(const BufferRequest* requests, std::size_t count) {
                            name_or_unnamed(r.name), r.size);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // The lowest offset, a multiple of `alignment`, at which `size` bytes clear every buffer in
@@ -152,7 +152,7 @@ Status plan_arena_with_scratch(const BufferRequest* requests, std::size_t count,
         total == 0 ? 1.0 : static_cast<double>(lower_bound) / static_cast<double>(total);
     summary->max_alignment = max_alignment;
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status plan_arena(const BufferRequest* requests, std::size_t count, std::size_t* offsets_out,

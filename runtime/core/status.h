@@ -37,7 +37,9 @@ class [[nodiscard]] Status {
 
   // A default-constructed Status is OK.
   Status() = default;
-  static Status ok() { return Status(); }
+  // Named success(), not ok(): a static ok() would let `status.ok()` compile as an always-true
+  // check. Instances are tested with is_ok().
+  static Status success() { return Status(); }
   // printf-style message, truncated to kMessageCapacity - 1 bytes.
   static Status error(StatusCode code, const char* format, ...)
       __attribute__((format(printf, 2, 3)));

@@ -113,7 +113,7 @@ class BvhParser {
       return fail(problem.c_str());
     }
     ++pos_;
-    return Status::ok();
+    return Status::success();
   }
 
   Status number(double* out, const char* field) {
@@ -130,7 +130,7 @@ class BvhParser {
     }
     *out = v;
     ++pos_;
-    return Status::ok();
+    return Status::success();
   }
 
   Status offset(float out[3]) {
@@ -140,7 +140,7 @@ class BvhParser {
       T2MX_RETURN_IF_ERROR(number(&v, "OFFSET"));
       out[k] = static_cast<float>(v);
     }
-    return Status::ok();
+    return Status::success();
   }
 
   // After ROOT/JOINT: name tokens up to '{', then the body.
@@ -190,7 +190,7 @@ class BvhParser {
       } else if (at("}")) {
         ++pos_;
         --depth_;
-        return Status::ok();
+        return Status::success();
       } else {
         return fail("expected JOINT, End Site or '}'");
       }

@@ -54,7 +54,7 @@ Status validate_skeleton(const ExportSkeleton& s) {
       }
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status validate_animation(const ExportSkeleton& skeleton, const ExportAnimation& a) {
@@ -88,7 +88,7 @@ Status validate_animation(const ExportSkeleton& skeleton, const ExportAnimation&
     return Status::error(StatusCode::kInvalidArgument,
                          "animation root_translations: frame %zu is not finite", bad / 3);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status validate_mesh(const ExportSkeleton& skeleton, const ExportMesh& m, int num_frames) {
@@ -161,7 +161,7 @@ Status validate_mesh(const ExportSkeleton& skeleton, const ExportMesh& m, int nu
     return Status::error(StatusCode::kInvalidArgument, "mesh morph_weights[%zu] is not finite",
                          bad);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::exporter

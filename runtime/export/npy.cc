@@ -221,7 +221,7 @@ class HeaderParser {
     if (!have_descr) return fail("descr", "is missing");
     if (!have_order) return fail("fortran_order", "is missing");
     if (!have_shape) return fail("shape", "is missing");
-    return Status::ok();
+    return Status::success();
   }
 
  private:
@@ -254,14 +254,14 @@ class HeaderParser {
     out->clear();
     while (pos_ < size_ && text_[pos_] != quote) out->push_back(text_[pos_++]);
     if (!eat(quote)) return fail(field, "has an unterminated string");
-    return Status::ok();
+    return Status::success();
   }
   Status read_shape(std::vector<std::int64_t>* shape) {
     shape->clear();
     if (!eat('(')) return fail("shape", "is not a tuple");
     while (true) {
       skip_space();
-      if (eat(')')) return Status::ok();
+      if (eat(')')) return Status::success();
       if (peek() < '0' || peek() > '9') return fail("shape", "holds something other than a size");
       std::int64_t value = 0;
       while (peek() >= '0' && peek() <= '9') {
@@ -276,7 +276,7 @@ class HeaderParser {
       skip_space();
       if (eat(',')) continue;
       skip_space();
-      if (eat(')')) return Status::ok();
+      if (eat(')')) return Status::success();
       return fail("shape", "is not a comma-separated tuple");
     }
   }
@@ -331,7 +331,7 @@ Status parse_header_fields(const std::uint8_t* bytes, std::size_t size, const ch
   HeaderParser parser(reinterpret_cast<const char*>(bytes + header_start), header_len, what);
   T2MX_RETURN_IF_ERROR(parser.parse(descr, &parsed->fortran_order, &parsed->shape));
   parsed->data_offset = header_start + header_len;
-  return Status::ok();
+  return Status::success();
 }
 
 Result<ParsedHeader> parse_header(const std::uint8_t* bytes, std::size_t size, const char* what) {
@@ -776,7 +776,7 @@ Status write_binary_file(const char* path, const std::vector<std::uint8_t>& byte
   if (written != bytes.size() || close_result != 0) {
     return Status::error(StatusCode::kIoError, "cannot write '%s': %s", path, std::strerror(errno));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status write_npy_file(const char* path, const NpyArray& array, NpyWriteOptions options) {

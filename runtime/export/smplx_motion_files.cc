@@ -62,7 +62,7 @@ Result<double> scalar(const NpzArchive& archive, const char* key, const char* wh
 Status read_betas(const NpzArchive& archive, const char* key, const char* what,
                   std::vector<float>* betas) {
   const NpyArray* a = archive.find(key);
-  if (a == nullptr) return Status::ok();  // no shape: the template
+  if (a == nullptr) return Status::success();  // no shape: the template
   bool ok = a->shape.size() == 1 || (a->shape.size() == 2 && a->shape[0] == 1);
   if (!ok || a->element_count() > static_cast<std::size_t>(motion::kMaxBetas)) {
     return Status::error(StatusCode::kInvalidFile,
@@ -72,7 +72,7 @@ Status read_betas(const NpzArchive& archive, const char* key, const char* what,
   Result<std::vector<float>> v = a->to_float32();
   if (!v.ok()) return v.status().with_context("%s: key '%s'", what, key);
   *betas = std::move(v).value();
-  return Status::ok();
+  return Status::success();
 }
 
 std::vector<float> column_block(const SmplxSequence& s, int width,
@@ -94,7 +94,7 @@ std::int64_t frames_of(const SmplxSequence& s) {
 Status check_sequence(const SmplxSequence& s, const char* what) {
   Status status = motion::validate_sequence(s.view());
   if (!status.is_ok()) return status.with_context("%s", what);
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -361,7 +361,7 @@ Result<SmplxSequence> t2mx_motion_from_npz(const NpzArchive& archive, const char
         p[k] = static_cast<float>(
             v.value()[f * static_cast<std::size_t>(width) + static_cast<std::size_t>(k)]);
     }
-    return Status::ok();
+    return Status::success();
   };
   T2MX_RETURN_IF_ERROR(fill("global_orient", 3, offsetof(SmplxFrame, global_orient)));
   T2MX_RETURN_IF_ERROR(fill("transl", 3, offsetof(SmplxFrame, translation)));

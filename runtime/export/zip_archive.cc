@@ -107,7 +107,7 @@ Status apply_zip64_extra(const std::uint8_t* extra, std::size_t extra_len, ZipEn
   const bool need_uncompressed = entry->uncompressed_size == kZip64Marker32;
   const bool need_compressed = entry->compressed_size == kZip64Marker32;
   const bool need_offset = entry->local_header_offset == kZip64Marker32;
-  if (!need_uncompressed && !need_compressed && !need_offset) return Status::ok();
+  if (!need_uncompressed && !need_compressed && !need_offset) return Status::success();
   std::size_t pos = 0;
   while (pos + 4 <= extra_len) {
     const std::uint64_t id = le(extra + pos, 2);
@@ -127,7 +127,7 @@ Status apply_zip64_extra(const std::uint8_t* extra, std::size_t extra_len, ZipEn
           (need_offset && !take(&entry->local_header_offset))) {
         break;
       }
-      return Status::ok();
+      return Status::success();
     }
     pos += 4 + len;
   }
@@ -156,7 +156,7 @@ Status locate_data(const std::uint8_t* bytes, std::size_t size, ZipEntry* entry,
                          what, name, ull(entry->compressed_size), ull(data), size);
   }
   entry->data_offset = data;
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -235,7 +235,7 @@ Status ZipArchive::check_readable(const ZipEntry& entry) const {
                          what_.c_str(), name, ull(entry.compressed_size),
                          ull(entry.uncompressed_size));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status ZipArchive::check_crc(const ZipEntry& entry, ZipBytes bytes) const {
@@ -247,7 +247,7 @@ Status ZipArchive::check_crc(const ZipEntry& entry, ZipBytes bytes) const {
                          "(corrupt)",
                          what_.c_str(), entry.name.c_str(), entry.crc32, crc);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Result<ZipBytes> ZipArchive::view(const ZipEntry& entry) const {

@@ -36,7 +36,7 @@ Status Conv1dInt8::check(const std::int8_t* x, int in_time, const void* y,
         "conv1d run: in_time = %d gives no output (kernel %d, dilation %d, padding %d)", in_time,
         spec_.kernel_size, spec_.dilation, spec_.padding);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status Conv1dInt8::run(const std::int8_t* x, int in_time, float* y,
@@ -44,7 +44,7 @@ Status Conv1dInt8::run(const std::int8_t* x, int in_time, float* y,
   T2MX_RETURN_IF_ERROR(check(x, in_time, y, OutputType::kFloat32));
   if (!core_.has_value()) {
     reference::conv1d_int8_f32(spec_, x, in_time, y);
-    return Status::ok();
+    return Status::success();
   }
   return core_->run(x, in_time, output_length(in_time), nullptr, y, pool);
 }
@@ -54,7 +54,7 @@ Status Conv1dInt8::run(const std::int8_t* x, int in_time, std::int8_t* y,
   T2MX_RETURN_IF_ERROR(check(x, in_time, y, OutputType::kInt8));
   if (!core_.has_value()) {
     reference::conv1d_int8_i8(spec_, x, in_time, y);
-    return Status::ok();
+    return Status::success();
   }
   return core_->run(x, in_time, output_length(in_time), nullptr, y, pool);
 }

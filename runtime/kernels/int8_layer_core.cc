@@ -129,7 +129,7 @@ Status Int8LayerCore::run(const std::int8_t* x, int input_rows, int output_rows,
           kernel(gemm, rows, output, static_cast<int>(r0), static_cast<int>(r1), 0, gemm.blocks);
         });
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::kernels

@@ -40,7 +40,7 @@ Status check_weights(const std::int8_t* weights, const float* scales, int out, s
       }
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_output(OutputType output, float scale, std::int32_t zero_point, const char* what) {
@@ -54,7 +54,7 @@ Status check_output(OutputType output, float scale, std::int32_t zero_point, con
                            "%s.output_zero_point = %d is outside [-128, 127]", what, zero_point);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ Status check_buffers(const char* kernel, const void* in, const void* out) {
     return Status::error(StatusCode::kInvalidArgument, "%s: input is null", kernel);
   if (out == nullptr)
     return Status::error(StatusCode::kInvalidArgument, "%s: output is null", kernel);
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_positive(const char* kernel, const char* name, int value) {
@@ -26,7 +26,7 @@ Status check_positive(const char* kernel, const char* name, int value) {
     return Status::error(StatusCode::kInvalidArgument, "%s: %s = %d must be > 0", kernel, name,
                          value);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_ids(const std::int32_t* ids, int count, int entries) {
@@ -38,7 +38,7 @@ Status check_ids(const std::int32_t* ids, int count, int entries) {
                            "embedding_lookup: ids[%d] = %d outside [0, %d)", i, ids[i], entries);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -50,7 +50,7 @@ Status quantize_rows(const float* x, int rows, int cols, std::int8_t* q, float* 
   T2MX_RETURN_IF_ERROR(check_positive("quantize_rows", "rows", rows));
   T2MX_RETURN_IF_ERROR(check_positive("quantize_rows", "cols", cols));
   quantize_rows_kernel()(x, rows, cols, q, scales);
-  return Status::ok();
+  return Status::success();
 }
 
 Status layer_norm(const float* x, int rows, int cols, const float* gamma, const float* beta,
@@ -64,7 +64,7 @@ Status layer_norm(const float* x, int rows, int cols, const float* gamma, const 
   if (!(eps > 0.0f))
     return Status::error(StatusCode::kInvalidArgument, "layer_norm: eps = %g must be > 0", eps);
   layer_norm_kernel()(x, rows, cols, gamma, beta, eps, y);
-  return Status::ok();
+  return Status::success();
 }
 
 Status gelu(const float* x, int count, GeluApproximation approximation, float* y) {
@@ -75,14 +75,14 @@ Status gelu(const float* x, int count, GeluApproximation approximation, float* y
   } else {
     reference::gelu(x, count, approximation, y);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status relu(const float* x, int count, float* y) {
   T2MX_RETURN_IF_ERROR(check_buffers("relu", x, y));
   T2MX_RETURN_IF_ERROR(check_positive("relu", "count", count));
   reference::relu_f32(x, count, y);
-  return Status::ok();
+  return Status::success();
 }
 
 Status relu(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_t* y) {
@@ -93,7 +93,7 @@ Status relu(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_
                          zero_point);
   }
   reference::relu_int8(x, count, zero_point, y);
-  return Status::ok();
+  return Status::success();
 }
 
 Status softmax(const float* x, int rows, int cols, float* y) {
@@ -101,7 +101,7 @@ Status softmax(const float* x, int rows, int cols, float* y) {
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "rows", rows));
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "cols", cols));
   softmax_kernel()(x, rows, cols, y);
-  return Status::ok();
+  return Status::success();
 }
 
 Status attention_step(const AttentionStepShape& shape, const float* q, const float* k_cache,
@@ -120,7 +120,7 @@ Status attention_step(const AttentionStepShape& shape, const float* q, const flo
                          shape.max_len);
   }
   attention_step_kernel()(shape, q, k_cache, v_cache, scores, out);
-  return Status::ok();
+  return Status::success();
 }
 
 Status embedding_lookup(const float* table, int entries, int dim, const std::int32_t* ids,
@@ -131,7 +131,7 @@ Status embedding_lookup(const float* table, int entries, int dim, const std::int
   T2MX_RETURN_IF_ERROR(check_positive("embedding_lookup", "count", count));
   T2MX_RETURN_IF_ERROR(check_ids(ids, count, entries));
   reference::embedding_lookup_f32(table, dim, ids, count, out);
-  return Status::ok();
+  return Status::success();
 }
 
 Status embedding_lookup(const std::int8_t* table, const float* row_scales, int entries, int dim,
@@ -145,7 +145,7 @@ Status embedding_lookup(const std::int8_t* table, const float* row_scales, int e
   T2MX_RETURN_IF_ERROR(check_positive("embedding_lookup", "count", count));
   T2MX_RETURN_IF_ERROR(check_ids(ids, count, entries));
   reference::embedding_lookup_int8(table, row_scales, dim, ids, count, out);
-  return Status::ok();
+  return Status::success();
 }
 
 Status upsample_nearest2x(const float* x, int time, int channels, float* y) {
@@ -153,7 +153,7 @@ Status upsample_nearest2x(const float* x, int time, int channels, float* y) {
   T2MX_RETURN_IF_ERROR(check_positive("upsample_nearest2x", "time", time));
   T2MX_RETURN_IF_ERROR(check_positive("upsample_nearest2x", "channels", channels));
   reference::upsample_nearest2x_f32(x, time, channels, y);
-  return Status::ok();
+  return Status::success();
 }
 
 Status upsample_nearest2x(const std::int8_t* x, int time, int channels, std::int8_t* y) {
@@ -161,7 +161,7 @@ Status upsample_nearest2x(const std::int8_t* x, int time, int channels, std::int
   T2MX_RETURN_IF_ERROR(check_positive("upsample_nearest2x", "time", time));
   T2MX_RETURN_IF_ERROR(check_positive("upsample_nearest2x", "channels", channels));
   reference::upsample_nearest2x_int8(x, time, channels, y);
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::kernels

@@ -44,7 +44,7 @@ Status LinearInt8::check(const std::int8_t* x, const float* row_scales, int rows
     return Status::error(StatusCode::kInvalidArgument,
                          "linear run: row_scales given for static per-tensor input");
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status LinearInt8::run(const std::int8_t* x, const float* row_scales, int rows, float* y,
@@ -52,7 +52,7 @@ Status LinearInt8::run(const std::int8_t* x, const float* row_scales, int rows, 
   T2MX_RETURN_IF_ERROR(check(x, row_scales, rows, y, OutputType::kFloat32));
   if (!core_.has_value()) {
     reference::linear_int8_f32(spec_, x, row_scales, rows, y);
-    return Status::ok();
+    return Status::success();
   }
   return core_->run(x, rows, rows, row_scales, y, pool);
 }
@@ -62,7 +62,7 @@ Status LinearInt8::run(const std::int8_t* x, int rows, std::int8_t* y,
   T2MX_RETURN_IF_ERROR(check(x, nullptr, rows, y, OutputType::kInt8));
   if (!core_.has_value()) {
     reference::linear_int8_i8(spec_, x, rows, y);
-    return Status::ok();
+    return Status::success();
   }
   return core_->run(x, rows, rows, nullptr, y, pool);
 }

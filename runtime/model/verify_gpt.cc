@@ -10,7 +10,7 @@ namespace {
 Status verify_body_token_input(VerifyContext& ctx, const fb::Gpt& gpt, const fb::Modality& body) {
   const std::uint32_t e = gpt.embed_dim();
   auto present = [&](const char* name, const void* field) -> Status {
-    if (field == nullptr) return Status::ok();
+    if (field == nullptr) return Status::success();
     auto f = ctx.path.field(name);
     return ctx.fail("present, but body_token_input is %s",
                     fb::EnumNameBodyTokenInput(gpt.body_token_input()));
@@ -129,7 +129,7 @@ Status verify_gpt(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt
     auto f = ctx.path.field("branches");
     return ctx.fail("no BODY branch (the body tokens drive the GPT)");
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::model

@@ -69,7 +69,7 @@ Status check_activation_quant(VerifyContext& ctx, const char* field, const fb::A
   } else if (q != nullptr && q->zero_point() != 0) {
     return ctx.fail("zero_point %d with %s, expected 0", q->zero_point(), quant_kind_name(kind));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // Weight, bias and quantizations shared by Linear and Conv1d.
@@ -87,7 +87,7 @@ Status check_weighted_layer(VerifyContext& ctx, const Layer* layer,
   T2MX_RETURN_IF_ERROR(
       check_activation_quant(ctx, "output_quant", layer->output_quant(), int8_layer, false));
   auto scope = ctx.path.field("bias");
-  if (layer->bias() == nullptr) return Status::ok();
+  if (layer->bias() == nullptr) return Status::success();
   if (bias == BiasRule::kNone) return ctx.fail("present, but this layer has no bias");
   const bool int32_bias =
       int8_layer && kind_of(layer->input_quant()) == fb::ActivationQuantKind::STATIC_PER_TENSOR;
@@ -163,7 +163,7 @@ Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allow
       auto scope = ctx.path.field("scales");
       return ctx.fail("%zu entries, but only int8 tensors have scales", num_scales);
     }
-    return Status::ok();
+    return Status::success();
   }
   if (tensor->quant_axis() != int8_axis) {
     auto scope = ctx.path.field("quant_axis");
@@ -180,7 +180,7 @@ Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allow
       return ctx.fail("%g, expected finite and > 0", static_cast<double>(s));
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_fp32_values(VerifyContext& ctx, const fb::Tensor* tensor, bool positive) {
@@ -193,7 +193,7 @@ Status check_fp32_values(VerifyContext& ctx, const fb::Tensor* tensor, bool posi
                       positive ? " and > 0" : "");
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_linear(VerifyContext& ctx, const fb::Linear* layer, std::uint32_t out,
@@ -218,7 +218,7 @@ Status check_conv1d(VerifyContext& ctx, const fb::Conv1d* layer, std::uint32_t o
     return ctx.fail("%u, expected %llu (dilation * (kernel - 1) / 2)", layer->padding(),
                     static_cast<unsigned long long>(padding));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_layer_norm(VerifyContext& ctx, const fb::LayerNorm* ln, std::uint32_t dim) {
@@ -235,7 +235,7 @@ Status check_layer_norm(VerifyContext& ctx, const fb::LayerNorm* ln, std::uint32
     auto scope = ctx.path.field("epsilon");
     return ctx.fail("%g, expected finite and > 0", static_cast<double>(ln->epsilon()));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_transformer_block(VerifyContext& ctx, const fb::TransformerBlock* block,
@@ -278,7 +278,7 @@ Status check_blocks(VerifyContext& ctx, const char* field,
     auto index = ctx.path.index(i);
     T2MX_RETURN_IF_ERROR(check_transformer_block(ctx, blocks->Get(i), width, ff_dim));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_activation(VerifyContext& ctx, fb::Activation activation) {
@@ -286,7 +286,7 @@ Status check_activation(VerifyContext& ctx, fb::Activation activation) {
   if (static_cast<int>(activation) < 0 ||
       static_cast<int>(activation) > static_cast<int>(fb::Activation::MAX))
     return ctx.unknown_enum("Activation", static_cast<int>(activation));
-  return Status::ok();
+  return Status::success();
 }
 
 const fb::Modality* find_modality(const fb::Model& model, fb::ModalityKind kind) {

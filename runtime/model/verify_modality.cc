@@ -36,7 +36,7 @@ Status verify_segments(VerifyContext& ctx, const fb::Modality& m) {
   if (next != m.feature_dim())
     return ctx.fail("cover %llu features, expected feature_dim %u",
                     static_cast<unsigned long long>(next), m.feature_dim());
-  return Status::ok();
+  return Status::success();
 }
 
 Status verify_decoder(VerifyContext& ctx, const fb::Model& model, const fb::Modality& m) {

@@ -40,7 +40,7 @@ Status verify_header(const std::uint8_t* data, std::size_t size, fb::SchemaVersi
     return Status::error(StatusCode::kUnsupportedVersion,
                          "version: %u.%u, this runtime reads %u.x (schema major %u)",
                          version->major(), version->minor(), kSchemaMajor, kSchemaMajor);
-  return Status::ok();
+  return Status::success();
 }
 
 Status verify_model_level(VerifyContext& ctx, const fb::Model& model) {
@@ -93,7 +93,7 @@ Status verify_model_level(VerifyContext& ctx, const fb::Model& model) {
     seen[kind] = true;
   }
   if (!seen[static_cast<int>(fb::ModalityKind::BODY)]) return ctx.fail("no BODY modality");
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ Status verify_tokenizer(VerifyContext& ctx, const fb::TextEncoder& text) {
     auto f = ctx.path.field("eot_token");
     return ctx.fail("%u, expected %u with vocab entry <|endoftext|>", t.eot_token(), eot);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ Status encode_features(const SmplxSequenceView& sequence, const Skeleton& canoni
                         sequence.num_expression, face + static_cast<long>(t) * kFaceFeatureDim);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::motion

@@ -85,7 +85,7 @@ Status check_input(const float* data, int num_frames, int min_frames, const char
     return Status::error(StatusCode::kInvalidArgument, "%s: num_frames is %d, need at least %d",
                          what, num_frames, min_frames);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -210,7 +210,7 @@ Status humanml3d_from_positions(const float* positions_in, int num_frames,
           (dx * dx + dy * dy + dz * dz < kFootContactThreshold) ? 1.0f : 0.0f;
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status humanml3d_recover_from_ric(const float* features, int num_frames, float* positions,
@@ -246,7 +246,7 @@ Status humanml3d_recover_from_ric(const float* features, int num_frames, float* 
     }
     root.advance(in);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 int humanml3d_body_frames_at_30fps(int num_frames_263) {
@@ -322,7 +322,7 @@ Status humanml3d_to_body_features(const float* features, int num_frames, float* 
     b.local_rotations = next.local;
     encode_body_frame(a, b, body + static_cast<size_t>(m) * kBodyFeatureDim);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::motion

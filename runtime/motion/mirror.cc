@@ -75,7 +75,7 @@ Status mirror_sequence(const SmplxSequenceView& in, SmplxSequence* out) {
   out->betas.assign(in.betas, in.betas + in.num_betas);
   out->frames.resize(static_cast<size_t>(in.num_frames));
   for (int t = 0; t < in.num_frames; ++t) mirror_frame(in.frames[t], &out->frames[t]);
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::motion

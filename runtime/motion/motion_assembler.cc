@@ -24,7 +24,7 @@ Status check_finite(const float* values, int count, const char* block) {
                            "assemble_frame: %s feature value %d is not finite", block, i);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // Orthonormal frame (columns x, y, z) from a primary direction `a` and a secondary `u`:
@@ -187,7 +187,7 @@ Status MotionAssembler::assemble_frame(const float* body, const float* hand, con
   }
 
   root_.advance(root);
-  return Status::ok();
+  return Status::success();
 }
 
 Status assemble_sequence(const Skeleton& canonical, const AssemblerOptions& options,
@@ -208,7 +208,7 @@ Status assemble_sequence(const Skeleton& canonical, const AssemblerOptions& opti
                             face != nullptr ? face + row * kFaceFeatureDim : nullptr, &out[t])
             .with_context("frame %d", t));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::motion

@@ -52,7 +52,7 @@ Status resample_sequence(const SmplxSequenceView& in, float target_fps, SmplxSeq
     if (b == a) w = 0.0f;
     interpolate_frame(in.frames[a], in.frames[b], w, &out->frames[k]);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::motion

@@ -67,7 +67,7 @@ Status validate_sequence(const SmplxSequenceView& s) {
                            "sequence.frames[%d] has a non-finite value at float %d", t, bad);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 void frame_to_full_pose(const SmplxFrame& f, float pose[kNumJoints][3]) {

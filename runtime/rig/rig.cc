@@ -74,7 +74,7 @@ Status regress_basis_checked(const SparseRowsView& regressor, const BlendShapeVi
   if (*out == nullptr) {
     return Status::error(StatusCode::kOutOfMemory, "rig: no memory for the joint %s dirs", field);
   }
-  if (basis.num_components == 0) return Status::ok();
+  if (basis.num_components == 0) return Status::success();
   std::unique_ptr<std::int32_t[]> support_slot;
   if (basis.vertices != nullptr) {
     support_slot.reset(new (std::nothrow) std::int32_t[num_vertices]);
@@ -87,7 +87,7 @@ Status regress_basis_checked(const SparseRowsView& regressor, const BlendShapeVi
     }
   }
   regress_basis(regressor, basis, support_slot.get(), out->get());
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -171,7 +171,7 @@ Status Rig::bind(const std::uint8_t* data) {
       regress_basis_checked(joint_regressor_, shape_, num_vertices_, "shape", &joint_shape_dirs_));
   T2MX_RETURN_IF_ERROR(regress_basis_checked(joint_regressor_, expression_, num_vertices_,
                                              "expression", &joint_expression_dirs_));
-  return Status::ok();
+  return Status::success();
 }
 
 motion::Skeleton Rig::rest_skeleton() const {

@@ -114,7 +114,7 @@ Status verify_rig_bytes(const std::vector<std::uint8_t>& bytes) {
   if (copy == nullptr) return Status::error(StatusCode::kOutOfMemory, "rig: no memory to verify");
   std::memcpy(copy.get(), bytes.data(), bytes.size());
   Result<Rig> rig = Rig::from_bytes(copy.get(), bytes.size());
-  return rig.ok() ? Status::ok() : rig.status();
+  return rig.ok() ? Status::success() : rig.status();
 }
 
 Status write_rig_file(const RigSource& source, const char* path) {
@@ -129,7 +129,7 @@ Status write_rig_file(const RigSource& source, const char* path) {
   if (!written || !closed) {
     return Status::error(StatusCode::kIoError, "cannot write '%s': %s", path, std::strerror(errno));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::rig

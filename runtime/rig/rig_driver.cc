@@ -111,7 +111,7 @@ Status RigDriver::set_shape(const float* betas, std::uint32_t num_betas) {
                 std::size_t{rig_->num_vertices()} * 3 * sizeof(float));
     add_blend_shapes(shape, betas, used, shaped_vertices_);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status RigDriver::pose(const RigFrame& frame, RigJoints* joints, float* vertices,
@@ -156,7 +156,7 @@ Status RigDriver::pose(const RigFrame& frame, RigJoints* joints, float* vertices
                                   local_rotations_);
   motion::forward_kinematics(skeleton, local_rotations_, frame.translation, joints->world_rotations,
                              joints->world_positions);
-  if (!options_.skin_vertices) return Status::ok();
+  if (!options_.skin_vertices) return Status::success();
 
   const std::size_t mesh_floats = std::size_t{rig_->num_vertices()} * 3;
   std::memcpy(posed_vertices_, shaped_vertices_, mesh_floats * sizeof(float));
@@ -175,7 +175,7 @@ Status RigDriver::pose(const RigFrame& frame, RigJoints* joints, float* vertices
                               transforms_);
   linear_blend_skinning(rig_->skin_weights(), transforms_, posed_vertices_, rig_->num_vertices(),
                         vertices);
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::rig

@@ -28,23 +28,23 @@ Status check_aligned(const flatbuffers::Vector<T>* vector, const char* field) {
     return Status::error(StatusCode::kInvalidFile, "rig field '%s': data not aligned to %zu bytes",
                          field, kArrayAlignment);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_finite(const flatbuffers::Vector<float>* vector, const char* field) {
-  if (vector == nullptr) return Status::ok();
+  if (vector == nullptr) return Status::success();
   for (flatbuffers::uoffset_t i = 0; i < vector->size(); ++i) {
     if (!std::isfinite(vector->Get(i))) {
       return Status::error(StatusCode::kInvalidFile, "rig field '%s': element %u is not finite",
                            field, i);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_increasing_indices(const flatbuffers::Vector<std::uint32_t>* indices,
                                 std::uint32_t limit, const char* field) {
-  if (indices == nullptr) return Status::ok();
+  if (indices == nullptr) return Status::success();
   for (flatbuffers::uoffset_t i = 0; i < indices->size(); ++i) {
     const std::uint32_t index = indices->Get(i);
     if (index >= limit) {
@@ -57,7 +57,7 @@ Status check_increasing_indices(const flatbuffers::Vector<std::uint32_t>* indice
                            "rig field '%s': indices not strictly increasing at %u", field, i);
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // A CSR matrix of `rows` x `columns`; each row's values must sum to 1 within `sum_tolerance`,
@@ -114,12 +114,12 @@ Status check_sparse_rows(const fb::SparseRows* matrix, std::uint32_t rows, std::
                            sum, static_cast<double>(sum_tolerance));
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status check_blend_shapes(const fb::BlendShapes* basis, std::uint32_t num_vertices,
                           const char* field) {
-  if (basis == nullptr) return Status::ok();
+  if (basis == nullptr) return Status::success();
   char name[96];
   const std::uint32_t k = basis->num_components();
   if (basis->component_names() != nullptr && basis->component_names()->size() != 0 &&
@@ -148,7 +148,7 @@ Status check_blend_shapes(const fb::BlendShapes* basis, std::uint32_t num_vertic
 }
 
 Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint32_t num_vertices) {
-  if (correctives == nullptr) return Status::ok();
+  if (correctives == nullptr) return Status::success();
   const bool fp16 = correctives->value_type() == fb::ValueType::Float16;
   if (correctives->value_type() != fb::ValueType::Float32 && !fp16) {
     return invalid("pose_correctives.value_type", "unknown value type");
@@ -157,7 +157,7 @@ Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint3
     return invalid("pose_correctives.drop_threshold", "must be finite and >= 0");
   }
   const auto* joints = correctives->joints();
-  if (joints == nullptr) return Status::ok();
+  if (joints == nullptr) return Status::success();
   int previous_joint = 0;
   for (flatbuffers::uoffset_t n = 0; n < joints->size(); ++n) {
     const fb::JointCorrective* joint = joints->Get(n);
@@ -200,7 +200,7 @@ Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint3
       T2MX_RETURN_IF_ERROR(check_finite(f32, name));
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -264,7 +264,7 @@ Status check_rig_invariants(const fb::Rig& rig) {
       }
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::rig

@@ -257,7 +257,7 @@ Status ClipTokenizer::encode(std::string_view text, EncodeWorkspace& ws, int32_t
     if (piece.kind != PieceKind::kWord) {
       const int32_t id =
           piece.kind == PieceKind::kStartOfText ? start_of_text_id() : end_of_text_id();
-      if (!writer.put(id)) return Status::ok();
+      if (!writer.put(id)) return Status::success();
       continue;
     }
     // The word's UTF-8 bytes, each as its byte symbol.
@@ -275,10 +275,10 @@ Status ClipTokenizer::encode(std::string_view text, EncodeWorkspace& ws, int32_t
     ws.symbols_[size - 1] += 256;  // the "</w>" form of the last byte
     size = apply_bpe(merges_, ws.symbols_, ws.pair_ranks_, size);
     for (int32_t i = 0; i < size; ++i) {
-      if (!writer.put(ws.symbols_[i])) return Status::ok();
+      if (!writer.put(ws.symbols_[i])) return Status::success();
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status ClipTokenizer::encode(std::string_view text, int32_t* ids_out, int32_t capacity,
@@ -309,7 +309,7 @@ Status ClipTokenizer::encode_context(std::string_view text, EncodeWorkspace& ws,
       break;
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status ClipTokenizer::encode_context(std::string_view text, ClipContext* context) {

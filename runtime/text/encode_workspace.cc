@@ -23,7 +23,7 @@ Status check_limit(int32_t max_input_bytes) {
     return Status::error(StatusCode::kInvalidArgument, "max_input_bytes = %d, expected 1..%d",
                          max_input_bytes, kLargestInput);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace

@@ -6,13 +6,24 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace t2mx {
 namespace {
 
+// `status.ok()` must not compile: with a static ok() factory it would be an always-true check
+// (a bug this project once had). Instances are tested with is_ok().
+template <class T, class = void>
+struct HasOkMember : std::false_type {};
+template <class T>
+struct HasOkMember<T, std::void_t<decltype(std::declval<const T&>().ok())>> : std::true_type {};
+static_assert(!HasOkMember<Status>::value, "Status must have no ok(): use is_ok() / success()");
+static_assert(HasOkMember<Result<int>>::value, "Result<T>::ok() is the instance check");
+
 TEST(Status, DefaultIsOkWithEmptyMessage) {
   Status s;
   EXPECT_TRUE(s.is_ok());
+  EXPECT_TRUE(Status::success().is_ok());
   EXPECT_STREQ(s.message(), "");
   EXPECT_EQ(s.code(), StatusCode::kOk);
 }
@@ -39,7 +50,7 @@ TEST(Status, WithContextPrefixesTheMessage) {
   Status s = Status::error(StatusCode::kNotFound, "no such key").with_context("file %s", "a.t2mx");
   EXPECT_STREQ(s.message(), "file a.t2mx: no such key");
   EXPECT_EQ(s.code(), StatusCode::kNotFound);
-  EXPECT_TRUE(Status::ok().with_context("ignored").is_ok());
+  EXPECT_TRUE(Status::success().with_context("ignored").is_ok());
 }
 
 Result<int> parse_positive(int x) {
@@ -50,7 +61,7 @@ Result<int> parse_positive(int x) {
 Status use_assign_or_return(int x, int* out) {
   T2MX_ASSIGN_OR_RETURN(int v, parse_positive(x));
   *out = v;
-  return Status::ok();
+  return Status::success();
 }
 
 TEST(Result, HoldsValueOrStatus) {
@@ -80,7 +91,7 @@ TEST(Result, MovesOwningValues) {
 }
 
 TEST(Result, MadeFromOkStatusIsAnError) {
-  Result<int> r(Status::ok());
+  Result<int> r(Status::success());
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInternal);
 }

@@ -354,7 +354,7 @@ TEST(ZipArchive, CorruptArchivesAreRefusedNamingTheMemberOrOffset) {
 
   for (const Corruption& c : table) {
     SCOPED_TRACE(c.name);
-    Status status = Status::ok();
+    Status status = Status::success();
     Result<ZipArchive> zip = ZipArchive::open(c.bytes.data(), c.bytes.size(), "bad.zip");
     if (!zip.ok()) {
       status = zip.status();

@@ -14,5 +14,6 @@ endif()
 # Forward+backward step time of the small and paper configurations (not run by ctest).
 if(T2MX_WITH_TORCH)
   # One translation unit: no precompiled header (gtest's flags differ from this one's).
-  t2mx_add_benchmark(models_step_benchmark SOURCES models_step_benchmark.cc LIBS t2mx_models)
+  t2mx_add_benchmark(models_step_benchmark SOURCES models_step_benchmark.cc
+                     LIBS t2mx_models t2mx_train)
 endif()

@@ -7,24 +7,11 @@
 
 #include <torch/torch.h>
 
+#include "tests/models/tiny_gpt_config.h"
 #include "training/models/consistency.h"
 
 namespace t2mx::models {
 namespace {
-
-GptConfig tiny_gpt() {
-  GptConfig c;
-  c.codebook_size = 6;
-  c.code_dim = 4;
-  c.condition_dim = 5;
-  c.embed_dim = 16;
-  c.heads = 2;
-  c.base_layers = 1;
-  c.branch_layers = 1;
-  c.block_size = 10;
-  c.dropout = 0.0f;
-  return c;
-}
 
 ConsistencyConfig tiny_consistency() {
   ConsistencyConfig c;
@@ -108,6 +95,30 @@ TEST(Consistency, ExtractorInputIsOneHotOfArgmaxThenProbabilities) {
   c.one_hot = ConsistencyOneHot::kGroundTruth;
   EXPECT_TRUE(torch::equal(extractor_input(c, logits, targets, 3)[0][0].slice(0, 0, 3),
                            torch::tensor({0.f, 0.f, 1.f})));
+}
+
+// A one-direction extractor's e_t reads tokens <= t only (what streaming can check); one that
+// reads both directions sees the whole sequence.
+TEST(Consistency, OneDirectionFeatureAtAPositionIgnoresLaterPositions) {
+  for (const bool bidirectional : {false, true}) {
+    torch::manual_seed(5);
+    ConsistencyConfig c = tiny_consistency();
+    c.bidirectional = bidirectional;
+    TokenFeatureExtractor extractor(7, c);
+    const torch::Tensor input = torch::rand({1, 6, 14});
+    torch::Tensor changed = input.clone();
+    changed[0][4] = torch::rand({14});
+    const torch::Tensor a = extractor(input), b = extractor(changed);
+    ASSERT_EQ(a.size(-1), c.feature_dim);
+    const float before = (a.slice(1, 0, 4) - b.slice(1, 0, 4)).abs().max().item<float>();
+    const float at = (a[0][4] - b[0][4]).abs().max().item<float>();
+    EXPECT_GT(at, 0.0f);
+    if (bidirectional) {
+      EXPECT_GT(before, 0.0f);
+    } else {
+      EXPECT_EQ(before, 0.0f);
+    }
+  }
 }
 
 TEST(Consistency, SwitchedOffFinalLossIsTheGptLoss) {

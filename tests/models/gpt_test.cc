@@ -4,24 +4,11 @@
 
 #include <torch/torch.h>
 
+#include "tests/models/tiny_gpt_config.h"
 #include "training/models/gpt.h"
 
 namespace t2mx::models {
 namespace {
-
-GptConfig tiny_gpt() {
-  GptConfig c;
-  c.codebook_size = 6;
-  c.code_dim = 4;
-  c.condition_dim = 5;
-  c.embed_dim = 16;
-  c.heads = 2;
-  c.base_layers = 1;
-  c.branch_layers = 1;
-  c.block_size = 10;
-  c.dropout = 0.0f;
-  return c;
-}
 
 // Targets (B, L): codes, END at `lengths[b]`, PAD after.
 torch::Tensor make_targets(const GptConfig& c, const std::vector<int>& lengths, int64_t length,

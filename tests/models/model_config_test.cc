@@ -66,8 +66,13 @@ TEST(ModelConfig, TextChangesExactlyTheFieldsItNames) {
   c.gpt.pkeep = 0.37f;
   c.consistency.one_hot = ConsistencyOneHot::kGroundTruth;
   c.consistency.enabled = false;
+  c.consistency.bidirectional = !c.consistency.bidirectional;
+  c.optim.gpt_steps = 123;
   Result<ModelConfig> back = config_from_text(config_to_text(c));
   ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back.value().consistency.bidirectional, c.consistency.bidirectional);
+  EXPECT_EQ(back.value().optim.gpt_steps, 123);
+  EXPECT_EQ(back.value().optim.vq_steps, small_config().optim.vq_steps);
   EXPECT_EQ(back.value().hand.padding, ConvPadding::kCausal);
   EXPECT_EQ(back.value().hand.causal_right_pad, 1);
   EXPECT_EQ(back.value().body.padding, ConvPadding::kSymmetric);
@@ -115,6 +120,12 @@ TEST(ModelConfig, ValidationNamesTheInconsistentField) {
   c = small_config();
   c.body.velocity_end = 300;
   EXPECT_FALSE(validate_config(c).is_ok());
+
+  c = small_config();
+  c.optim.text_steps = 0;
+  status = validate_config(c);
+  ASSERT_FALSE(status.is_ok());
+  EXPECT_NE(std::string(status.message()).find("optim.text_steps"), std::string::npos);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // each VQ-VAE expert on a window of optim.window_frames frames, and the text encoder + GPT +
 // consistency on block_size - 1 tokens. Batch = the config's optim.batch_size unless
 // T2MX_STEP_BATCH is set (the paper GPT at 256 takes minutes on 2 cores). Threads: 2, or
-// T2MX_STEP_THREADS. Inputs are random: time does not depend on values.
+// T2MX_STEP_THREADS, set up as t2mx-train does (training/train/cpu_threads.h). Inputs are random:
+// time does not depend on values.
 //
 //   build/<dir>/tests/models/models_step_benchmark --benchmark_filter=small
 #include <benchmark/benchmark.h>
@@ -15,6 +16,7 @@
 #include "training/models/consistency.h"
 #include "training/models/text_encoder.h"
 #include "training/models/vq_vae.h"
+#include "training/train/cpu_threads.h"
 
 namespace t2mx::models {
 namespace {
@@ -85,6 +87,12 @@ void gpt_step(benchmark::State& state, ModelConfig config) {
   state.counters["tokens"] = tokens;
 }
 
+void register_gpt(const std::string& name, const ModelConfig& config, int iterations) {
+  benchmark::RegisterBenchmark(name.c_str(), gpt_step, config)
+      ->Iterations(iterations)
+      ->Unit(benchmark::kMillisecond);
+}
+
 void register_config(const ModelConfig& config, int iterations) {
   for (Modality m : {Modality::kBody, Modality::kHand, Modality::kFace}) {
     benchmark::RegisterBenchmark((config.name + "/vq_" + modality_name(m)).c_str(), vq_step, config,
@@ -92,17 +100,30 @@ void register_config(const ModelConfig& config, int iterations) {
         ->Iterations(iterations)
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RegisterBenchmark((config.name + "/text_gpt_consistency").c_str(), gpt_step, config)
-      ->Iterations(iterations)
-      ->Unit(benchmark::kMillisecond);
+  register_gpt(config.name + "/text_gpt_consistency", config, iterations);
 }
 
 }  // namespace
 }  // namespace t2mx::models
 
 int main(int argc, char** argv) {
-  torch::set_num_threads(t2mx::models::env_int("T2MX_STEP_THREADS", 2));
+  // As t2mx-train sets them (cpu_threads.h); T2MX_STEP_OWN_BLAS_THREADS=1 leaves OpenBLAS's own
+  // pool (OPENBLAS_NUM_THREADS) alone, to compare.
+  const int threads = t2mx::models::env_int("T2MX_STEP_THREADS", 2);
+  if (t2mx::models::env_int("T2MX_STEP_OWN_BLAS_THREADS", 0) != 0) {
+    torch::set_num_threads(threads);
+  } else {
+    t2mx::train::configure_cpu_threads(threads);
+  }
   t2mx::models::register_config(t2mx::models::small_config(), 3);
+  // The same GPT step without the consistency extractors (what the GRUs cost), and with GRUs
+  // that read both directions (the paper config's extractors).
+  t2mx::models::ModelConfig no_consistency = t2mx::models::small_config();
+  no_consistency.consistency.enabled = false;
+  t2mx::models::register_gpt("small_no_consistency/text_gpt", no_consistency, 3);
+  t2mx::models::ModelConfig both_directions = t2mx::models::small_config();
+  both_directions.consistency.bidirectional = true;
+  t2mx::models::register_gpt("small_both_directions/text_gpt_consistency", both_directions, 3);
   t2mx::models::register_config(t2mx::models::paper_config(), 1);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

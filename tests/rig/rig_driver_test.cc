@@ -250,8 +250,8 @@ TEST(RigDriver, PosingAFrameDoesNotAllocate) {
   frame.expression = expression.data();
   frame.num_expression = 4;
   RigJoints joints;
-  Status shaped = Status::ok();
-  Status posed = Status::ok();
+  Status shaped = Status::success();
+  Status posed = Status::success();
   EXPECT_NO_HEAP_ALLOCATION(shaped = subject.driver->set_shape(betas.data(), 6);
                             posed = subject.driver->pose(frame, &joints, subject.vertices.data(),
                                                          subject.vertices.size()));

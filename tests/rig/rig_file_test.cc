@@ -29,7 +29,7 @@ RigSource small_source(bool fp16 = false) {
 Status load_status(const std::vector<std::uint8_t>& bytes) {
   testing::AlignedBytes aligned(bytes);
   Result<Rig> rig = Rig::from_bytes(aligned.data(), aligned.size());
-  return rig.ok() ? Status::ok() : rig.status();
+  return rig.ok() ? Status::success() : rig.status();
 }
 
 TEST(RigFile, ValidFileLoadsWithItsContents) {

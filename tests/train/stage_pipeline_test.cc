@@ -16,31 +16,7 @@ namespace t2mx::train {
 namespace {
 
 StageRunOptions run_options(const std::string& out, std::int64_t steps) {
-  StageRunOptions options;
-  options.data = TinyRunTest::data_path();
-  options.config = TinyRunTest::config_path();
-  options.out = out;
-  options.seed = 9;
-  options.steps = steps;
-  options.threads = 1;
-  options.progress = TrainingProgress::Mode::kQuiet;
-  return options;
-}
-
-std::vector<double> logged(const std::string& log, const std::string& wanted) {
-  std::ifstream in(log);
-  std::string line;
-  std::getline(in, line);
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string step, phase, loss;
-    std::getline(fields, step, ',');
-    std::getline(fields, phase, ',');
-    std::getline(fields, loss, ',');
-    if (phase == wanted) values.push_back(std::stod(loss));
-  }
-  return values;
+  return TinyRunTest::tiny_run_options(out, steps, 9);
 }
 
 class StagePipelineTest : public TinyRunTest {};
@@ -55,10 +31,10 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
     EXPECT_EQ(meta->stage, stage);
     EXPECT_EQ(meta->step, 30);
   }
-  const std::vector<double> gpt_val = logged(log_path(out, "gpt"), "val");
+  const std::vector<double> gpt_val = TinyRunTest::logged_losses(log_path(out, "gpt"), "val");
   ASSERT_GE(gpt_val.size(), 2u);
   EXPECT_LT(gpt_val.back(), gpt_val.front()) << std::ifstream(log_path(out, "gpt")).rdbuf();
-  const std::vector<double> text_val = logged(log_path(out, "text"), "val");
+  const std::vector<double> text_val = TinyRunTest::logged_losses(log_path(out, "text"), "val");
   ASSERT_GE(text_val.size(), 2u);
 
   // The GPT stage alone, from the same experts: 6 steps straight vs 3 + resume to 6.
@@ -75,8 +51,8 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
   resume.resume = true;
   const Status resumed = run_gpt(resume);
   ASSERT_TRUE(resumed.is_ok()) << resumed.message();
-  const std::vector<double> a = logged(log_path(straight, "gpt"), "train");
-  const std::vector<double> b = logged(log_path(split, "gpt"), "train");
+  const std::vector<double> a = TinyRunTest::logged_losses(log_path(straight, "gpt"), "train");
+  const std::vector<double> b = TinyRunTest::logged_losses(log_path(split, "gpt"), "train");
   ASSERT_EQ(a.size(), 6u);
   ASSERT_EQ(b.size(), 6u);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(a[i])) << i;

@@ -6,12 +6,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "training/data/synth/synth_dataset_writer.h"
 #include "training/models/model_config.h"
+#include "training/train/stage_runs.h"
 
 namespace t2mx::train {
 
@@ -71,6 +75,37 @@ class TinyRunTest : public testing::Test {
   static std::string data_path() { return *folder_ + "/synth.t2mxdata"; }
   static std::string config_path() { return *folder_ + "/tiny_config.txt"; }
   static std::string run_dir(const char* name) { return *folder_ + "/" + name; }
+
+  // A quiet, single-threaded run of the tiny config on the tiny dataset into `out`.
+  static StageRunOptions tiny_run_options(const std::string& out, std::int64_t steps,
+                                          std::uint64_t seed) {
+    StageRunOptions options;
+    options.data = data_path();
+    options.config = config_path();
+    options.out = out;
+    options.seed = seed;
+    options.steps = steps;
+    options.threads = 1;
+    options.progress = TrainingProgress::Mode::kQuiet;
+    return options;
+  }
+
+  // Total losses of one phase ("train" or "val") from a run's CSV log, in step order.
+  static std::vector<double> logged_losses(const std::string& log, const std::string& phase) {
+    std::ifstream in(log);
+    std::string line;
+    std::getline(in, line);  // header
+    std::vector<double> losses;
+    while (std::getline(in, line)) {
+      std::stringstream fields(line);
+      std::string step, row_phase, loss;
+      std::getline(fields, step, ',');
+      std::getline(fields, row_phase, ',');
+      std::getline(fields, loss, ',');
+      if (row_phase == phase) losses.push_back(std::stod(loss));
+    }
+    return losses;
+  }
 
   static std::string* folder_;
 };

@@ -15,32 +15,7 @@ namespace t2mx::train {
 namespace {
 
 StageRunOptions run_options(const std::string& out, std::int64_t steps) {
-  StageRunOptions options;
-  options.data = TinyRunTest::data_path();
-  options.config = TinyRunTest::config_path();
-  options.out = out;
-  options.seed = 5;
-  options.steps = steps;
-  options.threads = 1;
-  options.progress = TrainingProgress::Mode::kQuiet;
-  return options;
-}
-
-// Total losses of one phase ("train" or "val") from a run's CSV log.
-std::vector<double> logged_losses(const std::string& log, const std::string& wanted) {
-  std::ifstream in(log);
-  std::string line;
-  std::getline(in, line);
-  std::vector<double> losses;
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string step, phase, loss;
-    std::getline(fields, step, ',');
-    std::getline(fields, phase, ',');
-    std::getline(fields, loss, ',');
-    if (phase == wanted) losses.push_back(std::stod(loss));
-  }
-  return losses;
+  return TinyRunTest::tiny_run_options(out, steps, 5);
 }
 
 double mean_of(const std::vector<double>& values, std::size_t begin, std::size_t end) {
@@ -55,9 +30,9 @@ TEST_F(VqStageTest, BodyExpertTrainingLowersItsLoss) {
   const std::string out = run_dir("vq_body");
   const Status status = run_vq(run_options(out, 60), models::Modality::kBody);
   ASSERT_TRUE(status.is_ok()) << status.message();
-  const std::vector<double> train = logged_losses(log_path(out, "vq_body"), "train");
+  const std::vector<double> train = TinyRunTest::logged_losses(log_path(out, "vq_body"), "train");
   ASSERT_EQ(train.size(), 60u);
-  const std::vector<double> val = logged_losses(log_path(out, "vq_body"), "val");
+  const std::vector<double> val = TinyRunTest::logged_losses(log_path(out, "vq_body"), "val");
   ASSERT_EQ(val.size(), 11u);  // untrained baseline, then every 6 steps
   EXPECT_LT(val.back(), 0.92 * val.front()) << std::ifstream(log_path(out, "vq_body")).rdbuf();
   EXPECT_LT(mean_of(train, 40, 60), mean_of(train, 0, 20));
@@ -80,8 +55,8 @@ TEST_F(VqStageTest, FaceExpertTrainsAndResumesToTheSameLosses) {
   resume.resume = true;
   const Status resumed = run_vq(resume, models::Modality::kFace);
   ASSERT_TRUE(resumed.is_ok()) << resumed.message();
-  const std::vector<double> a = logged_losses(log_path(straight, "vq_face"), "train");
-  const std::vector<double> b = logged_losses(log_path(split, "vq_face"), "train");
+  const std::vector<double> a = TinyRunTest::logged_losses(log_path(straight, "vq_face"), "train");
+  const std::vector<double> b = TinyRunTest::logged_losses(log_path(split, "vq_face"), "train");
   ASSERT_EQ(a.size(), 8u);
   ASSERT_EQ(b.size(), 8u);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(a[i])) << i;

@@ -9,8 +9,9 @@ namespace {
 constexpr const char* kUsage =
     "usage: t2mx-train all --data PACKED --out RUN_DIR [options]\n"
     "\n"
-    "Runs every stage in order: vq body, hand, face, text, gpt, each to --steps (or its\n"
-    "default). With --resume, finished stages are kept and the others continue.\n"
+    "Runs every stage in order: vq body, hand, face, text, gpt, each to --steps (or the\n"
+    "config's steps for it). With --resume, finished stages are kept and the others continue.\n"
+    "The small config takes about 30 minutes on 2 CPU cores (README: the measured run).\n"
     "\n"
     "  --clip PATH          TorchScript CLIP text weights (frozen-text configs such as paper)\n";
 

@@ -101,7 +101,7 @@ Status validate_sample(const MotionSample& sample) {
                            static_cast<double>(span.intensity));
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

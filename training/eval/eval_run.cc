@@ -9,6 +9,7 @@
 #include "runtime/text/clip_vocabulary_file.h"
 #include "training/eval/generate.h"
 #include "training/train/caption_tokens.h"
+#include "training/train/cpu_threads.h"
 
 namespace t2mx::eval {
 namespace {
@@ -29,7 +30,7 @@ std::string format(const char* fmt, double a, double b, double c) {
 
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  if (options.threads > 0) torch::set_num_threads(options.threads);
+  train::configure_cpu_threads(options.threads);
   T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(options.data));
   EvalRunReport report;
   Result<LabelClassifier> loaded = options.classifier.empty()

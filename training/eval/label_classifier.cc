@@ -296,7 +296,7 @@ Result<LabelClassifier> LabelClassifier::load(const std::string& path) {
                            key.c_str());
     }
     *value = it->second;
-    return Status::ok();
+    return Status::success();
   };
   auto number = [&](const std::string& key, int* value) -> Status {
     std::string text;
@@ -307,7 +307,7 @@ Result<LabelClassifier> LabelClassifier::load(const std::string& path) {
       return Status::error(StatusCode::kInvalidFile, "%s: note '%s' is not a number", path.c_str(),
                            key.c_str());
     }
-    return Status::ok();
+    return Status::success();
   };
   auto state = std::make_unique<State>();
   T2MX_RETURN_IF_ERROR(number("window", &state->options.window));

@@ -32,7 +32,7 @@ Status make_folder(const std::string& path) {
       }
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // One of T2M-GPT's Mean.npy / Std.npy as float32 values, checked against the input size.
@@ -138,7 +138,7 @@ Result<T2mGptImportResult> import_t2mgpt(const T2mGptImportRequest& request) {
     const std::string path = request.out_dir + "/" + stage + ".ckpt";
     T2MX_RETURN_IF_ERROR(train::save_checkpoint(path, meta, parts));
     result.written.push_back(path);
-    return Status::ok();
+    return Status::success();
   };
   T2MX_RETURN_IF_ERROR(save("vq_body", models.vq.get(), request.vq_path));
   T2MX_RETURN_IF_ERROR(save("gpt", models.gpt.get(), request.gpt_path));

@@ -70,7 +70,7 @@ Status copy_by_name(const StateDict& state, torch::nn::Module* module, const std
       target.copy_(theirs.to(target.scalar_type()));
       used.insert(key);
     }
-    return Status::ok();
+    return Status::success();
   };
   T2MX_RETURN_IF_ERROR(copy_all(module->named_parameters(true)));
   T2MX_RETURN_IF_ERROR(copy_all(module->named_buffers(true)));
@@ -81,7 +81,7 @@ Status copy_by_name(const StateDict& state, torch::nn::Module* module, const std
                            entry.first.c_str(), shape_text(entry.second.sizes()).c_str());
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 bool ends_with(const std::string& text, const std::string& suffix) {
@@ -177,7 +177,7 @@ Status load_t2mgpt_vq(const StateDict& state, models::VqVaeImpl* vq, const char*
   vq->quantizer->code_sum.copy_(vq->quantizer->codebook);
   vq->quantizer->code_count.fill_(1.0);
   vq->quantizer->initialized.fill_(1.0);
-  return Status::ok();
+  return Status::success();
 }
 
 Status load_t2mgpt_gpt(const StateDict& state, models::MultiIndexGptImpl* gpt, const char* what) {

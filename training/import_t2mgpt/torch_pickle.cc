@@ -82,12 +82,12 @@ class Unpickler {
 
   Status need(std::size_t n) const {
     if (size_ - pos_ < n) return fail("truncated: %zu more bytes needed", n);
-    return Status::ok();
+    return Status::success();
   }
   Status read_u8(std::uint8_t* out) {
     T2MX_RETURN_IF_ERROR(need(1));
     *out = data_[pos_++];
-    return Status::ok();
+    return Status::success();
   }
   Status read_le(int bytes, std::uint64_t* out) {
     T2MX_RETURN_IF_ERROR(need(static_cast<std::size_t>(bytes)));
@@ -95,13 +95,13 @@ class Unpickler {
     for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | data_[pos_ + static_cast<std::size_t>(i)];
     pos_ += static_cast<std::size_t>(bytes);
     *out = v;
-    return Status::ok();
+    return Status::success();
   }
   Status read_bytes(std::uint64_t n, std::string* out) {
     if (n > size_ - pos_) return fail("truncated: a %llu-byte string", (unsigned long long)n);
     out->assign(reinterpret_cast<const char*>(data_ + pos_), static_cast<std::size_t>(n));
     pos_ += static_cast<std::size_t>(n);
-    return Status::ok();
+    return Status::success();
   }
   Status read_line(std::string* out) {
     const void* newline = std::memchr(data_ + pos_, '\n', size_ - pos_);
@@ -109,7 +109,7 @@ class Unpickler {
     const std::size_t end = static_cast<const std::uint8_t*>(newline) - data_;
     out->assign(reinterpret_cast<const char*>(data_ + pos_), end - pos_);
     pos_ = end + 1;
-    return Status::ok();
+    return Status::success();
   }
 
   Status pop(PickleRef* out) {
@@ -118,12 +118,12 @@ class Unpickler {
     }
     *out = std::move(stack_.back());
     stack_.pop_back();
-    return Status::ok();
+    return Status::success();
   }
   Status top(PickleRef** out) {
     if (stack_.empty()) return fail("stack underflow");
     *out = &stack_.back();
-    return Status::ok();
+    return Status::success();
   }
   // Everything above the last MARK, removing the mark.
   Status pop_to_mark(std::vector<PickleRef>* out) {
@@ -133,7 +133,7 @@ class Unpickler {
     out->assign(std::make_move_iterator(stack_.begin() + static_cast<std::ptrdiff_t>(mark)),
                 std::make_move_iterator(stack_.end()));
     stack_.resize(mark);
-    return Status::ok();
+    return Status::success();
   }
   void push(PickleRef value) { stack_.push_back(std::move(value)); }
 
@@ -141,7 +141,7 @@ class Unpickler {
     PickleRef tuple = make(PickleKind::kTuple);
     tuple->items = std::move(items);
     push(std::move(tuple));
-    return Status::ok();
+    return Status::success();
   }
   Status pop_tuple(std::size_t n) {
     if (stack_.size() < n + (marks_.empty() ? 0 : marks_.back())) return fail("stack underflow");
@@ -155,13 +155,13 @@ class Unpickler {
     if (it == memo_.end())
       return fail("memo entry %llu read before it was written", (unsigned long long)index);
     push(it->second);
-    return Status::ok();
+    return Status::success();
   }
   Status memo_put(std::uint64_t index) {
     PickleRef* value = nullptr;
     T2MX_RETURN_IF_ERROR(top(&value));
     memo_[index] = *value;
-    return Status::ok();
+    return Status::success();
   }
 
   Status set_items(PickleRef* dict, const std::vector<PickleRef>& items) {
@@ -183,7 +183,7 @@ class Unpickler {
       }
       if (!replaced) entries.emplace_back(items[i], items[i + 1]);
     }
-    return Status::ok();
+    return Status::success();
   }
 
   Status append_items(PickleRef* list, std::vector<PickleRef> items) {
@@ -191,14 +191,14 @@ class Unpickler {
       return unsupported("APPENDS on a %s", (*list)->describe().c_str());
     }
     for (PickleRef& item : items) (*list)->items.push_back(std::move(item));
-    return Status::ok();
+    return Status::success();
   }
 
   Status global(const std::string& module, const std::string& name) {
     PickleRef value = make(PickleKind::kGlobal);
     value->text = module + "." + name;
     push(std::move(value));
-    return Status::ok();
+    return Status::success();
   }
 
   // A persistent id: ('storage', torch.<T>Storage, key, location, numel).
@@ -229,7 +229,7 @@ class Unpickler {
     if (storage->storage.numel < 0)
       return fail("storage '%s' has a negative size", items[2]->text.c_str());
     push(std::move(storage));
-    return Status::ok();
+    return Status::success();
   }
 
   static bool int_tuple(const PickleRef& value, std::vector<std::int64_t>* out) {
@@ -259,7 +259,7 @@ class Unpickler {
       tensor->tensor.requires_grad = args[4]->boolean;
     }
     push(std::move(tensor));
-    return Status::ok();
+    return Status::success();
   }
 
   Status call(const PickleRef& callable, const PickleRef& args_tuple) {
@@ -282,7 +282,7 @@ class Unpickler {
         }
       }
       push(std::move(dict));
-      return Status::ok();
+      return Status::success();
     }
     if (name == "torch._utils._rebuild_tensor_v2") return rebuild_tensor(args);
     if (name == "torch._utils._rebuild_parameter" ||
@@ -291,7 +291,7 @@ class Unpickler {
         return fail("%s without a tensor argument", name.c_str());
       }
       push(args[0]);
-      return Status::ok();
+      return Status::success();
     }
     if (name.compare(0, 13, "torch._utils.") == 0) {
       return unsupported(
@@ -303,7 +303,7 @@ class Unpickler {
     object->text = name;
     object->items = args;
     push(std::move(object));
-    return Status::ok();
+    return Status::success();
   }
 
   Status step(std::uint8_t op) {
@@ -316,12 +316,12 @@ class Unpickler {
       case 0x80:  // PROTO
         T2MX_RETURN_IF_ERROR(read_le(1, &n));
         if (n > 5) return unsupported("pickle protocol %llu", (unsigned long long)n);
-        return Status::ok();
+        return Status::success();
       case 0x95:  // FRAME: a length we do not need
         return read_le(8, &n);
       case '(':  // MARK
         marks_.push_back(stack_.size());
-        return Status::ok();
+        return Status::success();
       case '0':  // POP
         return pop(&a);
       case '1':  // POP_MARK
@@ -329,28 +329,28 @@ class Unpickler {
       case '2':  // DUP
         T2MX_RETURN_IF_ERROR(top(&target));
         push(*target);
-        return Status::ok();
+        return Status::success();
       case 'N':
         push(make(PickleKind::kNone));
-        return Status::ok();
+        return Status::success();
       case 0x88:  // NEWTRUE
       case 0x89:  // NEWFALSE
         a = make(PickleKind::kBool);
         a->boolean = op == 0x88;
         push(std::move(a));
-        return Status::ok();
+        return Status::success();
       case 'K':  // BININT1
         T2MX_RETURN_IF_ERROR(read_le(1, &n));
         push(make_int(static_cast<std::int64_t>(n)));
-        return Status::ok();
+        return Status::success();
       case 'M':  // BININT2
         T2MX_RETURN_IF_ERROR(read_le(2, &n));
         push(make_int(static_cast<std::int64_t>(n)));
-        return Status::ok();
+        return Status::success();
       case 'J':  // BININT: signed 32-bit
         T2MX_RETURN_IF_ERROR(read_le(4, &n));
         push(make_int(static_cast<std::int32_t>(static_cast<std::uint32_t>(n))));
-        return Status::ok();
+        return Status::success();
       case 0x8a:    // LONG1
       case 0x8b: {  // LONG4
         T2MX_RETURN_IF_ERROR(read_le(op == 0x8a ? 1 : 4, &n));
@@ -360,7 +360,7 @@ class Unpickler {
         T2MX_RETURN_IF_ERROR(read_le(static_cast<int>(n), &v));
         if (n > 0 && n < 8 && (v >> (8 * n - 1)) != 0) v |= ~std::uint64_t{0} << (8 * n);  // sign
         push(make_int(static_cast<std::int64_t>(v)));
-        return Status::ok();
+        return Status::success();
       }
       case 'G': {  // BINFLOAT: big-endian double
         T2MX_RETURN_IF_ERROR(need(8));
@@ -369,7 +369,7 @@ class Unpickler {
         a = make(PickleKind::kFloat);
         std::memcpy(&a->real, &bits, sizeof(bits));
         push(std::move(a));
-        return Status::ok();
+        return Status::success();
       }
       case 'X':     // BINUNICODE
       case 'T':     // BINSTRING
@@ -382,7 +382,7 @@ class Unpickler {
         T2MX_RETURN_IF_ERROR(read_le(length_bytes, &n));
         T2MX_RETURN_IF_ERROR(read_bytes(n, &text));
         push(make_string(std::move(text)));
-        return Status::ok();
+        return Status::success();
       }
       case ')':  // EMPTY_TUPLE
         return push_tuple({});
@@ -395,7 +395,7 @@ class Unpickler {
         return push_tuple(std::move(items));
       case ']':  // EMPTY_LIST
         push(make(PickleKind::kList));
-        return Status::ok();
+        return Status::success();
       case 'a':  // APPEND
         T2MX_RETURN_IF_ERROR(pop(&a));
         T2MX_RETURN_IF_ERROR(top(&target));
@@ -406,7 +406,7 @@ class Unpickler {
         return append_items(target, std::move(items));
       case '}':  // EMPTY_DICT
         push(make(PickleKind::kDict));
-        return Status::ok();
+        return Status::success();
       case 's':  // SETITEM
         T2MX_RETURN_IF_ERROR(pop(&b));
         T2MX_RETURN_IF_ERROR(pop(&a));
@@ -452,7 +452,7 @@ class Unpickler {
         T2MX_RETURN_IF_ERROR(pop(&a));
         T2MX_RETURN_IF_ERROR(top(&target));
         (*target)->state = std::move(a);
-        return Status::ok();
+        return Status::success();
       case 'Q':  // BINPERSID
         T2MX_RETURN_IF_ERROR(pop(&a));
         return persistent_load(a);

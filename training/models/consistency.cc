@@ -15,11 +15,11 @@ torch::Tensor all_samples(const torch::Tensor& mask, int64_t batch, const torch:
 
 TokenFeatureExtractorImpl::TokenFeatureExtractorImpl(int classes, const ConsistencyConfig& c) {
   input_emb = register_module("input_emb", torch::nn::Linear(2 * classes, c.hidden_dim));
-  gru = register_module(
-      "gru",
-      torch::nn::GRU(
-          torch::nn::GRUOptions(c.hidden_dim, c.hidden_dim).batch_first(true).bidirectional(true)));
-  output = register_module("output", torch::nn::Linear(2 * c.hidden_dim, c.feature_dim));
+  gru = register_module("gru", torch::nn::GRU(torch::nn::GRUOptions(c.hidden_dim, c.hidden_dim)
+                                                  .batch_first(true)
+                                                  .bidirectional(c.bidirectional)));
+  const int directions = c.bidirectional ? 2 : 1;
+  output = register_module("output", torch::nn::Linear(directions * c.hidden_dim, c.feature_dim));
 }
 
 torch::Tensor TokenFeatureExtractorImpl::forward(const torch::Tensor& inputs) {
@@ -43,7 +43,7 @@ torch::Tensor extractor_input(const ConsistencyConfig& config, const torch::Tens
       config.one_hot == ConsistencyOneHot::kGroundTruth ? targets : logits.detach().argmax(-1);
   const torch::Tensor present = (targets != pad).unsqueeze(-1).to(logits.dtype());
   const torch::Tensor one_hot = F::one_hot(token.clamp(0, classes - 1), classes).to(logits.dtype());
-  // PAD positions read zeros: the bidirectional GRU would otherwise carry their (meaningless)
+  // PAD positions read zeros: a bidirectional GRU would otherwise carry their (meaningless)
   // probabilities, and gradient, into the valid positions.
   return torch::cat({one_hot, probabilities}, -1) * present;
 }

@@ -7,7 +7,9 @@
 // cannot ignore the prediction; kGroundTruth is the alternative), extractors are trained jointly
 // with the GPT (they are ordinary parameters in the same optimiser), InfoNCE over the batch at
 // each position with the other samples as negatives, temperature 0.1, lambda = 1. Guo et al.'s
-// extractor shape ([9]): input Linear, bidirectional GRU, output Linear.
+// extractor shape ([9]): input Linear, GRU, output Linear. The GRU reads both directions
+// (default) or forward only (config.bidirectional = false: e_t then depends on tokens <= t;
+// the small config uses it because the GRUs dominate a CPU training step).
 #pragma once
 
 #include <torch/torch.h>

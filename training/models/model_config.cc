@@ -69,6 +69,7 @@ void visit_fields(ModelConfig& c, Visitor&& visit) {
   ConsistencyConfig& k = c.consistency;
   visit("consistency.enabled", k.enabled);
   visit("consistency.hidden_dim", k.hidden_dim);
+  visit("consistency.bidirectional", k.bidirectional);
   visit("consistency.feature_dim", k.feature_dim);
   visit("consistency.temperature", k.temperature);
   visit("consistency.lambda_body_hand", k.lambda_body_hand);
@@ -85,6 +86,9 @@ void visit_fields(ModelConfig& c, Visitor&& visit) {
   visit("optim.lr_step_every", o.lr_step_every);
   visit("optim.lr_step_gamma", o.lr_step_gamma);
   visit("optim.window_frames", o.window_frames);
+  visit("optim.vq_steps", o.vq_steps);
+  visit("optim.text_steps", o.text_steps);
+  visit("optim.gpt_steps", o.gpt_steps);
 }
 
 struct FieldWriter {
@@ -190,7 +194,7 @@ VqConfig expert(int input_dim, float velocity_alpha) {
 }
 
 Status check_positive(const char* key, int value) {
-  if (value > 0) return Status::ok();
+  if (value > 0) return Status::success();
   return Status::error(StatusCode::kInvalidArgument, "config key '%s' must be > 0, is %d", key,
                        value);
 }
@@ -251,11 +255,19 @@ ModelConfig small_config() {
   c.gpt.block_size = 65;  // 64 tokens = 256 frames = 8.5 s at 30 fps
   c.consistency.hidden_dim = 64;
   c.consistency.feature_dim = 64;
+  // One direction: the GRUs are most of the step time on a CPU (models_step_benchmark:
+  // small/text_gpt_consistency against small_one_direction), and e_t then compares what each
+  // branch has produced up to t, which is what streaming can check.
+  c.consistency.bidirectional = false;
   c.optim.batch_size = 32;
   c.optim.learning_rate = 5e-4f;
   c.optim.warmup_steps = 200;
   c.optim.lr_step_every = 3000;
   c.optim.lr_step_gamma = 0.1f;
+  // The ~30-minute budget on 2 cores (see training/train/README.md for the measured run).
+  c.optim.vq_steps = 2000;
+  c.optim.text_steps = 600;
+  c.optim.gpt_steps = 3500;
   return c;
 }
 
@@ -357,6 +369,9 @@ Status validate_config(const ModelConfig& c) {
   T2MX_RETURN_IF_ERROR(check_positive("gpt.embed_dim", c.gpt.embed_dim));
   T2MX_RETURN_IF_ERROR(check_positive("gpt.heads", c.gpt.heads));
   T2MX_RETURN_IF_ERROR(check_positive("gpt.block_size", c.gpt.block_size));
+  T2MX_RETURN_IF_ERROR(check_positive("optim.vq_steps", c.optim.vq_steps));
+  T2MX_RETURN_IF_ERROR(check_positive("optim.text_steps", c.optim.text_steps));
+  T2MX_RETURN_IF_ERROR(check_positive("optim.gpt_steps", c.optim.gpt_steps));
   if (c.gpt.embed_dim % c.gpt.heads != 0 || c.gpt.embed_dim % 2 != 0) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'gpt.heads' (%d) must divide gpt.embed_dim (%d, even)",
@@ -387,7 +402,7 @@ Status validate_config(const ModelConfig& c) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'consistency.temperature' must be > 0");
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::models

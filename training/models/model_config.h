@@ -81,7 +81,10 @@ enum class ConsistencyOneHot { kPredictedArgmax = 0, kGroundTruth = 1 };
 // Consistency learning in joint space (paper §3.3, eq. 6-7).
 struct ConsistencyConfig {
   bool enabled = true;
-  int hidden_dim = 512;      // GRU hidden size (each direction)
+  int hidden_dim = 512;  // GRU hidden size (each direction)
+  // Both directions: e_t sees the whole sequence. One (forward) direction: e_t sees tokens <= t,
+  // half the sequential GRU steps (the GRUs are most of a small config's step time).
+  bool bidirectional = true;
   int feature_dim = 512;     // e_t size
   float temperature = 0.1f;  // symmetric InfoNCE over the batch
   float lambda_body_hand = 1.0f;
@@ -100,6 +103,11 @@ struct OptimConfig {
   int lr_step_every = 100000;  // step schedule: lr *= lr_step_gamma every this many steps
   float lr_step_gamma = 0.05f;
   int window_frames = 64;  // VQ training crop length (frames)
+  // Optimizer steps of each stage when --steps is not given (T2M-GPT trains its VQ-VAE and GPT
+  // for 300k iterations; the paper does not say).
+  int vq_steps = 300000;  // each expert
+  int text_steps = 5000;  // trainable text encoders only
+  int gpt_steps = 300000;
 };
 
 struct ModelConfig {

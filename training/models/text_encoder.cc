@@ -168,7 +168,7 @@ Status load_clip_text_torchscript(ClipTextEncoder& encoder, const std::string& p
   }
   torch::NoGradGuard no_grad;
   for (auto& [target, value] : copies) target.copy_(value.to(torch::kFloat));
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::models

@@ -14,8 +14,10 @@ if(NOT T2MX_WITH_TORCH)
 endif()
 add_library(t2mx_train STATIC
   checkpoint.cc
+  cpu_threads.cc
   trainer.cc)
-target_link_libraries(t2mx_train PUBLIC t2mx_train_support t2mx_model_config ${TORCH_LIBRARIES})
+target_link_libraries(t2mx_train PUBLIC t2mx_train_support t2mx_model_config ${TORCH_LIBRARIES}
+                                 PRIVATE ${CMAKE_DL_LIBS})
 t2mx_warnings(t2mx_train)
 target_precompile_headers(t2mx_train PRIVATE <torch/torch.h>)
 
@@ -27,7 +29,8 @@ add_library(t2mx_train_stages STATIC
   vq_stage.cc
   text_stage.cc
   gpt_stage.cc
-  stage_runs.cc)
+  stage_runs.cc
+  validation_batches.cc)
 target_link_libraries(t2mx_train_stages PUBLIC t2mx_train t2mx_models t2mx_data t2mx_text_file)
 target_compile_definitions(t2mx_train_stages PRIVATE
   T2MX_CLIP_MERGES="${PROJECT_SOURCE_DIR}/assets/clip/bpe_simple_vocab_16e6.txt.gz")

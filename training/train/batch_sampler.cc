@@ -141,7 +141,21 @@ Status BatchSampler::restore(const SamplerState& state) {
   }
   state_ = state;
   shuffle_epoch();
-  return Status::ok();
+  return Status::success();
+}
+
+void save_sampler_note(const BatchSampler& sampler, std::map<std::string, std::string>* notes) {
+  (*notes)["sampler"] = sampler_state_to_text(sampler.state());
+}
+
+Status restore_sampler_note(const std::map<std::string, std::string>& notes,
+                            BatchSampler* sampler) {
+  const auto it = notes.find("sampler");
+  if (it == notes.end()) {
+    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
+  }
+  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
+  return sampler->restore(state);
 }
 
 }  // namespace t2mx::train

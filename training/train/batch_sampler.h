@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -76,5 +77,10 @@ class BatchSampler {
   std::uint64_t seed_ = 0;
   SamplerState state_;
 };
+
+// Every stage keeps its sampler in the checkpoint note "sampler" (sampler_state_to_text).
+void save_sampler_note(const BatchSampler& sampler, std::map<std::string, std::string>* notes);
+// Errors: kInvalidFile when the note is missing or malformed; BatchSampler::restore's.
+Status restore_sampler_note(const std::map<std::string, std::string>& notes, BatchSampler* sampler);
 
 }  // namespace t2mx::train

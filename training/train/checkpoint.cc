@@ -51,7 +51,7 @@ Status write_file_synced(const std::string& path, const std::string& bytes) {
     return Status::error(StatusCode::kIoError, "cannot sync %s: %s", path.c_str(),
                          std::strerror(saved));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 // fsync of the folder holding `path`, so the rename itself is durable.
@@ -203,7 +203,7 @@ Status restore_parts(torch::serialize::InputArchive& archive, const CheckpointPa
                            e.what());
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -274,7 +274,7 @@ Status save_checkpoint(const std::string& path, const CheckpointMeta& meta,
                          path.c_str(), std::strerror(saved));
   }
   sync_parent_folder(path);
-  return Status::ok();
+  return Status::success();
 }
 
 Result<CheckpointMeta> load_checkpoint(const std::string& path, const CheckpointParts& parts,

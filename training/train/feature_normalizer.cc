@@ -24,7 +24,7 @@ Status FeatureNormalizerImpl::set_stats(const data::ModalityStats& stats, const 
     m[i] = stats.mean[i];
     s[i] = std::max(stats.std[i], kMinStd);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 torch::Tensor FeatureNormalizerImpl::normalize(const torch::Tensor& x) const {

@@ -6,6 +6,7 @@
 #include "training/models/vq_vae.h"
 #include "training/train/feature_normalizer.h"
 #include "training/train/stage_data.h"
+#include "training/train/validation_batches.h"
 
 namespace t2mx::train {
 namespace {
@@ -253,21 +254,12 @@ LossTerms GptStage::validation_losses() {
   const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
   const std::size_t count = std::min(
       validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
-  std::vector<double> sums(loss_names().size(), 0.0);
-  for (std::size_t first = 0; first < count; first += batch_size) {
-    const std::vector<std::size_t> samples(
-        validation_.begin() + first, validation_.begin() + std::min(count, first + batch_size));
-    const LossTerms terms = batch_losses(samples, false);
-    for (std::size_t k = 0; k < terms.size(); ++k) {
-      sums[k] += terms[k].second.item<double>() * static_cast<double>(samples.size());
-    }
-  }
-  LossTerms mean;
-  const std::vector<std::string> names = loss_names();
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    mean.emplace_back(names[k], torch::tensor(sums[k] / static_cast<double>(count)));
-  }
-  return mean;
+  return mean_over_validation_batches(
+      count, batch_size, loss_names(), [&](std::size_t first, std::size_t end) {
+        return batch_losses(
+            std::vector<std::size_t>(validation_.begin() + first, validation_.begin() + end),
+            false);
+      });
 }
 
 void GptStage::add_checkpoint_parts(CheckpointParts* parts) {
@@ -278,16 +270,11 @@ void GptStage::add_checkpoint_parts(CheckpointParts* parts) {
 }
 
 void GptStage::save_notes(std::map<std::string, std::string>* notes) const {
-  (*notes)["sampler"] = sampler_state_to_text(sampler_->state());
+  save_sampler_note(*sampler_, notes);
 }
 
 Status GptStage::restore_notes(const std::map<std::string, std::string>& notes) {
-  const auto it = notes.find("sampler");
-  if (it == notes.end()) {
-    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
-  }
-  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
-  return sampler_->restore(state);
+  return restore_sampler_note(notes, sampler_.get());
 }
 
 }  // namespace t2mx::train

@@ -219,7 +219,7 @@ Status write_png(const std::string& path, const RgbImage& image) {
     return Status::error(StatusCode::kIoError, "cannot rename %s onto %s", temp.c_str(),
                          path.c_str());
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status write_loss_curve_png(const std::string& path, const std::vector<LossSeries>& series,

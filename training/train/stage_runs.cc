@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include "training/data/packed/packed_dataset.h"
+#include "training/train/cpu_threads.h"
 #include "training/train/gpt_stage.h"
 #include "training/train/stage_data.h"
 #include "training/train/text_stage.h"
@@ -21,7 +22,7 @@ TrainerOptions trainer_options(const StageRunOptions& run, const models::ModelCo
                                const std::string& stage) {
   TrainerOptions options;
   options.out_dir = run.out;
-  options.steps = run.steps > 0 ? run.steps : default_steps(stage);
+  options.steps = run.steps > 0 ? run.steps : default_steps(config, stage);
   options.seed = run.seed;
   options.config_text = models::config_to_text(config);
   options.learning_rate = config.optim.learning_rate;
@@ -41,7 +42,7 @@ TrainerOptions trainer_options(const StageRunOptions& run, const models::ModelCo
 
 // Seeds torch and fixes the thread count before any module is built.
 void prepare_torch(const StageRunOptions& run) {
-  if (run.threads > 0) torch::set_num_threads(run.threads);
+  configure_cpu_threads(run.threads);
   torch::manual_seed(run.seed);
 }
 
@@ -56,7 +57,7 @@ Status report(const Result<TrainingOutcome>& outcome, const std::string& stage,
                static_cast<long long>(outcome->final_step),
                outcome->interrupted ? " (interrupted)" : "", last_train,
                checkpoint_path(run.out, stage).c_str());
-  return Status::ok();
+  return Status::success();
 }
 
 // Stage creation builds LibTorch modules, which report errors by exception: keep them a Status.
@@ -109,9 +110,9 @@ Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
 }
 
 Status check_device(const std::string& device) {
-  if (device == "cpu") return Status::ok();
+  if (device == "cpu") return Status::success();
   if (device == "cuda") {
-    if (torch::cuda::is_available()) return Status::ok();
+    if (torch::cuda::is_available()) return Status::success();
     return Status::error(StatusCode::kInvalidArgument,
                          "--device cuda: this LibTorch has no usable CUDA device "
                          "(torch::cuda::is_available() is false); use --device cpu");
@@ -120,10 +121,10 @@ Status check_device(const std::string& device) {
                        device.c_str());
 }
 
-std::int64_t default_steps(const std::string& stage) {
-  if (stage == "gpt") return 20000;
-  if (stage == "text") return 5000;
-  return 10000;  // each VQ expert
+std::int64_t default_steps(const models::ModelConfig& config, const std::string& stage) {
+  if (stage == "gpt") return config.optim.gpt_steps;
+  if (stage == "text") return config.optim.text_steps;
+  return config.optim.vq_steps;  // each VQ expert
 }
 
 Status run_vq(const StageRunOptions& run, models::Modality modality) {
@@ -186,7 +187,7 @@ Status run_all(const StageRunOptions& run) {
   }
   const Status status = run_gpt(run);
   if (!status.is_ok()) return status.with_context("gpt");
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::train

@@ -39,7 +39,7 @@ Result<models::ModelConfig> resolve_config(const std::string& name_or_path);
 Status check_device(const std::string& device);
 
 // Steps a stage runs when --steps is not given.
-std::int64_t default_steps(const std::string& stage);
+std::int64_t default_steps(const models::ModelConfig& config, const std::string& stage);
 
 Status run_vq(const StageRunOptions& options, models::Modality modality);
 Status run_text(const StageRunOptions& options);

@@ -129,16 +129,11 @@ void TextStage::add_checkpoint_parts(CheckpointParts* parts) {
 }
 
 void TextStage::save_notes(std::map<std::string, std::string>* notes) const {
-  (*notes)["sampler"] = sampler_state_to_text(sampler_.state());
+  save_sampler_note(sampler_, notes);
 }
 
 Status TextStage::restore_notes(const std::map<std::string, std::string>& notes) {
-  const auto it = notes.find("sampler");
-  if (it == notes.end()) {
-    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
-  }
-  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
-  return sampler_.restore(state);
+  return restore_sampler_note(notes, &sampler_);
 }
 
 }  // namespace t2mx::train

@@ -98,7 +98,7 @@ Status write_text_file(const std::string& path, const std::string& text) {
   out << text;
   out.close();
   if (!out) return Status::error(StatusCode::kIoError, "cannot write %s", path.c_str());
-  return Status::ok();
+  return Status::success();
 }
 
 std::vector<LossSeries> curves(const std::vector<std::string>& names,

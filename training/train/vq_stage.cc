@@ -2,6 +2,7 @@
 #include "training/train/vq_stage.h"
 
 #include "training/train/stage_data.h"
+#include "training/train/validation_batches.h"
 
 namespace t2mx::train {
 
@@ -101,25 +102,17 @@ LossTerms VqStage::validation_losses() {
   const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
   const std::size_t count = std::min(
       validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
-  std::vector<double> sums(loss_names().size(), 0.0);
-  for (std::size_t first = 0; first < count; first += batch_size) {
-    std::vector<torch::Tensor> crops;
-    for (std::size_t i = first; i < std::min(count, first + batch_size); ++i) {
-      const data::PackedSampleView sample = options_.dataset->sample(validation_[i]);
-      const int begin = (sample.num_frames - window_) / 2;
-      crops.push_back(copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
-    }
-    const LossTerms terms = losses(torch::stack(crops));
-    for (std::size_t k = 0; k < terms.size(); ++k) {
-      sums[k] += terms[k].second.item<double>() * static_cast<double>(crops.size());
-    }
-  }
-  LossTerms mean;
-  const std::vector<std::string> names = loss_names();
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    mean.emplace_back(names[k], torch::tensor(sums[k] / static_cast<double>(count)));
-  }
-  return mean;
+  return mean_over_validation_batches(
+      count, batch_size, loss_names(), [&](std::size_t first, std::size_t end) {
+        std::vector<torch::Tensor> crops;
+        for (std::size_t i = first; i < end; ++i) {
+          const data::PackedSampleView sample = options_.dataset->sample(validation_[i]);
+          const int begin = (sample.num_frames - window_) / 2;
+          crops.push_back(
+              copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
+        }
+        return losses(torch::stack(crops));
+      });
 }
 
 void VqStage::add_checkpoint_parts(CheckpointParts* parts) {
@@ -130,16 +123,11 @@ void VqStage::add_checkpoint_parts(CheckpointParts* parts) {
 }
 
 void VqStage::save_notes(std::map<std::string, std::string>* notes) const {
-  (*notes)["sampler"] = sampler_state_to_text(sampler_.state());
+  save_sampler_note(sampler_, notes);
 }
 
 Status VqStage::restore_notes(const std::map<std::string, std::string>& notes) {
-  const auto it = notes.find("sampler");
-  if (it == notes.end()) {
-    return Status::error(StatusCode::kInvalidFile, "checkpoint note 'sampler' is missing");
-  }
-  T2MX_ASSIGN_OR_RETURN(const SamplerState state, sampler_state_from_text(it->second));
-  return sampler_.restore(state);
+  return restore_sampler_note(notes, &sampler_);
 }
 
 }  // namespace t2mx::train

@@ -15,7 +15,7 @@ Status initialize_xnnpack() {
     return Status::error(StatusCode::kFailedPrecondition, "xnn_initialize failed (status %d)",
                          static_cast<int>(status));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec& spec) {
@@ -69,7 +69,7 @@ Status XnnpackQc8Convolution::run(const std::int8_t* x, int batch, int width, st
     return Status::error(StatusCode::kInternal, "xnn_run_operator failed (status %d)",
                          static_cast<int>(status));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::kernels::xnnpack

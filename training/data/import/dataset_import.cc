@@ -11,12 +11,12 @@ Status prepare_sample(MotionSample* sample, const motion::Skeleton& canonical, b
                       float cutoff_hz, ImportReport* report) {
   Status resampled = resample_sample_to_30fps(sample);
   if (!resampled.is_ok()) return resampled.with_context("sample '%s'", sample->id.c_str());
-  if (sample->form != MotionForm::kSmplx || !sample->modalities.body) return Status::ok();
+  if (sample->form != MotionForm::kSmplx || !sample->modalities.body) return Status::success();
   Result<double> before = measure_jitter(sample->smplx, canonical);
   if (!before.ok()) {
     // Too short to measure: still smoothed if asked (the filter needs only 2 frames).
     if (smooth) T2MX_RETURN_IF_ERROR(lowpass_sequence(sample->smplx, cutoff_hz, &sample->smplx));
-    return Status::ok();
+    return Status::success();
   }
   double after = before.value();
   if (smooth) {
@@ -28,7 +28,7 @@ Status prepare_sample(MotionSample* sample, const motion::Skeleton& canonical, b
   report->mean_jitter_before = (report->mean_jitter_before * n + before.value()) / (n + 1.0);
   report->mean_jitter_after = (report->mean_jitter_after * n + after) / (n + 1.0);
   ++report->jitter_measured;
-  return Status::ok();
+  return Status::success();
 }
 
 Status import_dataset(const std::string& src, const std::string& out, const ImportOptions& options,

@@ -177,7 +177,7 @@ Status verify_packed_bytes(const std::uint8_t* bytes, std::size_t size) {
       }
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 PackedDataset::PackedDataset(platform::MappedFile file, const PackedHeader& header)

@@ -30,7 +30,7 @@ Status write_bytes(std::FILE* f, const void* data, std::size_t size, const std::
     return Status::error(StatusCode::kIoError, "%s: write failed: %s", path.c_str(),
                          std::strerror(errno));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status pad_to(std::FILE* f, std::uint64_t* position, std::uint64_t target,
@@ -38,7 +38,7 @@ Status pad_to(std::FILE* f, std::uint64_t* position, std::uint64_t target,
   static const char zeros[kPackedAlignment] = {};
   T2MX_RETURN_IF_ERROR(write_bytes(f, zeros, target - *position, path));
   *position = target;
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace
@@ -82,7 +82,7 @@ Status PackedDatasetWriter::append_rows(int block, const float* rows, std::uint6
   T2MX_RETURN_IF_ERROR(
       write_bytes(blocks_[block], rows, count * kDims[block] * sizeof(float), block_paths_[block]));
   block_rows_[block] += count;
-  return Status::ok();
+  return Status::success();
 }
 
 Status PackedDatasetWriter::add(const MotionSample& sample) {
@@ -174,7 +174,7 @@ Status PackedDatasetWriter::add(const MotionSample& sample) {
   } else {
     split_keys_.push_back(source + "/" + id);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Status PackedDatasetWriter::finish(std::uint64_t seed) {
@@ -290,7 +290,7 @@ Status PackedDatasetWriter::finish(std::uint64_t seed) {
       return Status::error(StatusCode::kIoError, "%s: flush failed: %s", temp.c_str(),
                            std::strerror(errno));
     }
-    return Status::ok();
+    return Status::success();
   }();
   if (std::fclose(out) != 0 && status.is_ok()) {
     status = Status::error(StatusCode::kIoError, "%s: close failed: %s", temp.c_str(),

@@ -11,7 +11,7 @@ namespace t2mx::data {
 
 Status resample_sample_to_30fps(MotionSample* sample) {
   if (sample->form != MotionForm::kSmplx || sample->smplx.fps == motion::kFeatureFps) {
-    return Status::ok();
+    return Status::success();
   }
   const double scale = motion::kFeatureFps / static_cast<double>(sample->smplx.fps);
   motion::SmplxSequence resampled;
@@ -28,7 +28,7 @@ Status resample_sample_to_30fps(MotionSample* sample) {
       span.begin_frame = span.end_frame - 1;
     }
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

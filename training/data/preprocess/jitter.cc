@@ -208,7 +208,7 @@ Status lowpass_sequence(const motion::SmplxSequence& in, float cutoff_hz,
     }
     motion::full_pose_to_frame(pose, &out->frames[f]);
   }
-  return Status::ok();
+  return Status::success();
 }
 
 Result<double> mean_joint_distance(const motion::SmplxSequence& a, const motion::SmplxSequence& b,

@@ -120,7 +120,7 @@ Status mirror_sample(const MotionSample& in, MotionSample* out) {
   m.labels = in.labels;
   for (LabelSpan& span : m.labels) span.label = mirror_text(span.label);
   *out = std::move(m);
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

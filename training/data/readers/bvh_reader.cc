@@ -145,7 +145,7 @@ Status bvh_to_smplx(const exporter::BvhMotion& bvh, const motion::Skeleton& cano
     }
   }
   *has_hands = hands;
-  return Status::ok();
+  return Status::success();
 }
 
 Status read_bvh_file(const std::string& path, const std::string& id,
@@ -174,7 +174,7 @@ Status read_bvh_file(const std::string& path, const std::string& id,
   sample.modalities.body = true;
   sample.modalities.hand = hands && detect_moving_modalities(sample.smplx).hand;
   out->push_back(std::move(sample));
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

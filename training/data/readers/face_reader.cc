@@ -72,7 +72,7 @@ Status read_face_archive(const exporter::NpzArchive& npz, const std::string& pat
     sample.labels.push_back({LabelTrack::kFaceExpression, label, 0, frames});
   }
   out->push_back(std::move(sample));
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

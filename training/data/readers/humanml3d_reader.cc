@@ -108,7 +108,7 @@ Status read_humanml3d_clip(const std::string& root, const std::string& name,
                     frames, kHumanMl3dWindowMinFrames, kHumanMl3dWindowEndFrames);
       context.notes->push_back(motion_path + note);
     }
-    return Status::ok();
+    return Status::success();
   }
   const auto split = splits.find(name);
   for (const CaptionGroup& group : groups) {
@@ -161,7 +161,7 @@ Status read_humanml3d_clip(const std::string& root, const std::string& name,
     if (!converted.is_ok()) return converted.with_context("%s", motion_path.c_str());
     out->push_back(std::move(sample));
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

@@ -23,7 +23,7 @@ Status append_smplx_sample(motion::SmplxSequence sequence, const std::string& pa
   sample.modalities = detect_moving_modalities(sample.smplx);
   sample.modalities.body = true;
   out->push_back(std::move(sample));
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::data

@@ -89,7 +89,7 @@ Status write_synth_dataset(const SynthOptions& options, const SynthWriteOptions&
     if (first + chunk < write.count) {
       producer = std::thread([&next, &generate, first, chunk] { next = generate(first + chunk); });
     }
-    Status added = Status::ok();
+    Status added = Status::success();
     for (const SynthSample& s : current) {
       added = writer->add(to_motion_sample(s));
       const std::string line = labels_json_line(s) + "\n";
@@ -121,7 +121,7 @@ Status write_synth_dataset(const SynthOptions& options, const SynthWriteOptions&
     return Status::error(StatusCode::kIoError, "cannot rename %s onto %s", labels_temp.c_str(),
                          labels_path.c_str());
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace t2mx::synth
