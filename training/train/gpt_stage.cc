@@ -16,7 +16,8 @@ struct FrozenExpert {
   FeatureNormalizer normalizer{nullptr};
 };
 
-Result<FrozenExpert> load_expert(const GptStageOptions& options, models::Modality modality) {
+// RUN_DIR/vq_<modality>.ckpt, or kNotFound naming the command that writes it.
+Result<std::string> expert_checkpoint(const GptStageOptions& options, models::Modality modality) {
   const std::string name = models::modality_name(modality);
   const std::string path = options.run_dir + "/vq_" + name + ".ckpt";
   if (!std::filesystem::exists(path)) {
@@ -24,6 +25,12 @@ Result<FrozenExpert> load_expert(const GptStageOptions& options, models::Modalit
                          "%s is missing: run t2mx-train vq --modality %s first", path.c_str(),
                          name.c_str());
   }
+  return path;
+}
+
+Result<FrozenExpert> load_expert(const GptStageOptions& options, models::Modality modality) {
+  const std::string name = models::modality_name(modality);
+  T2MX_ASSIGN_OR_RETURN(const std::string path, expert_checkpoint(options, modality));
   FrozenExpert expert;
   expert.model = models::VqVae(options.config.vq(modality));
   expert.normalizer =
@@ -69,13 +76,7 @@ Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& option
         (modality == models::Modality::kFace && !config.gpt.face_branch)) {
       continue;
     }
-    const std::string name = models::modality_name(modality);
-    const std::string path = options.run_dir + "/vq_" + name + ".ckpt";
-    if (!std::filesystem::exists(path)) {
-      return Status::error(StatusCode::kNotFound,
-                           "%s is missing: run t2mx-train vq --modality %s first", path.c_str(),
-                           name.c_str());
-    }
+    T2MX_RETURN_IF_ERROR(expert_checkpoint(options, modality).status());
   }
   std::vector<std::size_t> train =
       select_samples(dataset, data::Split::kTrain, models::Modality::kBody, false, unit);
@@ -250,12 +251,10 @@ LossTerms GptStage::train_losses() {
 }
 
 LossTerms GptStage::validation_losses() {
-  if (validation_.empty()) return {};
-  const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
-  const std::size_t count = std::min(
-      validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
   return mean_over_validation_batches(
-      count, batch_size, loss_names(), [&](std::size_t first, std::size_t end) {
+      validation_.size(), static_cast<std::size_t>(options_.config.optim.batch_size),
+      static_cast<std::size_t>(options_.max_validation_batches), loss_names(),
+      [&](std::size_t first, std::size_t end) {
         return batch_losses(
             std::vector<std::size_t>(validation_.begin() + first, validation_.begin() + end),
             false);

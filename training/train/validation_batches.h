@@ -15,8 +15,10 @@ namespace t2mx::train {
 // Terms of the samples [first, end) of the validation set, in `names` order.
 using ValidationBatchFn = std::function<LossTerms(std::size_t first, std::size_t end)>;
 
-// Mean of each term over `count` samples taken `batch_size` at a time (count, batch_size > 0).
-LossTerms mean_over_validation_batches(std::size_t count, std::size_t batch_size,
+// Mean of each term over the first min(available, batch_size * max_batches) validation samples,
+// taken `batch_size` at a time (batch_size, max_batches > 0); empty when none is available.
+LossTerms mean_over_validation_batches(std::size_t available, std::size_t batch_size,
+                                       std::size_t max_batches,
                                        const std::vector<std::string>& names,
                                        const ValidationBatchFn& batch);
 

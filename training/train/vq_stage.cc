@@ -98,12 +98,10 @@ LossTerms VqStage::train_losses() {
 }
 
 LossTerms VqStage::validation_losses() {
-  if (validation_.empty()) return {};
-  const std::size_t batch_size = static_cast<std::size_t>(options_.config.optim.batch_size);
-  const std::size_t count = std::min(
-      validation_.size(), batch_size * static_cast<std::size_t>(options_.max_validation_batches));
   return mean_over_validation_batches(
-      count, batch_size, loss_names(), [&](std::size_t first, std::size_t end) {
+      validation_.size(), static_cast<std::size_t>(options_.config.optim.batch_size),
+      static_cast<std::size_t>(options_.max_validation_batches), loss_names(),
+      [&](std::size_t first, std::size_t end) {
         std::vector<torch::Tensor> crops;
         for (std::size_t i = first; i < end; ++i) {
           const data::PackedSampleView sample = options_.dataset->sample(validation_[i]);
