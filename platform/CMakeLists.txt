@@ -1,5 +1,6 @@
 # platform: the only code that talks to the OS (files, clock, log sink, threads).
 add_library(t2mx_platform STATIC
+  atomic_file.cc
   clock.cc
   file_mapping.cc
   log.cc

@@ -1,6 +1,14 @@
 // MappedFile: a whole file mapped read-only into memory (page-aligned base, so 64-byte
 // aligned weight buffers inside a model file stay aligned). Owns the mapping; moving
 // transfers it; the destructor unmaps. The bytes live as long as the MappedFile does.
+//
+// What a mapping promises (models and rigs are read through it, zero-copy): a file REPLACED
+// while mapped (a new file renamed over the path, as every t2mx writer does through
+// platform/atomic_file.h) is safe: the mapping keeps the old bytes until it is closed. A file
+// TRUNCATED or rewritten IN PLACE while mapped is not: the reader sees the new bytes without
+// any check (the loader verified the old ones) or dies of SIGBUS on a page past the new end.
+// Files are not copied (a paper-size model is >100 MB) or locked (advisory locks would not
+// stop other programs); tools that write models or rigs must replace, never rewrite, them.
 #pragma once
 
 #include <cstddef>

@@ -30,5 +30,7 @@ set(CMAKE_SHARED_LINKER_FLAGS_INIT "-Wl,-rpath-link,${_t2mx_libdir}")
 set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
 
 # No "-L /usr/aarch64-linux-gnu": with it threaded programs hang in pthread_create
-# (the cross toolchain's libc would be mixed with the multiarch loader).
-set(CMAKE_CROSSCOMPILING_EMULATOR "qemu-aarch64;-E;LD_LIBRARY_PATH=${_t2mx_libdir}")
+# (the cross toolchain's libc would be mixed with the multiarch loader). The wrapper runs
+# qemu-aarch64 -E LD_LIBRARY_PATH=<libdir>, with -cpu $T2MX_QEMU_CPU when that is set (the
+# ISA_VARIANTS runs of tests/CMakeLists.txt use cortex-a72).
+set(CMAKE_CROSSCOMPILING_EMULATOR "/bin/sh;${_t2mx_root}/toolchains/qemu-aarch64-run.sh;${_t2mx_libdir}")

@@ -4,5 +4,6 @@ add_library(t2mx_model_writer STATIC
   example_model.cc
   model_serializer.cc
   tensor_builders.cc)
-target_link_libraries(t2mx_model_writer PUBLIC t2mx_core t2mx_model t2mx_schema_t2mx_model)
+target_link_libraries(t2mx_model_writer PUBLIC t2mx_core t2mx_platform t2mx_model
+                                               t2mx_schema_t2mx_model)
 t2mx_warnings(t2mx_model_writer)

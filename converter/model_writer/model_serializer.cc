@@ -1,13 +1,9 @@
 // ModelT -> bytes (flatbuffers object API Pack, which honours force_align: 64) -> file.
 #include "converter/model_writer/model_serializer.h"
 
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <stdexcept>
 
+#include "platform/atomic_file.h"
 #include "runtime/model/model_version.h"
 
 namespace t2mx::converter {
@@ -34,32 +30,9 @@ std::unique_ptr<fb::SchemaVersion> current_schema_version() {
   return std::make_unique<fb::SchemaVersion>(model::kSchemaMajor, model::kSchemaMinor);
 }
 
-Status write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (f == nullptr)
-    return Status::error(StatusCode::kIoError, "%s: cannot create: %s", temp.c_str(),
-                         std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !flushed || !closed) {
-    const int err = errno;
-    std::remove(temp.c_str());
-    return Status::error(StatusCode::kIoError, "%s: write failed: %s", temp.c_str(),
-                         std::strerror(err));
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(temp.c_str());
-    return Status::error(StatusCode::kIoError, "%s: rename failed: %s", path.c_str(),
-                         std::strerror(err));
-  }
-  return Status::success();
-}
-
 Status write_model_file(const std::string& path, const fb::ModelT& model) {
-  return write_file_atomically(path, serialize_model(model));
+  const std::vector<std::uint8_t> bytes = serialize_model(model);
+  return platform::write_file_atomically(path, bytes.data(), bytes.size());
 }
 
 }  // namespace t2mx::converter

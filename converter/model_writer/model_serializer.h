@@ -20,11 +20,9 @@ std::unique_ptr<fb::SchemaVersion> current_schema_version();
 // bytes with t2mx::model::Model::load_from_bytes for that.
 std::vector<std::uint8_t> serialize_model(const fb::ModelT& model);
 
-// Writes `bytes` to `path` through "<path>.tmp.<pid>" and rename(), so a reader never sees a
-// half-written file. Errors: kIoError naming the path.
-Status write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
-
-// serialize_model + write_file_atomically.
+// serialize_model, then platform::write_file_atomically (temporary + rename: a reader, or a
+// process that has the old file mapped, never sees a half-written one). Errors: kIoError
+// naming the path.
 Status write_model_file(const std::string& path, const fb::ModelT& model);
 
 }  // namespace t2mx::converter

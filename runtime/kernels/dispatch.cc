@@ -115,7 +115,7 @@ QuantizeRowsKernel quantize_rows_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::quantize_rows_avx2;
 #elif defined(__aarch64__)
-  return &arm::quantize_rows_neon;  // baseline NEON: every AArch64 CPU has it
+  if (cpu_features().neon) return &arm::quantize_rows_neon;   // baseline NEON
 #endif
   return &reference::quantize_rows;
 }
@@ -132,7 +132,7 @@ GeluKernel gelu_erf_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::gelu_erf_avx2;
 #elif defined(__aarch64__)
-  return &arm::gelu_erf_neon;
+  if (cpu_features().neon) return &arm::gelu_erf_neon;        // baseline NEON
 #endif
   return &gelu_erf_reference;
 }
@@ -141,7 +141,7 @@ AttentionStepKernel attention_step_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::attention_step_avx2;
 #elif defined(__aarch64__)
-  return &arm::attention_step_neon;
+  if (cpu_features().neon) return &arm::attention_step_neon;  // baseline NEON
 #endif
   return &reference::attention_step;
 }
@@ -150,7 +150,7 @@ SoftmaxKernel softmax_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::softmax_rows_avx2;
 #elif defined(__aarch64__)
-  return &arm::softmax_rows_neon;
+  if (cpu_features().neon) return &arm::softmax_rows_neon;    // baseline NEON
 #endif
   return &reference::softmax;
 }
@@ -159,7 +159,7 @@ LayerNormKernel layer_norm_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::layer_norm_avx2;
 #elif defined(__aarch64__)
-  return &arm::layer_norm_neon;
+  if (cpu_features().neon) return &arm::layer_norm_neon;      // baseline NEON
 #endif
   return &reference::layer_norm;
 }

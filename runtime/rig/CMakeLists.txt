@@ -6,7 +6,8 @@ add_library(t2mx_rig STATIC
   rig_driver.cc
   shaped_joints.cc
   skinning_kernels.cc)
-target_link_libraries(t2mx_rig PUBLIC t2mx_core t2mx_platform t2mx_motion t2mx_schema_t2mx_rig)
+target_link_libraries(t2mx_rig PUBLIC t2mx_core t2mx_platform t2mx_kernels t2mx_motion
+                                      t2mx_schema_t2mx_rig)
 t2mx_runtime_library(t2mx_rig)
 
 add_library(t2mx_rig_builder STATIC

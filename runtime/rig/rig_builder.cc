@@ -7,6 +7,7 @@
 #include <cstring>
 #include <memory>
 
+#include "platform/atomic_file.h"
 #include "runtime/rig/half.h"
 #include "runtime/rig/rig.h"
 #include "schemas/t2mx_rig_generated.h"
@@ -120,16 +121,8 @@ Status verify_rig_bytes(const std::vector<std::uint8_t>& bytes) {
 Status write_rig_file(const RigSource& source, const char* path) {
   const std::vector<std::uint8_t> bytes = build_rig_file(source);
   T2MX_RETURN_IF_ERROR(verify_rig_bytes(bytes));
-  std::FILE* file = std::fopen(path, "wb");
-  if (file == nullptr) {
-    return Status::error(StatusCode::kIoError, "cannot write '%s': %s", path, std::strerror(errno));
-  }
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed) {
-    return Status::error(StatusCode::kIoError, "cannot write '%s': %s", path, std::strerror(errno));
-  }
-  return Status::success();
+  // Never in place: a process that has the old rig mapped would die of SIGBUS.
+  return platform::write_file_atomically(path, bytes.data(), bytes.size());
 }
 
 }  // namespace t2mx::rig

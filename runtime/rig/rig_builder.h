@@ -55,8 +55,10 @@ struct RigSource {
 // Serialises `source` (unchecked) into a finished buffer with identifier "T2RG".
 std::vector<std::uint8_t> build_rig_file(const RigSource& source);
 
-// Builds, verifies with the runtime loader and writes `path`. Errors: the loader's Status for a
-// source that breaks an invariant (nothing is written then), kIoError naming the path.
+// Builds, verifies with the runtime loader and replaces `path` atomically (temporary + rename,
+// platform/atomic_file.h: a reader with the old rig mapped keeps it). Errors: the loader's
+// Status for a source that breaks an invariant (nothing is written then), kIoError naming the
+// path; on any error an existing `path` is left as it was.
 Status write_rig_file(const RigSource& source, const char* path);
 
 // Loads `bytes` (any alignment; copied to an aligned buffer) with Rig::from_bytes and returns

@@ -4,6 +4,7 @@
 // when a block's vertices are consecutive.
 #include "runtime/rig/skinning_kernels.h"
 
+#include "runtime/kernels/cpu_features.h"
 #include "runtime/rig/half.h"
 
 #if defined(__x86_64__)
@@ -264,15 +265,10 @@ bool corrective_path_available(CorrectivePath path) {
     case CorrectivePath::kPortable:
       return true;
 #if defined(__x86_64__)
-    case CorrectivePath::kAvx2F16c: {
-      static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                              __builtin_cpu_supports("f16c");
-      return has;
-    }
-    case CorrectivePath::kAvx512: {
-      static const bool has = __builtin_cpu_supports("avx512f");
-      return has;
-    }
+    case CorrectivePath::kAvx2F16c:
+      return kernels::cpu_features().f16c;  // AVX2 + FMA + F16C, under T2MX_FORCE_ISA's cap
+    case CorrectivePath::kAvx512:
+      return kernels::cpu_features().avx512f;
 #endif
     default:
       return false;

@@ -3,6 +3,7 @@
 add_executable(capi_model_test model_capi_test.c capi_fixture.cc)
 set_source_files_properties(model_capi_test.c PROPERTIES LANGUAGE C)
 set_target_properties(capi_model_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
-target_link_libraries(capi_model_test PRIVATE t2mx_runtime t2mx_model_writer)
+target_link_libraries(capi_model_test PRIVATE t2mx_runtime t2mx_model_writer t2mx_test_files)
 t2mx_warnings(capi_model_test)
 add_test(NAME capi_model_test COMMAND capi_model_test)
+set_tests_properties(capi_model_test PROPERTIES LABELS writes_files)

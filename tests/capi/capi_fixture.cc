@@ -8,12 +8,11 @@
 
 #include "converter/model_writer/example_model.h"
 #include "converter/model_writer/model_serializer.h"
+#include "tests/support/scratch_files.h"
 
 extern "C" int t2mx_test_write_fixtures(char* good, char* bad, size_t capacity) {
-  const char* tmp = std::getenv("TMPDIR");
-  const std::string dir = tmp && *tmp ? tmp : "/tmp";
-  const std::string stem = dir + "/t2mx_capi_" + std::to_string(::getpid());
-  const std::string good_path = stem + "_tiny.t2mx", bad_path = stem + "_bad.t2mx";
+  const std::string good_path = t2mx::test_support::scratch_path("tiny.t2mx");
+  const std::string bad_path = t2mx::test_support::scratch_path("bad.t2mx");
   auto model = t2mx::converter::make_example_model(t2mx::converter::example_config("tiny"), 9);
   if (!t2mx::converter::write_model_file(good_path, *model).is_ok()) return 1;
   std::FILE* f = std::fopen(bad_path.c_str(), "wb");

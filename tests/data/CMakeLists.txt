@@ -4,15 +4,16 @@ if(NOT TARGET t2mx_data)
   return()
 endif()
 add_library(t2mx_data_fixtures STATIC data_fixtures.cc)
-target_link_libraries(t2mx_data_fixtures PUBLIC t2mx_data t2mx_motion_fixtures t2mx_export)
+target_link_libraries(t2mx_data_fixtures PUBLIC t2mx_data t2mx_motion_fixtures t2mx_export
+                                                t2mx_test_files)
 t2mx_warnings(t2mx_data_fixtures)
 
-t2mx_add_test(data_test
+t2mx_add_test(data_test WRITES_FILES
   SOURCES readers_test.cc preprocess_test.cc packed_test.cc numpy_fixtures_test.cc
   LIBS t2mx_data_fixtures t2mx_data t2mx_export_rig t2mx_export_test_support
   HOST_ONLY)
 
-t2mx_add_test(data_cli_test
+t2mx_add_test(data_cli_test WRITES_FILES
   SOURCES cli_test.cc
   LIBS t2mx_data_fixtures t2mx_data
   HOST_ONLY TORCH)

@@ -16,6 +16,7 @@
 #include "runtime/motion/humanml3d.h"
 #include "runtime/motion/rotation.h"
 #include "tests/motion/motion_fixtures.h"
+#include "tests/support/scratch_files.h"
 #include "training/data/readers/mixamo_joint_map.h"
 
 namespace t2mx::data::testing {
@@ -23,11 +24,7 @@ namespace fs = std::filesystem;
 
 ScratchFolder::ScratchFolder() {
   static int counter = 0;
-  const fs::path base = fs::temp_directory_path() / ("t2mx_data_test_" + std::to_string(getpid()) +
-                                                     "_" + std::to_string(counter++));
-  fs::remove_all(base);
-  fs::create_directories(base);
-  path_ = base.string();
+  path_ = test_support::scratch_folder("scratch_" + std::to_string(counter++));
 }
 
 ScratchFolder::~ScratchFolder() {

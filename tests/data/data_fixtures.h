@@ -14,7 +14,8 @@
 
 namespace t2mx::data::testing {
 
-// A fresh empty folder under the system temp folder, removed by the destructor.
+// A fresh empty folder in the test's scratch folder (tests/support/scratch_files.h), removed by
+// the destructor.
 class ScratchFolder {
  public:
   ScratchFolder();

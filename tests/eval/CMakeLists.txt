@@ -3,7 +3,7 @@ t2mx_add_test(eval_core_test HOST_ONLY
   SOURCES metrics_test.cc token_sampler_test.cc token_sequence_test.cc label_accuracy_test.cc
   LIBS t2mx_eval_core)
 
-t2mx_add_test(eval_test HOST_ONLY TORCH
+t2mx_add_test(eval_test HOST_ONLY TORCH WRITES_FILES
   SOURCES label_classifier_test.cc generate_test.cc
   LIBS t2mx_eval t2mx_synth)
 if(TARGET eval_test)

@@ -8,19 +8,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/scratch_files.h"
 #include "training/data/synth/synth_dataset_writer.h"
 
 namespace t2mx::eval {
 namespace {
 
-std::string temp_path(const char* name) {
-  return std::string(::testing::TempDir()) + "t2mx_eval_" + name;
-}
-
 class LabelClassifierTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    path_ = new std::string(temp_path("synth.t2mxdata"));
+    path_ = new std::string(test_support::scratch_path("synth.t2mxdata"));
     synth::SynthOptions options;
     options.seed = 5;
     options.subsets = {synth::SynthSubset::kBodyHandHighQuality,
@@ -69,7 +66,7 @@ TEST_F(LabelClassifierTest, SavedClassifierPredictsTheSame) {
   options.steps = 20;
   auto trained = LabelClassifier::train(dataset.value(), options);
   ASSERT_TRUE(trained.ok());
-  const std::string checkpoint = temp_path("classifier.ckpt");
+  const std::string checkpoint = test_support::scratch_path("classifier.ckpt");
   ASSERT_TRUE(trained.value().save(checkpoint).is_ok());
   auto loaded = LabelClassifier::load(checkpoint);
   ASSERT_TRUE(loaded.ok()) << loaded.status().message();
@@ -85,7 +82,7 @@ TEST_F(LabelClassifierTest, SavedClassifierPredictsTheSame) {
 }
 
 TEST_F(LabelClassifierTest, MissingCheckpointIsAnError) {
-  EXPECT_FALSE(LabelClassifier::load(temp_path("absent.ckpt")).ok());
+  EXPECT_FALSE(LabelClassifier::load(test_support::scratch_path("absent.ckpt")).ok());
 }
 
 }  // namespace

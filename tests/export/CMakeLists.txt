@@ -1,17 +1,18 @@
 # tests/export: file formats (zip, npy/npz, BVH, glTF binary, SMPL-X motion files).
 add_library(t2mx_export_test_support STATIC fixtures.cc gltf_validator.cc host_programs.cc)
-target_link_libraries(t2mx_export_test_support PUBLIC t2mx_export t2mx_motion GTest::gtest)
+target_link_libraries(t2mx_export_test_support PUBLIC t2mx_export t2mx_motion t2mx_test_files
+                                                      GTest::gtest)
 t2mx_warnings(t2mx_export_test_support)
 target_compile_definitions(t2mx_export_test_support PRIVATE
   T2MX_EXPORT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-t2mx_add_test(export_test
+t2mx_add_test(export_test WRITES_FILES
   SOURCES bvh_test.cc gltf_test.cc npz_test.cc smplx_motion_files_test.cc zip_archive_test.cc
   LIBS t2mx_export t2mx_motion t2mx_export_test_support ZLIB::ZLIB)
 
 # The rig adapters and `t2mx export`, run in-process (also under QEMU).
 if(TARGET t2mx_export_command)
-  t2mx_add_test(export_rig_test
+  t2mx_add_test(export_rig_test WRITES_FILES
     SOURCES motion_export_test.cc test_rig.cc
     LIBS t2mx_export_command t2mx_export_rig t2mx_rig_builder t2mx_export_test_support)
 endif()

@@ -12,6 +12,7 @@
 #include "runtime/motion/skeleton.h"
 #include "tests/export/fixtures.h"
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -21,7 +22,7 @@ TEST(Bvh, WrittenFileReadsBackWithTheSameHierarchyChannelsAndValues) {
   ExportAnimation animation = testing::random_animation(skeleton, 4);
   auto made = make_bvh_motion(skeleton, animation);
   ASSERT_TRUE(made.ok()) << made.status().message();
-  std::string path = testing::temp_path("motion.bvh");
+  std::string path = test_support::scratch_path("motion.bvh");
   ASSERT_TRUE(write_bvh_file(path.c_str(), *made).is_ok());
   auto back = read_bvh_file(path.c_str());
   ASSERT_TRUE(back.ok()) << back.status().message();

@@ -14,6 +14,7 @@
 #include "tests/export/fixtures.h"
 #include "tests/export/gltf_validator.h"
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -29,7 +30,7 @@ TEST(Gltf, SkinnedAnimatedMeshWithMorphTargetsPassesTheValidatorAndReadsBackEqua
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   ExportAnimation animation = testing::random_animation(skeleton, frames);
   ExportMesh mesh = testing::bone_triangle_mesh(skeleton, targets, frames);
-  std::string path = testing::temp_path("avatar.glb");
+  std::string path = test_support::scratch_path("avatar.glb");
   Status written = write_glb_file(path.c_str(), skeleton, animation, &mesh);
   ASSERT_TRUE(written.is_ok()) << written.message();
 
@@ -112,7 +113,7 @@ TEST(Gltf, SkeletonOnlyAnimationPassesTheValidator) {
   if (!testing::validator_available(&why)) GTEST_SKIP() << why;
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
   ExportAnimation animation = testing::random_animation(skeleton, 1);
-  std::string path = testing::temp_path("skeleton.glb");
+  std::string path = test_support::scratch_path("skeleton.glb");
   ASSERT_TRUE(write_glb_file(path.c_str(), skeleton, animation, nullptr).is_ok());
   testing::ValidatorReport report = testing::validate_glb(path);
   ASSERT_EQ(report.exit_code, 0) << report.raw;

@@ -1,5 +1,6 @@
 // popen-based runner behind host_programs.h.
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -22,15 +23,8 @@ CommandResult run_host_command(const std::string& command) {
   return result;
 }
 
-std::string temp_path(const std::string& name) {
-  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string test = info != nullptr ? std::string(info->test_suite_name()) + "_" + info->name()
-                                     : std::string("none");
-  return ::testing::TempDir() + "t2mx_export_" + test + "_" + name;
-}
-
 CommandResult run_debian_python(const std::string& script) {
-  std::string path = temp_path("script.py");
+  std::string path = test_support::scratch_path("script.py");
   {
     std::ofstream out(path);
     out << script;

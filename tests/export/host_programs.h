@@ -16,14 +16,11 @@ struct CommandResult {
 // Runs `command` through /bin/sh; captures its output.
 CommandResult run_host_command(const std::string& command);
 
-// Writes `script` to a file in the test's temp folder and runs it with Debian's
-// /usr/bin/python3 (which has numpy; the python3 first on PATH may not).
+// Writes `script` to a file in the test's scratch folder (tests/support/scratch_files.h) and
+// runs it with Debian's /usr/bin/python3 (which has numpy; the python3 first on PATH may not).
 CommandResult run_debian_python(const std::string& script);
 
 // True when /usr/bin/python3 can import numpy.
 bool debian_numpy_available();
-
-// A fresh path in the temp folder for this test: <tmp>/t2mx_export_<test>_<name>.
-std::string temp_path(const std::string& name);
 
 }  // namespace t2mx::exporter::testing

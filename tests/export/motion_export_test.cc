@@ -20,6 +20,7 @@
 #include "tests/export/gltf_validator.h"
 #include "tests/export/host_programs.h"
 #include "tests/export/test_rig.h"
+#include "tests/support/scratch_files.h"
 #include "tools/t2mx/export_command.h"
 
 namespace t2mx::exporter {
@@ -29,7 +30,7 @@ using motion::SmplxSequence;
 
 struct RigFixture {
   ExportSkeleton skeleton = testing::smplx_like_skeleton();
-  std::string path = testing::temp_path("rig.t2mxrig");
+  std::string path = test_support::scratch_path("rig.t2mxrig");
 };
 
 SmplxSequence small_sequence(int frames) {
@@ -132,7 +133,7 @@ TEST(MotionExport, EveryFormatIsWrittenAndReadsBack) {
   ASSERT_TRUE(rig.ok());
   SmplxSequence s = small_sequence(3);
 
-  std::string bvh = testing::temp_path("m.bvh");
+  std::string bvh = test_support::scratch_path("m.bvh");
   ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kBvh, bvh).is_ok());
   auto b = read_bvh_file(bvh.c_str());
   ASSERT_TRUE(b.ok()) << b.status().message();
@@ -166,7 +167,8 @@ TEST(MotionExport, EveryFormatIsWrittenAndReadsBack) {
   }
 
   for (ExportFormat format : {ExportFormat::kAmass, ExportFormat::kT2mx, ExportFormat::kMotionX}) {
-    std::string path = testing::temp_path(format == ExportFormat::kMotionX ? "m.npy" : "m.npz");
+    std::string path =
+        test_support::scratch_path(format == ExportFormat::kMotionX ? "m.npy" : "m.npz");
     ASSERT_TRUE(export_motion(s, &*rig, format, path).is_ok());
     auto back = read_smplx_motion_file(path.c_str(), pelvis);
     ASSERT_TRUE(back.ok()) << back.status().message();
@@ -178,7 +180,7 @@ TEST(MotionExport, EveryFormatIsWrittenAndReadsBack) {
 
   std::string why;
   if (!testing::validator_available(&why)) GTEST_SKIP() << why;
-  std::string glb = testing::temp_path("m.glb");
+  std::string glb = test_support::scratch_path("m.glb");
   ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kGlb, glb).is_ok());
   testing::ValidatorReport report = testing::validate_glb(glb);
   ASSERT_EQ(report.exit_code, 0) << report.raw;
@@ -199,18 +201,18 @@ TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
   float pelvis[3];
   pelvis_rest_from_rig(*rig, s.betas, pelvis);
   const float zero[3] = {0, 0, 0};
-  std::string ours = testing::temp_path("in_ours.npz");
-  std::string amass = testing::temp_path("in_amass.npz");
-  std::string motionx = testing::temp_path("in_motionx.npy");
+  std::string ours = test_support::scratch_path("in_ours.npz");
+  std::string amass = test_support::scratch_path("in_amass.npz");
+  std::string motionx = test_support::scratch_path("in_motionx.npy");
   ASSERT_TRUE(write_smplx_motion_file(ours.c_str(), s, SmplxFileLayout::kT2mx, zero).is_ok());
   ASSERT_TRUE(write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, pelvis).is_ok());
   ASSERT_TRUE(write_smplx_motion_file(motionx.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
-  std::string bvh = testing::temp_path("in.bvh");
+  std::string bvh = test_support::scratch_path("in.bvh");
   ASSERT_TRUE(export_motion(s, &*rig, ExportFormat::kBvh, bvh).is_ok());
   for (const std::string& input : {ours, amass, motionx, bvh}) {
     for (const char* ext : {".bvh", ".glb", ".npz", ".npy"}) {
       SCOPED_TRACE(input + " -> " + ext);
-      std::string output = testing::temp_path(std::string("out") + ext);
+      std::string output = test_support::scratch_path(std::string("out") + ext);
       std::remove(output.c_str());
       CommandRun run = run_export_command({input, "-o", output, "--rig", fx.path});
       EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -221,7 +223,7 @@ TEST(ExportCommand, ConvertsEachInputLayoutToEachFormat) {
     }
   }
   // The AMASS output of an AMASS input keeps the motion (Z up -> Y up -> Z up about the pelvis).
-  std::string out = testing::temp_path("roundtrip.npz");
+  std::string out = test_support::scratch_path("roundtrip.npz");
   ASSERT_EQ(
       run_export_command({amass, "-o", out, "--rig", fx.path, "--gender", "female"}).exit_code, 0);
   auto back = read_smplx_motion_file(out.c_str(), pelvis);
@@ -243,10 +245,10 @@ TEST(ExportCommand, A60FpsAmassFileIsResampledTo30FpsForBvhUnlessFpsSaysOtherwis
   s.fps = 60.0f;
   float pelvis[3];
   pelvis_rest_from_rig(*rig, s.betas, pelvis);
-  std::string amass = testing::temp_path("in_amass60.npz");
+  std::string amass = test_support::scratch_path("in_amass60.npz");
   ASSERT_TRUE(write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, pelvis).is_ok());
 
-  std::string bvh = testing::temp_path("amass60.bvh");
+  std::string bvh = test_support::scratch_path("amass60.bvh");
   CommandRun run = run_export_command({amass, "-o", bvh, "--rig", fx.path});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("7 frames at 60 fps (AMASS)"), std::string::npos) << run.out;
@@ -285,7 +287,7 @@ TEST(ExportCommand, A60FpsAmassFileIsResampledTo30FpsForBvhUnlessFpsSaysOtherwis
   EXPECT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "-1"}).exit_code, 2);
   EXPECT_EQ(run_export_command({amass, "-o", bvh, "--rig", fx.path, "--fps", "x"}).exit_code, 2);
   // The npz output keeps the source's rate by default.
-  std::string npz = testing::temp_path("amass60_out.npz");
+  std::string npz = test_support::scratch_path("amass60_out.npz");
   ASSERT_EQ(run_export_command({amass, "-o", npz, "--rig", fx.path}).exit_code, 0);
   auto same = read_smplx_motion_file(npz.c_str(), pelvis);
   ASSERT_TRUE(same.ok());
@@ -303,14 +305,14 @@ TEST(ExportCommand, RigSearchIsEnvThenBesideTheExecutableThenTheSourceTree) {
   const std::string source = "/assets/standin.t2mxrig";
   EXPECT_EQ(candidates[1].substr(candidates[1].size() - source.size()), source);
   // $T2MX_RIG wins, and a missing one is reported by its path.
-  const std::string missing = testing::temp_path("no_such.t2mxrig");
+  const std::string missing = test_support::scratch_path("no_such.t2mxrig");
   ::setenv("T2MX_RIG", missing.c_str(), 1);
   EXPECT_EQ(tools::default_rig_path(), missing);
   SmplxSequence s = small_sequence(2);
-  std::string motion = testing::temp_path("env_rig_in.npy");
+  std::string motion = test_support::scratch_path("env_rig_in.npy");
   const float zero[3] = {0, 0, 0};
   ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
-  CommandRun run = run_export_command({motion, "-o", testing::temp_path("env_rig.bvh")});
+  CommandRun run = run_export_command({motion, "-o", test_support::scratch_path("env_rig.bvh")});
   ::unsetenv("T2MX_RIG");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find(missing), std::string::npos) << run.err;
@@ -325,10 +327,10 @@ TEST(ExportCommand, TheStandInRigIsTheDefaultAndGivesAValidGlb) {
   std::string why;
   if (!testing::validator_available(&why)) GTEST_SKIP() << why;
   SmplxSequence s = small_sequence(3);
-  std::string motion = testing::temp_path("standin_in.npy");
+  std::string motion = test_support::scratch_path("standin_in.npy");
   const float zero[3] = {0, 0, 0};
   ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
-  std::string glb = testing::temp_path("standin.glb");
+  std::string glb = test_support::scratch_path("standin.glb");
   CommandRun run = run_export_command({motion, "-o", glb});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   testing::ValidatorReport report = testing::validate_glb(glb);
@@ -348,20 +350,20 @@ TEST(ExportCommand, TheStandInRigIsTheDefaultAndGivesAValidGlb) {
 TEST(ExportCommand, BadInputsExitOneAndUsageErrorsExitTwo) {
   RigFixture fx;
   ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
-  std::string garbage = testing::temp_path("garbage.npz");
+  std::string garbage = test_support::scratch_path("garbage.npz");
   ASSERT_TRUE(write_binary_file(garbage.c_str(), std::vector<std::uint8_t>(100, 'x')).is_ok());
-  std::string out = testing::temp_path("out.glb");
+  std::string out = test_support::scratch_path("out.glb");
 
   CommandRun bad = run_export_command({garbage, "-o", out, "--rig", fx.path});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("end-of-central-directory"), std::string::npos) << bad.err;
 
   CommandRun missing =
-      run_export_command({testing::temp_path("nothing.npz"), "-o", out, "--rig", fx.path});
+      run_export_command({test_support::scratch_path("nothing.npz"), "-o", out, "--rig", fx.path});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("cannot open"), std::string::npos) << missing.err;
 
-  std::string wrong_shape = testing::temp_path("wrong.npy");
+  std::string wrong_shape = test_support::scratch_path("wrong.npy");
   ASSERT_TRUE(
       write_npy_file(wrong_shape.c_str(), make_float32_array({2, 7}, std::vector<float>(14, 0.0f)))
           .is_ok());
@@ -373,7 +375,8 @@ TEST(ExportCommand, BadInputsExitOneAndUsageErrorsExitTwo) {
   EXPECT_EQ(bad_rig.exit_code, 1);
   EXPECT_NE(bad_rig.err.find("rig:"), std::string::npos) << bad_rig.err;
 
-  EXPECT_EQ(run_export_command({garbage, "-o", testing::temp_path("out.fbx")}).exit_code, 2);
+  EXPECT_EQ(run_export_command({garbage, "-o", test_support::scratch_path("out.fbx")}).exit_code,
+            2);
   EXPECT_EQ(run_export_command({garbage}).exit_code, 2);
   EXPECT_EQ(run_export_command({}).exit_code, 2);
   EXPECT_EQ(run_export_command({garbage, "-o"}).exit_code, 2);

@@ -12,6 +12,7 @@
 #include "runtime/export/npy.h"
 #include "runtime/export/npz.h"
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -340,11 +341,11 @@ TEST(Npz, NumpyReadsOurFilesAndWeReadNumpysFiles) {
   ours.set("f32", make_float32_array({2, 3}, {0.5f, -1, 2, 3.25f, 4, 5}));
   ours.set("i64", make_int64_array({3}, {-7, 0, 1LL << 40}));
   ours.set("gender", make_string_scalar("female"));
-  std::string stored = testing::temp_path("ours_stored.npz");
-  std::string deflated = testing::temp_path("ours_deflated.npz");
+  std::string stored = test_support::scratch_path("ours_stored.npz");
+  std::string deflated = test_support::scratch_path("ours_deflated.npz");
   ASSERT_TRUE(write_npz_file(stored.c_str(), ours, NpzCompression::kStored).is_ok());
   ASSERT_TRUE(write_npz_file(deflated.c_str(), ours, NpzCompression::kDeflate).is_ok());
-  std::string from_numpy = testing::temp_path("numpy");
+  std::string from_numpy = test_support::scratch_path("numpy");
   std::string script = R"(
 import numpy as np, sys
 for path in [')" + stored +

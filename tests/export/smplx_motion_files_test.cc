@@ -10,6 +10,7 @@
 #include "runtime/export/smplx_motion_files.h"
 #include "runtime/motion/rotation.h"
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -79,7 +80,7 @@ void expect_frames_near(const SmplxSequence& a, const SmplxSequence& b, float to
 TEST(SmplxMotionFiles, EveryLayoutRoundTripsThroughItsFile) {
   SmplxSequence s = patterned_sequence(3);
   {
-    std::string path = testing::temp_path("ours.npz");
+    std::string path = test_support::scratch_path("ours.npz");
     ASSERT_TRUE(write_smplx_motion_file(path.c_str(), s, SmplxFileLayout::kT2mx, kPelvis).is_ok());
     SmplxFileLayout layout;
     auto back = read_smplx_motion_file(path.c_str(), kPelvis, &layout);
@@ -91,7 +92,7 @@ TEST(SmplxMotionFiles, EveryLayoutRoundTripsThroughItsFile) {
     expect_frames_near(*back, s, 1e-7f, true);
   }
   {
-    std::string path = testing::temp_path("amass.npz");
+    std::string path = test_support::scratch_path("amass.npz");
     ASSERT_TRUE(write_smplx_motion_file(path.c_str(), s, SmplxFileLayout::kAmass, kPelvis, "female")
                     .is_ok());
     SmplxFileLayout layout;
@@ -103,7 +104,7 @@ TEST(SmplxMotionFiles, EveryLayoutRoundTripsThroughItsFile) {
     expect_frames_near(*back, s, 2e-6f, true);  // Z up and back
   }
   {
-    std::string path = testing::temp_path("motionx.npy");
+    std::string path = test_support::scratch_path("motionx.npy");
     ASSERT_TRUE(
         write_smplx_motion_file(path.c_str(), s, SmplxFileLayout::kMotionX, kPelvis).is_ok());
     SmplxFileLayout layout;
@@ -133,9 +134,9 @@ TEST(SmplxMotionFiles, AmassExportIsZUpAboutTheRestPelvis) {
 TEST(SmplxMotionFiles, NumpyLoadsAmassAndMotionXWithTheRightKeysShapesAndValues) {
   if (!testing::debian_numpy_available()) GTEST_SKIP() << "/usr/bin/python3 has no numpy";
   SmplxSequence s = patterned_sequence(4);
-  std::string ours = testing::temp_path("ours.npz");
-  std::string amass = testing::temp_path("amass.npz");
-  std::string motionx = testing::temp_path("motionx.npy");
+  std::string ours = test_support::scratch_path("ours.npz");
+  std::string amass = test_support::scratch_path("amass.npz");
+  std::string motionx = test_support::scratch_path("motionx.npy");
   ASSERT_TRUE(write_smplx_motion_file(ours.c_str(), s, SmplxFileLayout::kT2mx, kPelvis).is_ok());
   ASSERT_TRUE(
       write_smplx_motion_file(amass.c_str(), s, SmplxFileLayout::kAmass, kPelvis, "male").is_ok());
@@ -209,7 +210,7 @@ print('ok')
 
 TEST(SmplxMotionFiles, NumpyMadeAmassAndMotionXFilesAreReadAndTurnedYUp) {
   if (!testing::debian_numpy_available()) GTEST_SKIP() << "/usr/bin/python3 has no numpy";
-  std::string base = testing::temp_path("np");
+  std::string base = test_support::scratch_path("np");
   std::string script = R"(
 import numpy as np
 base = ')" + base + R"('

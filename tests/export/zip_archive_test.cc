@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tests/export/host_programs.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
@@ -378,7 +379,7 @@ TEST(ZipArchive, CorruptArchivesAreRefusedNamingTheMemberOrOffset) {
 
 TEST(ZipArchive, ReadsWhatPythonsZipfileWrites) {
   if (::access("/usr/bin/python3", X_OK) != 0) GTEST_SKIP() << "no /usr/bin/python3";
-  const std::string path = testing::temp_path("python.zip");
+  const std::string path = test_support::scratch_path("python.zip");
   const std::string script = R"(
 import zipfile
 with zipfile.ZipFile(')" + path +

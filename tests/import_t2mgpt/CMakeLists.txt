@@ -3,7 +3,7 @@
 if(NOT TARGET t2mx_import_t2mgpt)
   return()
 endif()
-t2mx_add_test(import_t2mgpt_test
+t2mx_add_test(import_t2mgpt_test WRITES_FILES
   SOURCES import_t2mgpt_test.cc train_executable.cc
   LIBS t2mx_import_t2mgpt
   HOST_ONLY TORCH)

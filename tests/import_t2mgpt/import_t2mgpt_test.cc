@@ -17,6 +17,7 @@
 #include "runtime/export/npy.h"
 #include "runtime/export/npz.h"
 #include "tests/import_t2mgpt/train_executable.h"
+#include "tests/support/scratch_files.h"
 #include "training/import_t2mgpt/t2mgpt_import.h"
 #include "training/import_t2mgpt/torch_pickle.h"
 #include "training/train/checkpoint.h"
@@ -29,9 +30,7 @@ class PythonFixtures : public ::testing::Environment {
  public:
   static std::string dir;
   void SetUp() override {
-    char pattern[] = "/tmp/t2mgpt_import_XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir = pattern;
+    dir = test_support::scratch_folder("t2mgpt_fixtures");
     const char* source = std::getenv("T2MX_SOURCE_DIR");
     ASSERT_NE(source, nullptr) << "T2MX_SOURCE_DIR not set";
     const std::string command = std::string("/usr/bin/python3 ") + source +
@@ -39,10 +38,6 @@ class PythonFixtures : public ::testing::Environment {
                                 dir + "/python.log 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0)
         << "python3-torch fixture script failed (see " << dir << "/python.log)";
-  }
-  void TearDown() override {
-    const std::string command = "rm -rf " + dir;
-    EXPECT_EQ(std::system(command.c_str()), 0);
   }
 };
 std::string PythonFixtures::dir;

@@ -1,8 +1,10 @@
 # Kernel tests: reference kernels against hand-computed values, every fast backend against
-# the reference (host and qemu-aarch64), operator errors, the thread pool; and the kernel
-# benchmark (host only).
-t2mx_add_test(kernels_test
+# the reference (host and qemu-aarch64), operator errors, the T2MX_FORCE_ISA cap; and the
+# kernel benchmark (host only). ISA_VARIANTS: run again at each lower SIMD level
+# (tests/CMakeLists.txt).
+t2mx_add_test(kernels_test ISA_VARIANTS
   SOURCES reference_kernels_test.cc int8_parity_test.cc int8_operator_errors_test.cc
+          cpu_features_test.cc
   LIBS t2mx_kernels t2mx_platform)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -16,6 +18,6 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
 endif()
 
 # Kept apart: it links the allocation counter (which interposes malloc) into its own binary.
-t2mx_add_test(kernels_no_allocation_test
+t2mx_add_test(kernels_no_allocation_test ISA_VARIANTS
   SOURCES no_heap_allocation_test.cc
   LIBS t2mx_kernels t2mx_platform t2mx_test_support)

@@ -7,6 +7,7 @@
 
 #include "tests/export/host_programs.h"
 #include "tests/model/model_test_support.h"
+#include "tests/support/scratch_files.h"
 #include "tools/t2mx/model_report.h"
 
 namespace t2mx::tools {
@@ -39,7 +40,7 @@ Captured inspect(const std::string& path, ReportFormat format) {
 }
 
 std::string write_tiny(const char* name) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = test_support::scratch_path(name);
   EXPECT_TRUE(converter::write_model_file(path, *model::testing::tiny_model(4)).is_ok());
   return path;
 }
@@ -92,7 +93,7 @@ TEST(InspectReport, JsonHasTheSameFactsForPrograms) {
   EXPECT_EQ(depth, 0);
   // A real JSON parser reads it, and the totals add up: every tensor row, the per-module and
   // the per-dtype totals each sum to the total.
-  const std::string json_path = ::testing::TempDir() + "inspect_report.json";
+  const std::string json_path = test_support::scratch_path("inspect_report.json");
   std::FILE* f = std::fopen(json_path.c_str(), "wb");
   ASSERT_NE(f, nullptr);
   std::fputs(c.out.c_str(), f);
@@ -121,7 +122,7 @@ TEST(InspectReport, JsonHasTheSameFactsForPrograms) {
 }
 
 TEST(InspectReport, BadFileGivesOneErrorLineAndStatusOne) {
-  const std::string path = ::testing::TempDir() + "inspect_bad.t2mx";
+  const std::string path = test_support::scratch_path("inspect_bad.t2mx");
   std::FILE* f = std::fopen(path.c_str(), "wb");
   ASSERT_NE(f, nullptr);
   std::fputs("this is not a model file at all", f);

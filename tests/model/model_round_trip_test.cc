@@ -1,7 +1,9 @@
 // Writer -> loader round trip: every field the writer puts in comes back through the loader
 // (checked by re-serializing what the loader reads, and by reading values through the views).
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <filesystem>
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "runtime/model/tensor_view.h"
 #include "runtime/model/tensor_walk.h"
 #include "tests/model/model_test_support.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::model {
 namespace {
@@ -135,13 +138,17 @@ TEST(ModelRoundTrip, ExampleIsDeterministicInItsSeed) {
 }
 
 TEST(ModelRoundTrip, LoadMapsAFileWrittenAtomically) {
-  const std::string path = ::testing::TempDir() + "round_trip.t2mx";
+  const std::string folder = test_support::scratch_folder("out");
+  const std::string path = folder + "/round_trip.t2mx";
   auto written = testing::tiny_model(2);
   ASSERT_TRUE(converter::write_model_file(path, *written).is_ok());
   // No temporary left behind.
-  std::FILE* temp = std::fopen((path + ".tmp." + std::to_string(::getpid())).c_str(), "rb");
-  EXPECT_EQ(temp, nullptr);
-  if (temp) std::fclose(temp);
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    EXPECT_EQ(entry.path().filename(), "round_trip.t2mx");
+    ++entries;
+  }
+  EXPECT_EQ(entries, 1);
   auto model = Model::load(path.c_str());
   ASSERT_TRUE(model.ok()) << model.status().message();
   EXPECT_TRUE(model->owns_bytes());

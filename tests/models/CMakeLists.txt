@@ -1,7 +1,7 @@
 # tests/models: the LibTorch models and losses (tiny sizes, seconds), and the torch-free config.
 t2mx_add_test(models_config_test SOURCES model_config_test.cc LIBS t2mx_model_config HOST_ONLY)
 
-t2mx_add_test(models_test
+t2mx_add_test(models_test WRITES_FILES
   SOURCES vq_vae_test.cc gpt_test.cc consistency_test.cc text_encoder_test.cc
           parameter_names_test.cc
   LIBS t2mx_models

@@ -10,6 +10,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include "tests/support/scratch_files.h"
 #include "training/models/text_encoder.h"
 
 namespace t2mx::models {
@@ -107,14 +108,10 @@ void save_as_torchscript(ClipTextEncoder& source, const std::string& prefix,
   root.save(path);
 }
 
-std::string temp_path(const char* name) {
-  return std::string(::testing::TempDir()) + name + std::to_string(::getpid()) + ".pt";
-}
-
 TEST(ClipTextEncoder, LoadsWeightsByClipNamesFromTorchScript) {
   torch::manual_seed(1);
   ClipTextEncoder source(tiny_text());
-  const std::string path = temp_path("clip_text_");
+  const std::string path = test_support::scratch_path("clip_text.pt");
   save_as_torchscript(source, "text.", path);
   torch::manual_seed(2);
   ClipTextEncoder target(tiny_text());
@@ -130,7 +127,7 @@ TEST(ClipTextEncoder, TorchScriptWithOtherShapesIsRejectedNamingTheParameter) {
   TextEncoderConfig wider = tiny_text();
   wider.output_dim = 7;
   ClipTextEncoder source(wider);
-  const std::string path = temp_path("clip_wide_");
+  const std::string path = test_support::scratch_path("clip_wide.pt");
   save_as_torchscript(source, "", path);
   ClipTextEncoder target(tiny_text());
   const torch::Tensor before = target->text_projection.clone();

@@ -1,4 +1,5 @@
 #include "platform/file_mapping.h"
+#include "tests/support/scratch_files.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,14 +13,8 @@
 namespace t2mx::platform {
 namespace {
 
-std::string temp_path(const char* name) {
-  const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/t2mx_" + std::to_string(::getpid()) + "_" +
-         name;
-}
-
 TEST(MappedFile, MapsWholeFileAtPageAlignedBase) {
-  std::string path = temp_path("map.bin");
+  std::string path = test_support::scratch_path("map.bin");
   FILE* f = std::fopen(path.c_str(), "wb");
   ASSERT_NE(f, nullptr);
   const char text[] = "t2mx mapped bytes";
@@ -46,7 +41,7 @@ TEST(MappedFile, MissingFileIsNotFoundAndNamesThePath) {
 }
 
 TEST(MappedFile, EmptyFileAndDirectoryAreInvalid) {
-  std::string path = temp_path("empty.bin");
+  std::string path = test_support::scratch_path("empty.bin");
   std::fclose(std::fopen(path.c_str(), "wb"));
   EXPECT_EQ(MappedFile::open(path.c_str()).status().code(), StatusCode::kInvalidFile);
   std::remove(path.c_str());

@@ -10,6 +10,7 @@
 #include "runtime/export/npz.h"
 #include "runtime/rig/rig.h"
 #include "tests/rig/random_rig.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::rig {
 namespace {
@@ -57,8 +58,8 @@ exporter::NpzArchive small_smplx_archive() {
 }
 
 TEST(ConvertCommand, RigConvertsAnSmplxArchiveTheRuntimeLoads) {
-  const std::string npz = ::testing::TempDir() + "/convert_cli_test.npz";
-  const std::string rig = ::testing::TempDir() + "/convert_cli_test.t2mxrig";
+  const std::string npz = test_support::scratch_path("convert_cli_test.npz");
+  const std::string rig = test_support::scratch_path("convert_cli_test.t2mxrig");
   ASSERT_TRUE(exporter::write_npz_file(npz.c_str(), small_smplx_archive(),
                                        exporter::NpzCompression::kDeflate)
                   .is_ok());
@@ -76,11 +77,11 @@ TEST(ConvertCommand, RigConvertsAnSmplxArchiveTheRuntimeLoads) {
 TEST(ConvertCommand, RigNamesTheKeyOfACorruptArchive) {
   exporter::NpzArchive archive = small_smplx_archive();
   archive.set("weights", exporter::make_float32_array({60, 54}, std::vector<float>(60 * 54)));
-  const std::string npz = ::testing::TempDir() + "/convert_cli_test_bad.npz";
+  const std::string npz = test_support::scratch_path("convert_cli_test_bad.npz");
   ASSERT_TRUE(
       exporter::write_npz_file(npz.c_str(), archive, exporter::NpzCompression::kStored).is_ok());
   const CommandRun run =
-      run_converter("rig " + npz + " -o " + ::testing::TempDir() + "/bad.t2mxrig");
+      run_converter("rig " + npz + " -o " + test_support::scratch_path("bad.t2mxrig"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("key 'weights' has shape (60, 54)"), std::string::npos) << run.output;
   EXPECT_EQ(run_converter("rig").exit_code, 2);
@@ -89,7 +90,7 @@ TEST(ConvertCommand, RigNamesTheKeyOfACorruptArchive) {
 }
 
 TEST(ConvertCommand, StandinRigWritesTheShippedRig) {
-  const std::string rig = ::testing::TempDir() + "/convert_cli_standin.t2mxrig";
+  const std::string rig = test_support::scratch_path("convert_cli_standin.t2mxrig");
   const CommandRun run = run_converter("standin-rig -o " + rig);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   Result<Rig> loaded = Rig::open(rig.c_str());

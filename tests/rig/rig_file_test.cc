@@ -13,6 +13,7 @@
 #include "runtime/rig/rig_builder.h"
 #include "schemas/t2mx_rig_generated.h"
 #include "tests/rig/random_rig.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::rig {
 namespace {
@@ -51,7 +52,7 @@ TEST(RigFile, ValidFileLoadsWithItsContents) {
 }
 
 TEST(RigFile, WrittenFileOpensThroughTheFileMapping) {
-  const std::string path = ::testing::TempDir() + "/rig_file_test.t2mxrig";
+  const std::string path = test_support::scratch_path("rig_file_test.t2mxrig");
   ASSERT_TRUE(write_rig_file(small_source(true), path.c_str()).is_ok());
   Result<Rig> rig = Rig::open(path.c_str());
   ASSERT_TRUE(rig.ok()) << rig.status().message();
@@ -217,7 +218,7 @@ TEST(RigFile, MisalignedArraysAreRejected) {
 TEST(RigFile, WriterRefusesToWriteAnInvalidRig) {
   RigSource source = small_source();
   source.skin_weights.values[3] = 2.0f;
-  const std::string path = ::testing::TempDir() + "/rig_file_test_invalid.t2mxrig";
+  const std::string path = test_support::scratch_path("rig_file_test_invalid.t2mxrig");
   const Status status = write_rig_file(source, path.c_str());
   EXPECT_EQ(status.code(), StatusCode::kInvalidFile);
   EXPECT_FALSE(Rig::open(path.c_str()).ok());

@@ -17,6 +17,7 @@
 #include "runtime/rig/rig.h"
 #include "runtime/rig/rig_driver.h"
 #include "tests/rig/random_rig.h"
+#include "tests/support/scratch_files.h"
 
 namespace t2mx::rig {
 namespace {
@@ -72,7 +73,7 @@ double convert_and_compare(const NpzArchive& archive, const testing::DenseRig& d
   if (!source.ok()) return 1e9;
   EXPECT_EQ(source->shape.num_components, 300u);
   EXPECT_EQ(source->expression.num_components, 100u);
-  const std::string path = ::testing::TempDir() + "/smplx_import_test.t2mxrig";
+  const std::string path = test_support::scratch_path("smplx_import_test.t2mxrig");
   EXPECT_TRUE(write_rig_file(*source, path.c_str()).is_ok());
   Result<Rig> rig = Rig::open(path.c_str());
   EXPECT_TRUE(rig.ok()) << rig.status().message();
@@ -127,7 +128,7 @@ TEST(SmplxImport, ConvertedRigMatchesTheReferenceOnTheSameArrays) {
 TEST(SmplxImport, ReadsDeflatedFortranOrderArchivesFromDisk) {
   const testing::RandomRig random = smplx_sized_random_rig();
   const NpzArchive archive = smplx_archive(random);
-  const std::string path = ::testing::TempDir() + "/smplx_import_test.npz";
+  const std::string path = test_support::scratch_path("smplx_import_test.npz");
   ASSERT_TRUE(
       exporter::write_npz_file(path.c_str(), archive, exporter::NpzCompression::kDeflate).is_ok());
   Result<NpzArchive> read = exporter::read_npz_file(path.c_str());
@@ -153,8 +154,8 @@ TEST(SmplxImport, ReadsAnArchiveNumpyWroteAndSkipsPickledEntries) {
   const NpzArchive archive = smplx_archive(random);
   // Hand the arrays to numpy, which re-saves them compressed, Fortran-ordered where SMPL-X
   // files are, with a pickled dict like SMPL-X's 'joint2num'.
-  const std::string ours = ::testing::TempDir() + "/smplx_import_ours.npz";
-  const std::string theirs = ::testing::TempDir() + "/smplx_import_numpy.npz";
+  const std::string ours = test_support::scratch_path("smplx_import_ours.npz");
+  const std::string theirs = test_support::scratch_path("smplx_import_numpy.npz");
   ASSERT_TRUE(
       exporter::write_npz_file(ours.c_str(), archive, exporter::NpzCompression::kStored).is_ok());
   const std::string script =
@@ -168,7 +169,7 @@ TEST(SmplxImport, ReadsAnArchiveNumpyWroteAndSkipsPickledEntries) {
       "d['joint2num'] = np.array({'pelvis': 0}, dtype=object)\n"
       "np.savez_compressed('" +
       theirs + "', **d)\n";
-  const std::string script_path = ::testing::TempDir() + "/smplx_import_test.py";
+  const std::string script_path = test_support::scratch_path("smplx_import_test.py");
   std::FILE* file = std::fopen(script_path.c_str(), "w");
   ASSERT_NE(file, nullptr);
   std::fputs(script.c_str(), file);

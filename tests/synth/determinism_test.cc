@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "tests/support/scratch_files.h"
 #include "training/data/packed/packed_dataset.h"
 #include "training/data/synth/synth_dataset_writer.h"
 
@@ -37,12 +38,6 @@ void expect_same(const SynthSample& a, const SynthSample& b) {
 std::string read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::string temp_path(const char* name) {
-  const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/t2mx_synth_" + name + "_" +
-         std::to_string(::getpid());
 }
 
 TEST(SynthDeterminism, SameSeedGivesIdenticalSamplesForAnyThreadCount) {
@@ -78,11 +73,11 @@ TEST(SynthDeterminism, WrittenFilesAreByteIdenticalForAnyThreadCount) {
   write.count = 40;
   write.chunk = 16;  // several chunks, so the pipeline is exercised
   write.threads = 1;
-  write.path = temp_path("one.t2mxdata");
+  write.path = test_support::scratch_path("one.t2mxdata");
   ASSERT_TRUE(write_synth_dataset(options, write).is_ok());
   SynthWriteOptions parallel = write;
   parallel.threads = 3;
-  parallel.path = temp_path("three.t2mxdata");
+  parallel.path = test_support::scratch_path("three.t2mxdata");
   int progress_calls = 0;
   parallel.progress = [&](int done, int total) {
     ++progress_calls;
@@ -145,12 +140,12 @@ TEST(SynthWriter, UnwritablePathIsAnIoErrorNamingIt) {
   SynthOptions options;
   SynthWriteOptions write;
   write.count = 3;
-  write.path = temp_path("missing_dir") + "/out.t2mxdata";
+  write.path = test_support::scratch_path("missing_dir") + "/out.t2mxdata";
   const Status status = write_synth_dataset(options, write);
   EXPECT_EQ(status.code(), StatusCode::kIoError);
   EXPECT_NE(std::string(status.message()).find("missing_dir"), std::string::npos)
       << status.message();
-  write.path = temp_path("negative.t2mxdata");
+  write.path = test_support::scratch_path("negative.t2mxdata");
   write.count = -1;
   EXPECT_EQ(write_synth_dataset(options, write).code(), StatusCode::kInvalidArgument);
 }

@@ -1,10 +1,10 @@
 # Tests of training/train: the torch-free support (sampler, PNG, progress) in one quick suite,
 # checkpoints and the loop (LibTorch) in another.
-t2mx_add_test(train_support_test HOST_ONLY
+t2mx_add_test(train_support_test HOST_ONLY WRITES_FILES
   SOURCES batch_sampler_test.cc loss_curve_png_test.cc training_progress_test.cc
   LIBS t2mx_train_support ZLIB::ZLIB)
 
-t2mx_add_test(train_test HOST_ONLY TORCH
+t2mx_add_test(train_test HOST_ONLY TORCH WRITES_FILES
   SOURCES checkpoint_test.cc trainer_test.cc
   LIBS t2mx_train)
 # Its own precompiled header: the library's is built -fPIC, executables are -fPIE (REUSE_FROM
@@ -14,7 +14,7 @@ if(TARGET train_test)
 endif()
 
 # End-to-end stage runs on a small synthetic packed dataset, and the t2mx-train command line.
-t2mx_add_test(train_stages_test HOST_ONLY
+t2mx_add_test(train_stages_test HOST_ONLY WRITES_FILES
   SOURCES vq_stage_test.cc stage_pipeline_test.cc train_commands_test.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_stage_arguments.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_vq_command.cc

@@ -1,6 +1,7 @@
 // Tests of training checkpoints (training/train/checkpoint.h): exact round trip of every tensor
 // (parameters and buffers), AdamW state and generator states; atomic replacement; verification.
 #include "training/train/checkpoint.h"
+#include "tests/support/scratch_files.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -30,11 +31,7 @@ struct EmaLikeImpl : torch::nn::Module {
 TORCH_MODULE(EmaLike);
 
 std::string temp_folder(const char* name) {
-  const std::string folder =
-      testing::TempDir() + "/t2mx_ckpt_" + name + "_" + std::to_string(::getpid());
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  return folder;
+  return test_support::scratch_folder(name);
 }
 
 void adam_steps(EmaLike& module, torch::optim::AdamW& optimizer, int steps) {

@@ -1,6 +1,7 @@
 // Tests of the loss-curve image and its PNG encoder: the file is decoded back here with zlib
 // (chunk CRCs, IHDR, inflated scanlines) and pixels are checked against the plot geometry.
 #include "training/train/loss_curve_png.h"
+#include "tests/support/scratch_files.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -66,10 +67,6 @@ RgbImage decode_png(const std::string& path) {
   return image;
 }
 
-std::string temp_path(const char* name) {
-  return (testing::TempDir() + "/") + name + "_" + std::to_string(::getpid()) + ".png";
-}
-
 bool column_has_colour(const RgbImage& image, int x, int y0, int y1, Rgb colour, int* found_y) {
   for (int y = y0; y <= y1; ++y) {
     if (image.at(x, y) == colour) {
@@ -89,7 +86,7 @@ TEST(LossCurvePng, WrittenFileDecodesToTheRenderedImage) {
     flat.steps.push_back(step);
     flat.values.push_back(step == 50 ? 0.0 : 1.0);  // a zero (not plottable on log-y) is skipped
   }
-  const std::string path = temp_path("curve");
+  const std::string path = test_support::scratch_path("curve.png");
   ASSERT_TRUE(write_loss_curve_png(path, {falling, flat}, 320, 200).is_ok());
   const RgbImage decoded = decode_png(path);
   ASSERT_EQ(decoded.width, 320);
@@ -121,7 +118,7 @@ TEST(LossCurvePng, WrittenFileDecodesToTheRenderedImage) {
 }
 
 TEST(LossCurvePng, EmptySeriesStillGivesAFramedImage) {
-  const std::string path = temp_path("empty");
+  const std::string path = test_support::scratch_path("empty.png");
   ASSERT_TRUE(write_loss_curve_png(path, {LossSeries{"loss", {}, {}}}, 120, 90).is_ok());
   const RgbImage decoded = decode_png(path);
   EXPECT_EQ(decoded.width, 120);
@@ -135,7 +132,8 @@ TEST(LossCurvePng, UnwritablePathIsAnIoErrorNamingIt) {
   const Status status = write_loss_curve_png("/nonexistent-folder/x.png", {}, 50, 50);
   EXPECT_EQ(status.code(), StatusCode::kIoError);
   EXPECT_NE(std::string(status.message()).find("/nonexistent-folder/x.png"), std::string::npos);
-  EXPECT_EQ(write_png("/tmp/never.png", RgbImage{}).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(write_png(test_support::scratch_path("never.png"), RgbImage{}).code(),
+            StatusCode::kInvalidArgument);
 }
 
 }  // namespace

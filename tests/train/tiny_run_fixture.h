@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/scratch_files.h"
 #include "training/data/synth/synth_dataset_writer.h"
 #include "training/models/model_config.h"
 #include "training/train/stage_runs.h"
@@ -55,9 +56,7 @@ inline models::ModelConfig tiny_config() {
 class TinyRunTest : public testing::Test {
  public:
   static void SetUpTestSuite() {
-    folder_ = new std::string(testing::TempDir() + "/t2mx_tiny_run_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(*folder_);
-    std::filesystem::create_directories(*folder_);
+    folder_ = new std::string(test_support::scratch_folder("tiny_run"));
     synth::SynthOptions options;
     options.seed = 11;
     synth::SynthWriteOptions write;

@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/support/scratch_files.h"
 #include "tests/train/regression_stage.h"
 
 namespace t2mx::train {
 namespace {
 
 std::string temp_folder(const char* name) {
-  const std::string folder =
-      testing::TempDir() + "/t2mx_trainer_" + name + "_" + std::to_string(::getpid());
+  const std::string folder = test_support::scratch_path(name);  // made by the trainer
   std::filesystem::remove_all(folder);
   return folder;
 }
