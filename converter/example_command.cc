@@ -17,10 +17,16 @@ namespace {
 
 void print_help() {
   std::printf(
-      "usage: t2mx-convert example -o FILE [--seed N] [--config tiny|small]\n"
+      "usage: t2mx-convert example -o FILE [--seed N] [--config tiny|small|paper]\n"
       "Writes a complete .t2mx model (text encoder + tokenizer, GPT base and body/hand/face\n"
       "branches, VQ decoders and codebooks, feature layouts and statistics) with seeded random\n"
-      "weights. Not a trained model: its provenance says so. Defaults: --seed 1 --config tiny.\n");
+      "weights, int8 and packed exactly as `t2mx-convert model` writes trained ones. Not a\n"
+      "trained model: its provenance says so.\n"
+      "  tiny   a few hundred KB (tests, QEMU)\n"
+      "  small  a few MB\n"
+      "  paper  the paper's sizes (GPT 9 + 3x9 blocks, width 512, ~114.5 M weights; CLIP\n"
+      "         ViT-B/32-size text tower with CLIP's BPE), for performance work\n"
+      "Defaults: --seed 1 --config tiny.\n");
 }
 
 }  // namespace
@@ -76,7 +82,13 @@ int run_example(int argc, char** argv) {
     std::fprintf(stderr, "t2mx-convert example: %s\n", e.what());
     return 2;
   }
-  const auto model = make_example_model(config, seed);
+  std::unique_ptr<fb::ModelT> model;
+  try {
+    model = make_example_model(config, seed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "t2mx-convert example: %s\n", e.what());
+    return 1;
+  }
   const Status written = write_model_file(output, *model);
   if (!written.is_ok()) {
     std::fprintf(stderr, "t2mx-convert example: %s\n", written.message());

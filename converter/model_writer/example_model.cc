@@ -1,5 +1,5 @@
-// Seeded random model of every module, for the quick start and the tests. Weights are
-// uniform in +-1/sqrt(fan_in); static activation scales are placeholders (no calibration).
+// Seeded random model of every module, for the quick start, the tests and performance work.
+// Weights are uniform in +-1/sqrt(fan_in) (PyTorch's default bound), layer norms near identity.
 #include "converter/model_writer/example_model.h"
 
 #include <algorithm>
@@ -9,9 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "converter/model_writer/model_serializer.h"
-#include "converter/model_writer/tensor_builders.h"
-#include "runtime/model/model_version.h"
+#include "converter/model_writer/model_file_builder.h"
+#include "runtime/text/clip_vocabulary_file.h"
 
 namespace t2mx::converter {
 namespace {
@@ -44,188 +43,131 @@ class ExampleBuilder {
  public:
   ExampleBuilder(const ExampleConfig& c, std::uint64_t seed) : c_(c), rng_(seed) {}
 
-  std::unique_ptr<fb::LinearT> linear(std::uint32_t out, std::uint32_t in, bool bias,
-                                      const LayerQuantization& q) {
-    float bound = 1.0f / std::sqrt(static_cast<float>(in));
-    auto w = rng_.uniform_vector(static_cast<std::size_t>(out) * in, bound);
-    std::vector<float> b = bias ? rng_.uniform_vector(out, bound) : std::vector<float>();
-    return make_linear(w, out, in, b, q);
+  FloatLinear linear(std::uint32_t out, std::uint32_t in, bool bias) {
+    const float bound = 1.0f / std::sqrt(static_cast<float>(in));
+    FloatLinear l;
+    l.out = out;
+    l.in = in;
+    l.weight = rng_.uniform_vector(static_cast<std::size_t>(out) * in, bound);
+    if (bias) l.bias = rng_.uniform_vector(out, bound);
+    return l;
   }
-  std::unique_ptr<fb::Conv1dT> conv(std::uint32_t out, std::uint32_t in, std::uint32_t kernel,
-                                    std::uint32_t dilation, const LayerQuantization& q) {
-    float bound = 1.0f / std::sqrt(static_cast<float>(in * kernel));
-    auto w = rng_.uniform_vector(static_cast<std::size_t>(out) * in * kernel, bound);
-    auto b = rng_.uniform_vector(out, bound);
-    return make_conv1d(w, out, in, kernel, b, dilation, dilation * (kernel - 1) / 2, q);
+  FloatConv1d conv(std::uint32_t out, std::uint32_t in, std::uint32_t kernel,
+                   std::uint32_t dilation) {
+    const float bound = 1.0f / std::sqrt(static_cast<float>(in * kernel));
+    FloatConv1d c;
+    c.out = out;
+    c.in = in;
+    c.kernel = kernel;
+    c.dilation = dilation;
+    c.weight = rng_.uniform_vector(static_cast<std::size_t>(out) * in * kernel, bound);
+    c.bias = rng_.uniform_vector(out, bound);
+    return c;
   }
-  std::unique_ptr<fb::LayerNormT> layer_norm(std::uint32_t dim) {
-    std::vector<float> w(dim), b(dim);
-    for (auto& x : w) x = rng_.uniform(0.9f, 1.1f);
-    for (auto& x : b) x = rng_.uniform(-0.05f, 0.05f);
-    return make_layer_norm(w, b);
+  FloatLayerNorm layer_norm(std::uint32_t dim) {
+    FloatLayerNorm ln;
+    ln.weight.resize(dim);
+    ln.bias.resize(dim);
+    for (auto& x : ln.weight) x = rng_.uniform(0.9f, 1.1f);
+    for (auto& x : ln.bias) x = rng_.uniform(-0.05f, 0.05f);
+    return ln;
   }
-  // Placeholder static scales (what calibration would measure), varied per layer.
-  LayerQuantization static_q() {
-    return int8_static_layer(rng_.uniform(0.01f, 0.1f), 0, rng_.uniform(0.01f, 0.1f), 0);
-  }
-
-  std::unique_ptr<fb::TransformerBlockT> block(std::uint32_t width, std::uint32_t ff) {
-    auto b = std::make_unique<fb::TransformerBlockT>();
-    b->ln1 = layer_norm(width);
-    b->attn = std::make_unique<fb::AttentionT>();
-    b->attn->query = linear(width, width, true, static_q());
-    b->attn->key = linear(width, width, true, static_q());
-    b->attn->value = linear(width, width, true, static_q());
-    b->attn->out = linear(width, width, true, int8_dynamic_layer());
-    b->ln2 = layer_norm(width);
-    b->mlp = std::make_unique<fb::MlpT>();
-    b->mlp->fc = linear(ff, width, true, static_q());
-    b->mlp->proj = linear(width, ff, true, int8_dynamic_layer());
+  FloatBlock block(std::uint32_t width, std::uint32_t ff) {
+    FloatBlock b;
+    b.ln1 = layer_norm(width);
+    b.query = linear(width, width, true);
+    b.key = linear(width, width, true);
+    b.value = linear(width, width, true);
+    b.out = linear(width, width, true);
+    b.ln2 = layer_norm(width);
+    b.fc = linear(ff, width, true);
+    b.proj = linear(width, ff, true);
     return b;
   }
 
-  std::unique_ptr<fb::TextEncoderT> text_encoder() {
-    auto t = std::make_unique<fb::TextEncoderT>();
-    t->tokenizer = tokenizer();
-    t->vocab_size = static_cast<std::uint32_t>(t->tokenizer->vocab.size());
-    t->context_length = 77;
-    t->width = c_.text_width;
-    t->num_heads = c_.text_heads;
-    t->ff_dim = 4 * c_.text_width;
-    t->activation = fb::Activation::QUICK_GELU;
-    t->embed_dim = c_.text_embed_dim;
-    t->token_embedding = std::make_unique<fb::TensorT>(quantize_per_channel(
-        rng_.uniform_vector(static_cast<std::size_t>(t->vocab_size) * t->width, 0.1f),
-        {t->vocab_size, t->width}, 0));
-    t->positional_embedding = std::make_unique<fb::TensorT>(fp16_tensor(
-        rng_.uniform_vector(static_cast<std::size_t>(t->context_length) * t->width, 0.01f),
-        {t->context_length, t->width}));
-    for (std::uint32_t i = 0; i < c_.text_layers; ++i)
-      t->blocks.push_back(block(t->width, t->ff_dim));
-    t->ln_final = layer_norm(t->width);
-    t->text_projection = linear(t->embed_dim, t->width, false, float_layer(fb::DType::FP16));
+  FloatTextEncoder text_encoder(std::vector<std::string> merges) {
+    FloatTextEncoder t;
+    t.merges = std::move(merges);
+    t.context_length = 77;
+    t.width = c_.text_width;
+    t.num_heads = c_.text_heads;
+    t.ff_dim = 4 * c_.text_width;
+    t.activation = fb::Activation::QUICK_GELU;
+    t.embed_dim = c_.text_embed_dim;
+    t.token_embedding =
+        rng_.uniform_vector(static_cast<std::size_t>(t.vocab_size()) * t.width, 0.1f);
+    t.positional_embedding =
+        rng_.uniform_vector(static_cast<std::size_t>(t.context_length) * t.width, 0.01f);
+    for (std::uint32_t i = 0; i < c_.text_layers; ++i) t.blocks.push_back(block(t.width, t.ff_dim));
+    t.ln_final = layer_norm(t.width);
+    t.projection = linear(t.embed_dim, t.width, false);
     return t;
   }
 
-  std::unique_ptr<fb::GptT> gpt() {
-    auto g = std::make_unique<fb::GptT>();
+  FloatGpt gpt() {
+    FloatGpt g;
     const std::uint32_t e = c_.gpt_embed_dim;
-    g->embed_dim = e;
-    g->num_heads = c_.gpt_heads;
-    g->ff_dim = 4 * e;
-    g->activation = fb::Activation::GELU;
-    g->block_size = c_.max_tokens + 1;
-    g->positional_encoding = fb::PositionalEncoding::SINUSOIDAL;
-    g->cond_dim = c_.text_embed_dim;
-    g->cond_projection = linear(e, c_.text_embed_dim, true, float_layer(fb::DType::FP32));
-    g->body_token_input = fb::BodyTokenInput::CODEBOOK_PROJECTION;
-    g->code_projection = linear(e, c_.code_dim, true, int8_dynamic_layer());
-    g->end_embedding =
-        std::make_unique<fb::TensorT>(float_tensor(rng_.uniform_vector(e, 0.1f), {e}));
-    g->pad_embedding =
-        std::make_unique<fb::TensorT>(float_tensor(rng_.uniform_vector(e, 0.1f), {e}));
-    for (std::uint32_t i = 0; i < c_.gpt_base_layers; ++i)
-      g->base_blocks.push_back(block(e, g->ff_dim));
+    g.embed_dim = e;
+    g.num_heads = c_.gpt_heads;
+    g.ff_dim = 4 * e;
+    g.activation = fb::Activation::GELU;
+    g.block_size = c_.max_tokens + 1;
+    g.cond_projection = linear(e, c_.text_embed_dim, true);
+    g.token_embedding =
+        rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size + 2) * e, 0.1f);
+    for (std::uint32_t i = 0; i < c_.gpt_base_layers; ++i) g.base_blocks.push_back(block(e, g.ff_dim));
     const std::pair<const char*, fb::ModalityKind> branches[] = {{"body", fb::ModalityKind::BODY},
                                                                  {"hand", fb::ModalityKind::HAND},
                                                                  {"face", fb::ModalityKind::FACE}};
     for (const auto& [name, kind] : branches) {
-      auto b = std::make_unique<fb::GptBranchT>();
-      b->name = name;
-      b->modality = kind;
-      for (std::uint32_t i = 0; i < c_.gpt_branch_layers; ++i)
-        b->blocks.push_back(block(e, g->ff_dim));
-      b->ln_f = layer_norm(e);
-      b->head = linear(c_.codebook_size + 1, e, false, int8_dynamic_layer());
-      g->branches.push_back(std::move(b));
+      FloatGptBranch b;
+      b.name = name;
+      b.modality = kind;
+      for (std::uint32_t i = 0; i < c_.gpt_branch_layers; ++i) b.blocks.push_back(block(e, g.ff_dim));
+      b.ln_f = layer_norm(e);
+      b.head = linear(c_.codebook_size + 1, e, false);
+      g.branches.push_back(std::move(b));
     }
     return g;
   }
 
-  std::unique_ptr<fb::ModalityT> modality(fb::ModalityKind kind) {
-    auto m = std::make_unique<fb::ModalityT>();
-    m->kind = kind;
-    std::vector<std::pair<const char*, std::uint32_t>> segments;
-    switch (kind) {
-      case fb::ModalityKind::BODY:
-        segments = {{"root", 4},
-                    {"positions", 63},
-                    {"velocities", 63},
-                    {"rotations_6d", 126},
-                    {"foot_contacts", 4}};
-        break;
-      case fb::ModalityKind::HAND:
-        segments = {{"left_hand_6d", 90}, {"right_hand_6d", 90}};
-        break;
-      case fb::ModalityKind::FACE:
-        segments = {{"jaw_6d", 6}, {"expression", 50}};
-        break;
-    }
-    std::uint32_t offset = 0;
-    for (const auto& [name, length] : segments) {
-      auto s = std::make_unique<fb::FeatureSegmentT>();
-      s->name = name;
-      s->offset = offset;
-      s->length = length;
-      offset += length;
-      m->segments.push_back(std::move(s));
-    }
-    m->feature_dim = offset;
-    std::vector<float> mean = rng_.uniform_vector(offset, 0.5f), stdev(offset);
-    for (auto& x : stdev) x = rng_.uniform(0.1f, 1.5f);
-    m->mean = std::make_unique<fb::TensorT>(float_tensor(mean, {offset}));
-    m->std = std::make_unique<fb::TensorT>(float_tensor(stdev, {offset}));
-    m->codebook_size = c_.codebook_size;
-    m->code_dim = c_.code_dim;
-    m->codebook = std::make_unique<fb::TensorT>(float_tensor(
-        rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size) * c_.code_dim, 1.0f),
-        {c_.codebook_size, c_.code_dim}));
-    auto d = std::make_unique<fb::VqDecoderT>();
+  FloatModality modality(fb::ModalityKind kind) {
+    FloatModality m;
+    m.kind = kind;
+    m.feature_layout = fb::FeatureLayout::T2MX;
+    m.feature_dim = feature_dim_of(kind, m.feature_layout);
+    m.mean = rng_.uniform_vector(m.feature_dim, 0.5f);
+    m.std.resize(m.feature_dim);
+    for (auto& x : m.std) x = rng_.uniform(0.1f, 1.5f);
+    m.codebook_size = c_.codebook_size;
+    m.code_dim = c_.code_dim;
+    m.codebook = rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size) * c_.code_dim, 1.0f);
+    FloatDecoder& d = m.decoder;
     const std::uint32_t w = c_.decoder_width;
-    d->width = w;
-    d->down_t = c_.down_t;
-    d->depth = c_.depth;
+    d.width = w;
+    d.down_t = c_.down_t;
+    d.depth = c_.depth;
     for (std::uint32_t i = 0; i < c_.depth; ++i)
-      d->dilations.push_back(static_cast<std::uint32_t>(std::pow(3.0, c_.depth - 1 - i)));
-    d->padding_mode = fb::PaddingMode::SYMMETRIC;
-    d->lookahead_frames = 0;
-    d->conv_in = conv(w, c_.code_dim, 3, 1, static_q());
+      d.dilations.push_back(static_cast<std::uint32_t>(std::pow(3.0, c_.depth - 1 - i)));
+    d.padding_mode = fb::PaddingMode::SYMMETRIC;
+    d.conv_in = conv(w, c_.code_dim, 3, 1);
     for (std::uint32_t s = 0; s < c_.down_t; ++s) {
-      auto stage = std::make_unique<fb::UpStageT>();
-      for (std::uint32_t dil : d->dilations) {
-        auto r = std::make_unique<fb::ResBlockT>();
-        r->conv1 = conv(w, w, 3, dil, static_q());
-        r->conv2 = conv(w, w, 1, 1, static_q());
-        stage->res_blocks.push_back(std::move(r));
+      FloatUpStage stage;
+      for (std::uint32_t dil : d.dilations) {
+        stage.conv1.push_back(conv(w, w, 3, dil));
+        stage.conv2.push_back(conv(w, w, 1, 1));
       }
-      stage->conv = conv(w, w, 3, 1, static_q());
-      d->stages.push_back(std::move(stage));
+      stage.conv = conv(w, w, 3, 1);
+      d.stages.push_back(std::move(stage));
     }
-    d->conv_mid = conv(w, w, 3, 1, static_q());
-    d->conv_out = conv(m->feature_dim, w, 3, 1, float_layer(fb::DType::FP32));
-    m->decoder = std::move(d);
+    d.conv_mid = conv(w, w, 3, 1);
+    d.conv_out = conv(m.feature_dim, w, 3, 1);
     return m;
   }
 
-  // A real CLIP-layout vocabulary: 256 byte symbols, the same with "</w>", merges learned by
-  // BPE on a small motion-description corpus, then SOT and EOT.
-  std::unique_ptr<fb::TokenizerT> tokenizer() {
-    auto t = std::make_unique<fb::TokenizerT>();
-    for (std::uint32_t i = 0; i < 256; ++i) t->vocab.push_back(clip_byte_symbol(i));
-    for (std::uint32_t i = 0; i < 256; ++i) t->vocab.push_back(clip_byte_symbol(i) + "</w>");
-    for (const auto& [left, right] : learn_merges(c_.text_merges)) {
-      t->merges.push_back(left + " " + right);
-      t->vocab.push_back(left + right);
-    }
-    t->vocab.push_back("<|startoftext|>");
-    t->vocab.push_back("<|endoftext|>");
-    t->sot_token = static_cast<std::uint32_t>(t->vocab.size() - 2);
-    t->eot_token = static_cast<std::uint32_t>(t->vocab.size() - 1);
-    t->lowercase = true;
-    return t;
-  }
-
-  static std::vector<std::pair<std::string, std::string>> learn_merges(std::uint32_t count) {
+  // Merges learned by BPE on a small motion-description corpus, in CLIP's byte alphabet (the
+  // corpus is ASCII, which stands for itself), most frequent pair first.
+  static std::vector<std::string> learn_merges(std::uint32_t count) {
     static const char* const kCorpus[] = {
         "a",      "person",    "walks",  "forward", "and",    "waves",    "the",     "right",
         "hand",   "then",      "turns",  "around",  "slowly", "jumps",    "up",      "down",
@@ -240,7 +182,7 @@ class ExampleBuilder {
       symbols.back() += "</w>";
       words.push_back(symbols);
     }
-    std::vector<std::pair<std::string, std::string>> merges;
+    std::vector<std::string> merges;
     while (merges.size() < count) {
       std::map<std::pair<std::string, std::string>, int> pair_counts;
       for (const auto& w : words)
@@ -251,7 +193,7 @@ class ExampleBuilder {
           std::max_element(pair_counts.begin(), pair_counts.end(),
                            [](const auto& a, const auto& b) { return a.second < b.second; });
       const auto pair = best->first;
-      merges.push_back(pair);
+      merges.push_back(pair.first + " " + pair.second);
       for (auto& w : words) {
         std::vector<std::string> merged;
         for (std::size_t i = 0; i < w.size(); ++i) {
@@ -273,38 +215,7 @@ class ExampleBuilder {
   SeededRandom rng_;
 };
 
-void append_utf8(std::string& out, std::uint32_t cp) {
-  if (cp < 0x80) {
-    out += static_cast<char>(cp);
-  } else if (cp < 0x800) {
-    out += static_cast<char>(0xc0 | (cp >> 6));
-    out += static_cast<char>(0x80 | (cp & 0x3f));
-  } else {
-    out += static_cast<char>(0xe0 | (cp >> 12));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3f));
-    out += static_cast<char>(0x80 | (cp & 0x3f));
-  }
-}
-
 }  // namespace
-
-std::string clip_byte_symbol(std::uint32_t index) {
-  // bytes_to_unicode: printable bytes map to themselves, listed first in CLIP's order
-  // ('!'..'~', 0xA1..0xAC, 0xAE..0xFF); the other 68 bytes map to 256, 257, ... in byte order.
-  std::vector<std::uint32_t> code_points;
-  std::vector<bool> printable(256, false);
-  for (std::uint32_t b = '!'; b <= '~'; ++b) printable[b] = true;
-  for (std::uint32_t b = 0xa1; b <= 0xac; ++b) printable[b] = true;
-  for (std::uint32_t b = 0xae; b <= 0xff; ++b) printable[b] = true;
-  for (std::uint32_t b = 0; b < 256; ++b)
-    if (printable[b]) code_points.push_back(b);
-  std::uint32_t n = 0;
-  for (std::uint32_t b = 0; b < 256; ++b)
-    if (!printable[b]) code_points.push_back(256 + n++);
-  std::string s;
-  append_utf8(s, code_points.at(index));
-  return s;
-}
 
 ExampleConfig example_config(const std::string& name) {
   ExampleConfig c;
@@ -322,42 +233,50 @@ ExampleConfig example_config(const std::string& name) {
     c.text_merges = 150;
     c.gpt_embed_dim = 256, c.gpt_heads = 8, c.gpt_base_layers = 4, c.gpt_branch_layers = 2;
     c.codebook_size = 512, c.code_dim = 128, c.decoder_width = 128;
+  } else if (name == "paper") {
+    c.text_width = 512, c.text_layers = 12, c.text_heads = 8, c.text_embed_dim = 512;
+    c.text_merges = 0;
+    c.clip_merges_path = T2MX_CLIP_MERGES;
+    c.gpt_embed_dim = 512, c.gpt_heads = 16, c.gpt_base_layers = 9, c.gpt_branch_layers = 9;
+    c.codebook_size = 512, c.code_dim = 512, c.decoder_width = 512;
   } else {
-    throw std::invalid_argument("unknown example config '" + name + "' (tiny or small)");
+    throw std::invalid_argument("unknown example config '" + name + "' (tiny, small or paper)");
   }
   return c;
 }
 
-std::unique_ptr<fb::ModelT> make_example_model(const ExampleConfig& config, std::uint64_t seed) {
+Result<FloatModel> make_example_float_model(const ExampleConfig& config, std::uint64_t seed) {
+  std::vector<std::string> merges;
+  if (config.text_merges == 0) {
+    Result<std::vector<std::string>> clip = text::read_clip_merges(config.clip_merges_path.c_str());
+    if (!clip.ok()) return clip.status().with_context("CLIP merges for the '%s' example",
+                                                      config.name.c_str());
+    merges = std::move(clip).value();
+  } else {
+    merges = ExampleBuilder::learn_merges(config.text_merges);
+  }
   ExampleBuilder b(config, seed);
-  auto m = std::make_unique<fb::ModelT>();
-  m->version = current_schema_version();
-  m->provenance = std::make_unique<fb::ProvenanceT>();
-  auto& p = *m->provenance;
-  p.converter_version = model::t2mx_version_string();
-  p.description = "seeded random weights (t2mx-convert example --config " + config.name +
+  FloatModel m;
+  m.description = "seeded random weights (t2mx-convert example --config " + config.name +
                   " --seed " + std::to_string(seed) + "); not a trained model";
-  p.seed = seed;
-  p.random_weights = true;
-  p.created_unix_s = 0;
-  p.quantization = std::make_unique<fb::QuantizationSettingsT>();
-  p.quantization->weights =
-      "int8 symmetric per output channel (fp32 scales); text projection fp16, condition "
-      "projection and decoder output conv fp32";
-  p.quantization->activations =
-      "attention q/k/v, MLP fc and decoder convs: static per tensor; attention out, MLP proj, "
-      "code projection and heads: dynamic per row";
-  p.quantization->calibration = "none: static scales are random placeholders";
-  m->fps = 30;
-  m->downsampling = 1u << config.down_t;
-  m->max_tokens = config.max_tokens;
-  m->end_token = config.codebook_size;
-  m->pad_token = config.codebook_size + 1;
-  m->text_encoder = b.text_encoder();
-  m->gpt = b.gpt();
+  m.seed = seed;
+  m.random_weights = true;
+  m.fps = 30;
+  m.downsampling = 1u << config.down_t;
+  m.max_tokens = config.max_tokens;
   for (auto kind : {fb::ModalityKind::BODY, fb::ModalityKind::HAND, fb::ModalityKind::FACE})
-    m->modalities.push_back(b.modality(kind));
+    m.modalities.push_back(b.modality(kind));
+  m.text = b.text_encoder(std::move(merges));
+  m.gpt = b.gpt();
   return m;
+}
+
+std::unique_ptr<fb::ModelT> make_example_model(const ExampleConfig& config, std::uint64_t seed) {
+  Result<FloatModel> source = make_example_float_model(config, seed);
+  if (!source.ok()) throw std::runtime_error(source.status().message());
+  Result<BuiltModel> built = build_model_file(*source, WriteOptions{});
+  if (!built.ok()) throw std::runtime_error(built.status().message());
+  return std::move(built->model);
 }
 
 }  // namespace t2mx::converter

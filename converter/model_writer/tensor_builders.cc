@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "runtime/kernels/int8_weight_packing.h"
+
 namespace t2mx::converter {
 namespace {
 
@@ -32,12 +34,20 @@ std::unique_ptr<fb::ActivationQuantT> copy_quant(const fb::ActivationQuantT& q) 
   return std::make_unique<fb::ActivationQuantT>(q);
 }
 
+kernels::PackedWeightShape packed_shape(const std::vector<std::uint32_t>& shape) {
+  kernels::PackedWeightShape p;
+  p.out_channels = static_cast<int>(shape.at(0));
+  p.in_channels = static_cast<int>(shape.at(1));
+  p.taps = shape.size() == 3 ? static_cast<int>(shape[2]) : 1;
+  return p;
+}
+
 // Weight and bias tensors for Linear and Conv1d alike; `rows` = out channels.
 fb::TensorT layer_weight(const std::vector<float>& weight, std::vector<std::uint32_t> shape,
                          const LayerQuantization& q) {
   switch (q.weight_dtype) {
     case fb::DType::INT8:
-      return quantize_per_channel(weight, std::move(shape), 0);
+      return quantize_gemm_weight(weight, std::move(shape));
     case fb::DType::FP16:
       return fp16_tensor(weight, std::move(shape));
     case fb::DType::FP32:
@@ -167,13 +177,43 @@ fb::TensorT quantize_per_channel(const std::vector<float>& values, std::vector<s
   return t;
 }
 
+fb::TensorT quantize_gemm_weight(const std::vector<float>& values,
+                                 std::vector<std::uint32_t> shape) {
+  if (shape.size() != 2 && shape.size() != 3)
+    throw std::invalid_argument("quantize_gemm_weight: shape must be [out, in] or [out, in, k]");
+  fb::TensorT row_major = quantize_per_channel(values, shape, 0);
+  const kernels::PackedWeightShape p = packed_shape(shape);
+  // PyTorch's [out, in, k] -> the kernels' [out][k][in], then the packed layout.
+  std::vector<std::int8_t> reordered(row_major.data.size());
+  for (int o = 0; o < p.out_channels; ++o)
+    for (int i = 0; i < p.in_channels; ++i)
+      for (int j = 0; j < p.taps; ++j)
+        reordered[(static_cast<std::size_t>(o) * p.taps + j) * p.in_channels + i] =
+            static_cast<std::int8_t>(
+                row_major.data[(static_cast<std::size_t>(o) * p.in_channels + i) * p.taps + j]);
+  row_major.data.assign(p.bytes(), 0);
+  kernels::pack_int8_weights(reordered.data(), p,
+                             reinterpret_cast<std::int8_t*>(row_major.data.data()));
+  row_major.layout = fb::TensorLayout::INT8_GEMM_16X4;
+  return row_major;
+}
+
 float dequantized_value(const fb::TensorT& t, std::size_t index) {
   switch (t.dtype) {
     case fb::DType::INT8: {
       std::size_t inner = 1;
       for (std::size_t i = t.quant_axis + 1; i < t.shape.size(); ++i) inner *= t.shape[i];
       std::size_t channel = (index / inner) % t.shape[t.quant_axis];
-      return static_cast<float>(static_cast<std::int8_t>(t.data.at(index))) * t.scales[channel];
+      std::size_t at = index;
+      if (t.layout == fb::TensorLayout::INT8_GEMM_16X4) {
+        const kernels::PackedWeightShape p = packed_shape(t.shape);
+        const std::size_t per_out = static_cast<std::size_t>(p.in_channels) * p.taps;
+        const int o = static_cast<int>(index / per_out);
+        const int i = static_cast<int>(index % per_out / p.taps);
+        const int j = static_cast<int>(index % p.taps);
+        at = p.offset(o, j, i);
+      }
+      return static_cast<float>(static_cast<std::int8_t>(t.data.at(at))) * t.scales[channel];
     }
     case fb::DType::INT32: {
       std::int32_t v;

@@ -24,8 +24,15 @@ fb::TensorT fp16_tensor(const std::vector<float>& values, std::vector<std::uint3
 // all-zero slice, so every scale stays > 0), q = round(x / scale) clamped to [-127, 127].
 fb::TensorT quantize_per_channel(const std::vector<float>& values, std::vector<std::uint32_t> shape,
                                  std::uint32_t axis);
-// Real value of element `index` of a tensor made by the builders above (INT8 uses the scale of
-// the slice along quant_axis). For tests and the converter's accuracy report.
+// The weight of a Linear [out, in] or Conv1d [out, in, kernel] (PyTorch's layouts) as int8
+// symmetric per output channel (as quantize_per_channel, axis 0), stored in the kernels' packed
+// layout (TensorLayout INT8_GEMM_16X4, runtime/kernels/int8_weight_packing.h) so the runtime
+// uses it in place.
+fb::TensorT quantize_gemm_weight(const std::vector<float>& values,
+                                 std::vector<std::uint32_t> shape);
+// Real value of element `index` (row-major in `shape` order, whatever the layout) of a tensor
+// made by the builders above (INT8 uses the scale of the slice along quant_axis). For tests and
+// the converter's accuracy report.
 float dequantized_value(const fb::TensorT& tensor, std::size_t index);
 
 // How one layer is stored: its weight dtype (INT8, FP16 or FP32) and, for INT8, the

@@ -9,6 +9,7 @@ add_library(t2mx_kernels STATIC
   dispatch.cc
   int8_layer_core.cc
   int8_layer_spec.cc
+  int8_weight_packing.cc
   kernels.cc
   linear_int8.cc
   reference/activations.cc

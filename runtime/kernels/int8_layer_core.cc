@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "runtime/kernels/int8_weight_packing.h"
 #include "runtime/kernels/reference/requantize.h"
 
 namespace t2mx::kernels {
@@ -37,17 +38,25 @@ Result<Int8LayerCore> Int8LayerCore::create(const Conv1dInt8Spec& conv, bool dyn
   }
 
   const int out = conv.out_channels, in = conv.in_channels, taps = conv.kernel_size;
-  const int blocks = (out + kGemmBlockOutputs - 1) / kGemmBlockOutputs;
-  const int groups = (in + 3) / 4;
+  const PackedWeightShape shape{out, taps, in};
+  const int blocks = shape.blocks();
+  const int groups = shape.groups();
   const std::size_t padded_out = static_cast<std::size_t>(blocks) * kGemmBlockOutputs;
-  const std::size_t weight_bytes = padded_out * taps * groups * 4;
+  // Weights already in the kernels' layout (a converted model file) are used in place; only
+  // row-major weights are packed into storage the operator owns.
+  const std::size_t weight_bytes = conv.weights_packed ? 0 : shape.bytes();
   const std::size_t table_bytes = round_up(padded_out * 4, 64);
   const std::size_t zero_row_bytes =
       round_up(static_cast<std::size_t>(groups) * 4 + kInt8InputPaddingBytes, 64);
   T2MX_ASSIGN_OR_RETURN(core.storage_,
                         AlignedBuffer::allocate(weight_bytes + 4 * table_bytes + zero_row_bytes));
   auto* base = static_cast<unsigned char*>(core.storage_.data());
-  auto* packed = reinterpret_cast<std::int8_t*>(base);
+  const std::int8_t* packed = conv.weights;
+  if (!conv.weights_packed) {
+    auto* own = reinterpret_cast<std::int8_t*>(base);
+    pack_int8_weights(conv.weights, shape, own);
+    packed = own;
+  }
   auto* acc_offset = reinterpret_cast<std::int32_t*>(base + weight_bytes);
   auto* sums = reinterpret_cast<std::int32_t*>(base + weight_bytes + table_bytes);
   auto* multiplier = reinterpret_cast<float*>(base + weight_bytes + 2 * table_bytes);
@@ -56,16 +65,7 @@ Result<Int8LayerCore> Int8LayerCore::create(const Conv1dInt8Spec& conv, bool dyn
 
   const std::int32_t zp = dynamic_input ? 0 : conv.input_zero_point;
   for (int o = 0; o < out; ++o) {
-    const int b = o / kGemmBlockOutputs, c = o % kGemmBlockOutputs;
-    std::int32_t sum = 0;
-    for (int j = 0; j < taps; ++j) {
-      const std::int8_t* w = conv.weights + (static_cast<std::size_t>(o) * taps + j) * in;
-      std::int8_t* block = packed + (static_cast<std::size_t>(b) * taps + j) * groups * 64;
-      for (int i = 0; i < in; ++i) {
-        block[static_cast<std::size_t>(i / 4) * 64 + c * 4 + i % 4] = w[i];
-        sum += w[i];
-      }
-    }
+    const std::int32_t sum = packed_int8_channel_sum(packed, shape, o);
     sums[o] = sum;
     acc_offset[o] = (conv.bias_q != nullptr ? conv.bias_q[o] : 0) - zp * sum;
     if (conv.output == OutputType::kInt8) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "runtime/kernels/int8_weight_packing.h"
+
 namespace t2mx::kernels {
 namespace {
 
@@ -19,8 +21,8 @@ bool int8_range(std::int32_t v) {
   return v >= -128 && v <= 127;
 }
 
-Status check_weights(const std::int8_t* weights, const float* scales, int out, std::size_t per_out,
-                     const char* what) {
+Status check_weights(const std::int8_t* weights, bool packed, const float* scales, int out,
+                     int taps, int in, const char* what) {
   if (weights == nullptr)
     return Status::error(StatusCode::kInvalidArgument, "%s.weights is null", what);
   if (scales == nullptr) {
@@ -31,14 +33,29 @@ Status check_weights(const std::int8_t* weights, const float* scales, int out, s
       return Status::error(StatusCode::kInvalidArgument,
                            "%s.weight_scales[%d] = %g is not finite and > 0", what, o, scales[o]);
     }
-    const std::int8_t* row = weights + static_cast<std::size_t>(o) * per_out;
-    for (std::size_t i = 0; i < per_out; ++i) {
-      if (row[i] == -128) {
-        return Status::error(
-            StatusCode::kInvalidArgument,
-            "%s.weights[%d][%zu] = -128 (weights must be symmetric, in [-127, 127])", what, o, i);
-      }
+  }
+  if (packed && reinterpret_cast<std::uintptr_t>(weights) % 64 != 0) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "%s.weights are packed but not 64-byte aligned (the kernels load whole "
+                         "64-byte lines)",
+                         what);
+  }
+  const PackedWeightShape shape{out, taps, in};
+  // Packed: every byte, padding included (the writer zero-fills it), in address order.
+  const std::size_t count =
+      packed ? shape.bytes() : static_cast<std::size_t>(out) * static_cast<std::size_t>(taps) * in;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (weights[k] != -128) continue;
+    if (packed) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "%s.weights: packed byte %zu = -128 (weights must be symmetric, in "
+                           "[-127, 127])",
+                           what, k);
     }
+    const std::size_t per_out = static_cast<std::size_t>(taps) * in;
+    return Status::error(StatusCode::kInvalidArgument,
+                         "%s.weights[%zu][%zu] = -128 (weights must be symmetric, in [-127, 127])",
+                         what, k / per_out, k % per_out);
   }
   return Status::success();
 }
@@ -96,8 +113,8 @@ Status validate_linear_spec(const LinearInt8Spec& spec) {
   }
   T2MX_RETURN_IF_ERROR(
       check_output(spec.output, spec.output_scale, spec.output_zero_point, "linear"));
-  return check_weights(spec.weights, spec.weight_scales, spec.out_features,
-                       static_cast<std::size_t>(spec.in_features), "linear");
+  return check_weights(spec.weights, spec.weights_packed, spec.weight_scales, spec.out_features, 1,
+                       spec.in_features, "linear");
 }
 
 Status validate_conv1d_spec(const Conv1dInt8Spec& spec) {
@@ -123,8 +140,16 @@ Status validate_conv1d_spec(const Conv1dInt8Spec& spec) {
   }
   T2MX_RETURN_IF_ERROR(
       check_output(spec.output, spec.output_scale, spec.output_zero_point, "conv1d"));
-  return check_weights(spec.weights, spec.weight_scales, spec.out_channels,
-                       static_cast<std::size_t>(spec.kernel_size) * spec.in_channels, "conv1d");
+  return check_weights(spec.weights, spec.weights_packed, spec.weight_scales, spec.out_channels,
+                       spec.kernel_size, spec.in_channels, "conv1d");
+}
+
+std::int8_t weight_at(const Conv1dInt8Spec& spec, int o, int j, int i) {
+  if (spec.weights_packed) {
+    return spec.weights[PackedWeightShape{spec.out_channels, spec.kernel_size, spec.in_channels}
+                            .offset(o, j, i)];
+  }
+  return spec.weights[(static_cast<std::size_t>(o) * spec.kernel_size + j) * spec.in_channels + i];
 }
 
 int conv1d_output_length(const Conv1dInt8Spec& spec, int in_time) {
@@ -139,6 +164,7 @@ Conv1dInt8Spec conv1d_spec_of_linear(const LinearInt8Spec& spec) {
   conv.in_channels = spec.in_features;
   conv.out_channels = spec.out_features;
   conv.weights = spec.weights;
+  conv.weights_packed = spec.weights_packed;
   conv.weight_scales = spec.weight_scales;
   conv.input_scale = spec.input_scale;
   conv.input_zero_point = spec.input_zero_point;

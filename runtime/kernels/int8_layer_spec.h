@@ -46,7 +46,11 @@ constexpr int kInt8InputPaddingBytes = 16;
 struct LinearInt8Spec {
   int in_features = 0;
   int out_features = 0;
-  const std::int8_t* weights = nullptr;  // [out_features][in_features], row-major
+  // [out_features][in_features] row-major, or, when weights_packed, the packed layout of
+  // int8_weight_packing.h (what converted model files hold, 64-byte aligned): then used in
+  // place, never copied.
+  const std::int8_t* weights = nullptr;
+  bool weights_packed = false;
   const float* weight_scales = nullptr;  // [out_features], finite and > 0
   InputQuantization input = InputQuantization::kDynamicPerRow;
   float input_scale = 0.0f;              // static only, > 0
@@ -69,7 +73,9 @@ struct Conv1dInt8Spec {
   int stride = 1;
   int dilation = 1;
   int padding = 0;
-  const std::int8_t* weights = nullptr;  // [out_channels][kernel_size][in_channels]
+  // [out_channels][kernel_size][in_channels] row-major, or packed (see LinearInt8Spec).
+  const std::int8_t* weights = nullptr;
+  bool weights_packed = false;
   const float* weight_scales = nullptr;  // [out_channels]
   float input_scale = 0.0f;
   std::int32_t input_zero_point = 0;
@@ -80,6 +86,8 @@ struct Conv1dInt8Spec {
 };
 
 // Checks every field; the message names the one at fault. Also rejects weights of -128.
+// Weight element (o, j, i) (tap j; 0 for a linear layer), in either layout.
+std::int8_t weight_at(const Conv1dInt8Spec& spec, int o, int j, int i);
 Status validate_linear_spec(const LinearInt8Spec& spec);
 Status validate_conv1d_spec(const Conv1dInt8Spec& spec);
 

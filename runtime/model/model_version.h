@@ -6,7 +6,7 @@
 
 namespace t2mx::model {
 
-constexpr std::uint16_t kSchemaMajor = 1;
+constexpr std::uint16_t kSchemaMajor = 2;
 constexpr std::uint16_t kSchemaMinor = 0;
 
 // The t2mx release, from CMake's project version (e.g. "0.1.0").

@@ -54,6 +54,7 @@ TensorView view_of(const fb::Tensor* tensor) {
   if (tensor->scales() != nullptr && tensor->scales()->size() > 0)
     v.scales = tensor->scales()->data();
   v.quant_axis = tensor->quant_axis();
+  v.layout = tensor->layout();
   if (tensor->data() != nullptr) {
     v.data = tensor->data()->data();
     v.bytes = tensor->data()->size();

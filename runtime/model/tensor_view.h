@@ -25,6 +25,9 @@ struct TensorView {
   std::uint32_t quant_axis = 0;
   const std::uint8_t* data = nullptr;  // 64-byte aligned in a verified model
   std::size_t bytes = 0;
+  // ROW_MAJOR, or INT8_GEMM_16X4 for the int8 weights of linear and conv layers (the kernels'
+  // packed layout, runtime/kernels/int8_weight_packing.h).
+  fb::TensorLayout layout = fb::TensorLayout::ROW_MAJOR;
 
   std::size_t elements() const {
     std::size_t n = 1;

@@ -75,9 +75,6 @@ class TensorWalk {
   void gpt(const fb::Gpt& g) {
     auto f = path_.field("gpt");
     weighted("cond_projection", g.cond_projection());
-    weighted("code_projection", g.code_projection());
-    tensor("end_embedding", g.end_embedding());
-    tensor("pad_embedding", g.pad_embedding());
     tensor("token_embedding", g.token_embedding());
     blocks("base_blocks", g.base_blocks());
     auto b = path_.field("branches");

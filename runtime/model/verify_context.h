@@ -38,11 +38,17 @@ constexpr DTypeSet kWeightDTypes = dtypes({fb::DType::INT8, fb::DType::FP16, fb:
 constexpr DTypeSet kFloatDTypes = dtypes({fb::DType::FP16, fb::DType::FP32});
 constexpr DTypeSet kFp32Only = dtypes({fb::DType::FP32});
 
-// `tensor` present, dtype in `allowed`, shape == `expected`, data size matching, data 64-byte
-// aligned, INT8 scales (axis `int8_axis`) finite and > 0, no scales otherwise. The current path
-// must already name the tensor.
+// How an INT8 tensor must be laid out: the weight of a Linear or Conv1d is packed for the
+// kernels (INT8_GEMM_16X4); everything else (lookup tables) is ROW_MAJOR.
+enum class Int8Layout { kRowMajor, kGemmPacked };
+
+// `tensor` present, dtype in `allowed`, shape == `expected`, layout known and allowed, data size
+// matching the shape and layout, data 64-byte aligned, INT8 scales (axis `int8_axis`) finite and
+// > 0, INT8 values in [-127, 127] and packed padding zero, no scales for other dtypes. The
+// current path must already name the tensor.
 Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allowed,
-                    std::initializer_list<std::uint32_t> expected, std::uint32_t int8_axis = 0);
+                    std::initializer_list<std::uint32_t> expected, std::uint32_t int8_axis = 0,
+                    Int8Layout int8_layout = Int8Layout::kRowMajor);
 // Every element of an FP32 tensor finite (and > 0 when `positive`).
 Status check_fp32_values(VerifyContext& ctx, const fb::Tensor* tensor, bool positive);
 

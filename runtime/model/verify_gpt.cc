@@ -1,4 +1,5 @@
-// Semantic check of the GPT: configuration, condition and body-token inputs, base blocks,
+// Semantic check of the GPT: configuration, condition projection, the body-token input table,
+// base blocks,
 // and each branch (unique name, a modality the file has, blocks, ln_f, head [K + 1, E]).
 #include <cstring>
 
@@ -7,39 +8,11 @@
 namespace t2mx::model {
 namespace {
 
-Status verify_body_token_input(VerifyContext& ctx, const fb::Gpt& gpt, const fb::Modality& body) {
-  const std::uint32_t e = gpt.embed_dim();
-  auto present = [&](const char* name, const void* field) -> Status {
-    if (field == nullptr) return Status::success();
-    auto f = ctx.path.field(name);
-    return ctx.fail("present, but body_token_input is %s",
-                    fb::EnumNameBodyTokenInput(gpt.body_token_input()));
-  };
-  switch (gpt.body_token_input()) {
-    case fb::BodyTokenInput::CODEBOOK_PROJECTION: {
-      T2MX_RETURN_IF_ERROR(present("token_embedding", gpt.token_embedding()));
-      {
-        auto f = ctx.path.field("code_projection");
-        T2MX_RETURN_IF_ERROR(
-            check_linear(ctx, gpt.code_projection(), e, body.code_dim(), BiasRule::kOptional));
-      }
-      {
-        auto f = ctx.path.field("end_embedding");
-        T2MX_RETURN_IF_ERROR(check_tensor(ctx, gpt.end_embedding(), kFloatDTypes, {e}));
-      }
-      auto f = ctx.path.field("pad_embedding");
-      return check_tensor(ctx, gpt.pad_embedding(), kFloatDTypes, {e});
-    }
-    case fb::BodyTokenInput::EMBEDDING_TABLE: {
-      T2MX_RETURN_IF_ERROR(present("code_projection", gpt.code_projection()));
-      T2MX_RETURN_IF_ERROR(present("end_embedding", gpt.end_embedding()));
-      T2MX_RETURN_IF_ERROR(present("pad_embedding", gpt.pad_embedding()));
-      auto f = ctx.path.field("token_embedding");
-      return check_tensor(ctx, gpt.token_embedding(), kWeightDTypes, {body.codebook_size() + 2, e});
-    }
-  }
-  auto f = ctx.path.field("body_token_input");
-  return ctx.unknown_enum("BodyTokenInput", static_cast<int>(gpt.body_token_input()));
+// The folded input table: one row per body token id 0..K+1 (schema Gpt.token_embedding).
+Status verify_token_embedding(VerifyContext& ctx, const fb::Gpt& gpt, const fb::Modality& body) {
+  auto f = ctx.path.field("token_embedding");
+  return check_tensor(ctx, gpt.token_embedding(), kWeightDTypes,
+                      {body.codebook_size() + 2, gpt.embed_dim()});
 }
 
 Status verify_branch(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt,
@@ -113,7 +86,7 @@ Status verify_gpt(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt
                                       BiasRule::kOptional));
   }
   const fb::Modality* body = find_modality(model, fb::ModalityKind::BODY);
-  T2MX_RETURN_IF_ERROR(verify_body_token_input(ctx, gpt, *body));
+  T2MX_RETURN_IF_ERROR(verify_token_embedding(ctx, gpt, *body));
   T2MX_RETURN_IF_ERROR(
       check_blocks(ctx, "base_blocks", gpt.base_blocks(), gpt.embed_dim(), gpt.ff_dim()));
   if (gpt.branches()->size() == 0) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "runtime/kernels/int8_weight_packing.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/tensor_view.h"
 #include "runtime/model/verify_context.h"
@@ -79,7 +80,8 @@ Status check_weighted_layer(VerifyContext& ctx, const Layer* layer,
   if (layer == nullptr) return ctx.fail("missing");
   {
     auto scope = ctx.path.field("weight");
-    T2MX_RETURN_IF_ERROR(check_tensor(ctx, layer->weight(), kWeightDTypes, weight_shape, 0));
+    T2MX_RETURN_IF_ERROR(check_tensor(ctx, layer->weight(), kWeightDTypes, weight_shape, 0,
+                                      Int8Layout::kGemmPacked));
   }
   const bool int8_layer = layer->weight()->dtype() == fb::DType::INT8;
   T2MX_RETURN_IF_ERROR(
@@ -114,8 +116,69 @@ Status VerifyContext::unknown_enum(const char* enum_name, int value) {
   return fail("unknown %s value %d", enum_name, value);
 }
 
+namespace {
+
+const char* layout_name(fb::TensorLayout layout) {
+  switch (layout) {
+    case fb::TensorLayout::ROW_MAJOR:
+      return "ROW_MAJOR";
+    case fb::TensorLayout::INT8_GEMM_16X4:
+      return "INT8_GEMM_16X4";
+  }
+  return "unknown";
+}
+
+// The packed shape of an INT8 GEMM weight: Linear [out, in] (one tap), Conv1d [out, in, k].
+kernels::PackedWeightShape packed_shape_of(const flatbuffers::Vector<std::uint32_t>& shape) {
+  kernels::PackedWeightShape p;
+  p.out_channels = static_cast<int>(shape.Get(0));
+  p.in_channels = static_cast<int>(shape.Get(1));
+  p.taps = shape.size() == 3 ? static_cast<int>(shape.Get(2)) : 1;
+  return p;
+}
+
+// Every int8 value in [-127, 127] (the kernels rely on symmetric weights), and in a packed
+// tensor every padding byte zero (a lane past the last output or input reads as a weight).
+Status check_int8_values(VerifyContext& ctx, const fb::Tensor& tensor) {
+  const auto* data = reinterpret_cast<const std::int8_t*>(tensor.data()->data());
+  const std::size_t bytes = tensor.data()->size();
+  for (std::size_t k = 0; k < bytes; ++k) {
+    if (data[k] == -128) {
+      auto f = ctx.path.field("data");
+      return ctx.fail("byte %zu is -128, expected int8 weights in [-127, 127]", k);
+    }
+  }
+  if (tensor.layout() != fb::TensorLayout::INT8_GEMM_16X4) return Status::success();
+  const kernels::PackedWeightShape p = packed_shape_of(*tensor.shape());
+  // Only the last block of outputs and the last group of inputs can hold padding.
+  for (int b = 0; b < p.blocks(); ++b) {
+    for (int j = 0; j < p.taps; ++j) {
+      for (int g = 0; g < p.groups(); ++g) {
+        if (b + 1 < p.blocks() && g + 1 < p.groups()) continue;
+        for (int c = 0; c < 16; ++c) {
+          for (int lane = 0; lane < 4; ++lane) {
+            const int o = b * 16 + c, i = g * 4 + lane;
+            if (o < p.out_channels && i < p.in_channels) continue;
+            const std::size_t at =
+                ((static_cast<std::size_t>(b) * p.taps + j) * p.groups() + g) * 64 + c * 4 + lane;
+            if (data[at] != 0) {
+              auto f = ctx.path.field("data");
+              return ctx.fail("padding byte %zu (output %d, input %d) is %d, expected 0", at, o,
+                              i, data[at]);
+            }
+          }
+        }
+      }
+    }
+  }
+  return Status::success();
+}
+
+}  // namespace
+
 Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allowed,
-                    std::initializer_list<std::uint32_t> expected, std::uint32_t int8_axis) {
+                    std::initializer_list<std::uint32_t> expected, std::uint32_t int8_axis,
+                    Int8Layout int8_layout) {
   if (tensor == nullptr) return ctx.fail("missing");
   const fb::DType dtype = tensor->dtype();
   if (dtype_size(dtype) == 0) return ctx.unknown_enum("DType", static_cast<int>(dtype));
@@ -142,15 +205,33 @@ Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allow
     return ctx.fail("shape %s, expected %s", got, want);
   }
   if (rank == 0 || rank > kMaxRank) return ctx.fail("rank %zu, expected 1..%u", rank, kMaxRank);
+  const fb::TensorLayout layout = tensor->layout();
+  if (static_cast<int>(layout) < 0 || layout > fb::TensorLayout::MAX) {
+    auto f = ctx.path.field("layout");
+    return ctx.unknown_enum("TensorLayout", static_cast<int>(layout));
+  }
+  const bool packed_weight = dtype == fb::DType::INT8 && int8_layout == Int8Layout::kGemmPacked;
+  const fb::TensorLayout wanted =
+      packed_weight ? fb::TensorLayout::INT8_GEMM_16X4 : fb::TensorLayout::ROW_MAJOR;
+  if (layout != wanted) {
+    auto f = ctx.path.field("layout");
+    return ctx.fail("%s, expected %s%s", layout_name(layout), layout_name(wanted),
+                    packed_weight ? " (int8 layer weights are packed for the kernels)" : "");
+  }
   // Sizes from the configuration are uint32; a product of up to 4 can overflow 64 bits.
   std::uint64_t bytes = dtype_size(dtype);
   for (std::size_t i = 0; i < rank; ++i) {
     if (__builtin_mul_overflow(bytes, static_cast<std::uint64_t>(shape->Get(i)), &bytes))
       return ctx.fail("shape overflows 64 bits");
   }
+  if (packed_weight) {
+    if (bytes > (1ull << 40)) return ctx.fail("shape too large for a packed weight");
+    bytes = packed_shape_of(*shape).bytes();
+  }
   const std::uint64_t have = tensor->data()->size();
   if (have != bytes)
-    return ctx.fail("data has %llu bytes, shape needs %llu", static_cast<unsigned long long>(have),
+    return ctx.fail("data has %llu bytes, %s needs %llu", static_cast<unsigned long long>(have),
+                    packed_weight ? "the packed shape" : "shape",
                     static_cast<unsigned long long>(bytes));
   const auto address = reinterpret_cast<std::uintptr_t>(tensor->data()->data());
   if (address % kWeightAlignment != 0)
@@ -163,24 +244,31 @@ Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allow
       auto scope = ctx.path.field("scales");
       return ctx.fail("%zu entries, but only int8 tensors have scales", num_scales);
     }
+    if (tensor->quant_axis() != 0) {
+      auto scope = ctx.path.field("quant_axis");
+      return ctx.fail("%u on a %s tensor, expected 0 (only int8 tensors are quantized)",
+                      tensor->quant_axis(), dtype_name(dtype));
+    }
     return Status::success();
   }
   if (tensor->quant_axis() != int8_axis) {
     auto scope = ctx.path.field("quant_axis");
     return ctx.fail("%u, expected %u", tensor->quant_axis(), int8_axis);
   }
-  auto scope = ctx.path.field("scales");
-  if (num_scales != shape->Get(int8_axis))
-    return ctx.fail("%zu entries, expected %u (shape[%u])", num_scales, shape->Get(int8_axis),
-                    int8_axis);
-  for (std::size_t i = 0; i < num_scales; ++i) {
-    const float s = scales->Get(static_cast<flatbuffers::uoffset_t>(i));
-    if (!std::isfinite(s) || s <= 0.0f) {
-      auto index = ctx.path.index(i);
-      return ctx.fail("%g, expected finite and > 0", static_cast<double>(s));
+  {
+    auto scope = ctx.path.field("scales");
+    if (num_scales != shape->Get(int8_axis))
+      return ctx.fail("%zu entries, expected %u (shape[%u])", num_scales, shape->Get(int8_axis),
+                      int8_axis);
+    for (std::size_t i = 0; i < num_scales; ++i) {
+      const float s = scales->Get(static_cast<flatbuffers::uoffset_t>(i));
+      if (!std::isfinite(s) || s <= 0.0f) {
+        auto index = ctx.path.index(i);
+        return ctx.fail("%g, expected finite and > 0", static_cast<double>(s));
+      }
     }
   }
-  return Status::success();
+  return check_int8_values(ctx, *tensor);
 }
 
 Status check_fp32_values(VerifyContext& ctx, const fb::Tensor* tensor, bool positive) {

@@ -5,7 +5,8 @@
 namespace t2mx::model {
 namespace {
 
-std::uint32_t expected_feature_dim(fb::ModalityKind kind) {
+std::uint32_t expected_feature_dim(fb::ModalityKind kind, fb::FeatureLayout layout) {
+  if (layout == fb::FeatureLayout::HUMANML3D_263) return kind == fb::ModalityKind::BODY ? 263 : 0;
   switch (kind) {
     case fb::ModalityKind::BODY:
       return 260;
@@ -114,15 +115,28 @@ Status verify_decoder(VerifyContext& ctx, const fb::Model& model, const fb::Moda
 }  // namespace
 
 Status verify_modality(VerifyContext& ctx, const fb::Model& model, const fb::Modality& m) {
-  const std::uint32_t expected_dim = expected_feature_dim(m.kind());
-  if (expected_dim == 0) {
+  if (static_cast<int>(m.kind()) < 0 || m.kind() > fb::ModalityKind::MAX) {
     auto f = ctx.path.field("kind");
     return ctx.unknown_enum("ModalityKind", static_cast<int>(m.kind()));
   }
+  if (static_cast<int>(m.feature_layout()) < 0 || m.feature_layout() > fb::FeatureLayout::MAX) {
+    auto f = ctx.path.field("feature_layout");
+    return ctx.unknown_enum("FeatureLayout", static_cast<int>(m.feature_layout()));
+  }
+  const std::uint32_t expected_dim = expected_feature_dim(m.kind(), m.feature_layout());
+  if (expected_dim == 0) {
+    auto f = ctx.path.field("feature_layout");
+    return ctx.fail("%s, but only BODY has that layout", fb::EnumNameFeatureLayout(m.feature_layout()));
+  }
+  if (m.layout_version() != 1) {
+    auto f = ctx.path.field("layout_version");
+    return ctx.fail("%u, this reader knows version 1 of %s", m.layout_version(),
+                    fb::EnumNameFeatureLayout(m.feature_layout()));
+  }
   if (m.feature_dim() != expected_dim) {
     auto f = ctx.path.field("feature_dim");
-    return ctx.fail("%u, expected %u for %s", m.feature_dim(), expected_dim,
-                    fb::EnumNameModalityKind(m.kind()));
+    return ctx.fail("%u, expected %u for %s with the %s layout", m.feature_dim(), expected_dim,
+                    fb::EnumNameModalityKind(m.kind()), fb::EnumNameFeatureLayout(m.feature_layout()));
   }
   T2MX_RETURN_IF_ERROR(verify_segments(ctx, m));
   const std::pair<const char*, const fb::Tensor*> stats[] = {{"mean", m.mean()}, {"std", m.std()}};

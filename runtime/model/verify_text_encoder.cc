@@ -2,6 +2,8 @@
 // transformer blocks, final norm and projection.
 #include <cstring>
 
+#include "runtime/core/printable.h"
+#include "runtime/core/sha256.h"
 #include "runtime/model/verify_context.h"
 
 namespace t2mx::model {
@@ -97,6 +99,23 @@ Status verify_tokenizer(VerifyContext& ctx, const fb::TextEncoder& text) {
   if (t.eot_token() != eot || !equals(vocab.Get(eot), "<|endoftext|>", 13)) {
     auto f = ctx.path.field("eot_token");
     return ctx.fail("%u, expected %u with vocab entry <|endoftext|>", t.eot_token(), eot);
+  }
+  // The merges are the ones the text encoder was trained with (schema: merges_sha256).
+  auto f = ctx.path.field("merges_sha256");
+  if (t.merges_sha256() == nullptr) return ctx.fail("missing");
+  Sha256 hash;
+  for (flatbuffers::uoffset_t i = 0; i < merges.size(); ++i) {
+    hash.update(merges.Get(i)->data(), merges.Get(i)->size());
+    hash.update("\n", 1);
+  }
+  char hex[65];
+  hash.finish_hex(hex);
+  if (!equals(t.merges_sha256(), hex, 64)) {
+    char shown[72];
+    escape_unprintable(t.merges_sha256()->c_str(), t.merges_sha256()->size() < 64 ? t.merges_sha256()->size() : 64,
+                       shown, sizeof shown);
+    return ctx.fail("'%s', but the merges hash to %s (merges edited, or another tokenizer)",
+                    shown, hex);
   }
   return Status::success();
 }

@@ -116,10 +116,14 @@ Result<ClipTokenizer> ClipTokenizer::from_merge_text(std::string_view text,
     return Status::error(StatusCode::kInvalidArgument, "from_merge_text: max_merges = %d < 0",
                          options.max_merges);
   }
+  return build(merge_lines(text, options.max_merges), options);
+}
+
+std::vector<std::string_view> merge_lines(std::string_view text, int32_t max_merges) {
   std::vector<std::string_view> lines;
   size_t start = 0;
   bool first = true;
-  while (start < text.size() && lines.size() < static_cast<size_t>(options.max_merges)) {
+  while (start < text.size() && lines.size() < static_cast<size_t>(max_merges)) {
     size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
     const std::string_view line = text.substr(start, end - start);
@@ -128,7 +132,7 @@ Result<ClipTokenizer> ClipTokenizer::from_merge_text(std::string_view text,
     first = false;
     start = end + 1;
   }
-  return build(lines, options);
+  return lines;
 }
 
 Result<ClipTokenizer> ClipTokenizer::build(const std::vector<std::string_view>& merges,

@@ -51,6 +51,11 @@ struct ClipContext {
   int32_t invalid_utf8_replaced = 0;
 };
 
+// The merge lines of a merge list's text form (CLIP's file, decompressed): a first line holding
+// "#version" is skipped, then at most `max_merges` lines, each a view into `text`.
+std::vector<std::string_view> merge_lines(std::string_view text,
+                                          int32_t max_merges = kClipMergeCount);
+
 class ClipTokenizer {
  public:
   // From merges in rank order, each "left right" in the byte alphabet ("t h", "th e</w>").

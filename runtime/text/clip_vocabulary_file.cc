@@ -34,6 +34,13 @@ Result<std::string> read_gzip_file(const char* path) {
   return content;
 }
 
+Result<std::vector<std::string>> read_clip_merges(const char* path, int32_t max_merges) {
+  T2MX_ASSIGN_OR_RETURN(const std::string text, read_gzip_file(path));
+  std::vector<std::string> merges;
+  for (std::string_view line : merge_lines(text, max_merges)) merges.emplace_back(line);
+  return merges;
+}
+
 Result<ClipTokenizer> load_clip_tokenizer(const char* path, const TokenizerOptions& options) {
   T2MX_ASSIGN_OR_RETURN(const std::string text, read_gzip_file(path));
   Result<ClipTokenizer> tokenizer = ClipTokenizer::from_merge_text(text, options);

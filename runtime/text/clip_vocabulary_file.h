@@ -14,6 +14,10 @@ namespace text {
 // The whole decompressed content of a gzip file (a plain, uncompressed file reads as is).
 Result<std::string> read_gzip_file(const char* path);
 
+// The merges of CLIP's merge file at `path` (read_gzip_file + merge_lines), as strings.
+Result<std::vector<std::string>> read_clip_merges(const char* path,
+                                                  int32_t max_merges = kClipMergeCount);
+
 // A tokenizer from CLIP's merge file at `path`: read_gzip_file + from_merge_text.
 Result<ClipTokenizer> load_clip_tokenizer(const char* path, const TokenizerOptions& options = {});
 

@@ -90,7 +90,7 @@ int main(void) {
     return 1;
   }
   CHECK(strcmp(t2mx_version(), "") != 0);
-  CHECK(t2mx_schema_major() == 1);
+  CHECK(t2mx_schema_major() == 2);
   opens_a_file_and_reads_its_info(good);
   opens_aligned_bytes_and_rejects_misaligned_ones(good);
   reports_bad_files_and_arguments(bad);

@@ -54,17 +54,17 @@ TEST(InspectReport, TextShowsHeaderProvenanceModulesTensorsAndTotals) {
   const Captured c = inspect(path, ReportFormat::kText);
   EXPECT_EQ(c.status, 0);
   EXPECT_TRUE(c.err.empty()) << c.err;
-  EXPECT_TRUE(has(c.out, "identifier T2MX, schema 1.0"));
+  EXPECT_TRUE(has(c.out, "identifier T2MX, schema 2.0"));
   EXPECT_TRUE(has(c.out, "RANDOM (not trained), seed 4"));
   EXPECT_TRUE(has(c.out, "seeded random weights (t2mx-convert example --config tiny --seed 4)"));
   EXPECT_TRUE(has(c.out, "fps 30, downsampling 4"));
   EXPECT_TRUE(has(c.out, "END 32, PAD 33"));
   EXPECT_TRUE(has(c.out, "branch hand   modality hand, blocks 1, head [33,32]"));
-  EXPECT_TRUE(has(c.out, "feature_dim 260: root[0+4] positions[4+63]"));
+  EXPECT_TRUE(has(c.out, "feature_dim 260 (T2MX layout v1): root[0+4] positions[4+63]"));
   EXPECT_TRUE(has(c.out, "dilations [9,3,1], padding SYMMETRIC"));
   // A tensor row: name, dtype, shape, bytes.
   EXPECT_TRUE(has(c.out, "gpt.branches[2].head.weight"));
-  EXPECT_TRUE(has(c.out, "int8   [33,32]"));
+  EXPECT_TRUE(has(c.out, "int8   [33,32]              1536  packed"));
   EXPECT_TRUE(has(c.out, "text_encoder.positional_embedding"));
   EXPECT_TRUE(has(c.out, "fp16   [77,32]"));
   EXPECT_TRUE(has(c.out, "totals per module"));
@@ -77,11 +77,12 @@ TEST(InspectReport, JsonHasTheSameFactsForPrograms) {
   const Captured c = inspect(path, ReportFormat::kJson);
   EXPECT_EQ(c.status, 0);
   EXPECT_EQ(c.out.front(), '{');
-  EXPECT_TRUE(has(c.out, "\"version\":{\"major\":1,\"minor\":0}"));
+  EXPECT_TRUE(has(c.out, "\"version\":{\"major\":2,\"minor\":0}"));
   EXPECT_TRUE(has(c.out, "\"random_weights\":true"));
   EXPECT_TRUE(has(c.out,
                   "{\"name\":\"gpt.branches[2].head.weight\",\"module\":\"gpt\","
-                  "\"dtype\":\"int8\",\"shape\":[33,32],\"bytes\":1056}"));
+                  "\"dtype\":\"int8\",\"shape\":[33,32],\"bytes\":1536,"
+                  "\"layout\":\"INT8_GEMM_16X4\"}"));
   EXPECT_TRUE(has(c.out, "\"totals_per_dtype\":{"));
   // Balanced braces and brackets (no string in this model contains any).
   int depth = 0;

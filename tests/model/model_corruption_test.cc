@@ -73,8 +73,10 @@ const Corruption kCorruptions[] = {
      "header: root table damaged"},
     {"BytesAppended", nullptr, [](auto& b) { b.insert(b.end(), 64, 0); }, StatusCode::kInvalidFile,
      "recorded, but the file has"},
-    {"FutureMajorVersion", [](fb::ModelT& m) { *m.version = fb::SchemaVersion(2, 0); }, nullptr,
-     StatusCode::kUnsupportedVersion, "version: 2.0, this runtime reads 1.x"},
+    {"FutureMajorVersion", [](fb::ModelT& m) { *m.version = fb::SchemaVersion(3, 0); }, nullptr,
+     StatusCode::kUnsupportedVersion, "version: 3.0, this runtime reads 2.x"},
+    {"PastMajorVersion", [](fb::ModelT& m) { *m.version = fb::SchemaVersion(1, 0); }, nullptr,
+     StatusCode::kUnsupportedVersion, "version: 1.0, this runtime reads 2.x"},
     {"RequiredFieldRemovedFromRootTable", nullptr,
      [](auto& b) {
        const std::size_t entry = root_vtable_entry(b, 7);  // text_encoder
@@ -97,7 +99,7 @@ const Corruption kCorruptions[] = {
     {"DataShorterThanShape",
      [](fb::ModelT& m) { m.gpt->branches[0]->head->weight->data.pop_back(); }, nullptr,
      StatusCode::kInvalidFile,
-     "gpt.branches[0].head.weight: data has 1055 bytes, shape needs 1056"},
+     "gpt.branches[0].head.weight: data has 1535 bytes, the packed shape needs 1536"},
     {"NanScale",
      [](fb::ModelT& m) {
        m.text_encoder->blocks[1]->mlp->fc->weight->scales[3] =
@@ -106,8 +108,61 @@ const Corruption kCorruptions[] = {
      nullptr, StatusCode::kInvalidFile,
      "text_encoder.blocks[1].mlp.fc.weight.scales[3]: nan, expected finite and > 0"},
     {"NegativeStaticActivationScale",
-     [](fb::ModelT& m) { m.gpt->base_blocks[1]->attn->key->input_quant->scale = -1.0f; }, nullptr,
-     StatusCode::kInvalidFile, "gpt.base_blocks[1].attn.key.input_quant: scale -1"},
+     [](fb::ModelT& m) {
+       auto& q = *m.gpt->base_blocks[1]->attn->key->input_quant;
+       q.kind = fb::ActivationQuantKind::STATIC_PER_TENSOR;
+       q.scale = -1.0f;
+     },
+     nullptr, StatusCode::kInvalidFile, "gpt.base_blocks[1].attn.key.input_quant: scale -1"},
+    // Schema 2.0's rules: packed int8 layer weights, feature layouts, the tokenizer's hash.
+    {"Int8LayerWeightNotPacked",
+     [](fb::ModelT& m) {
+       auto& w = *m.gpt->base_blocks[0]->mlp->fc->weight;
+       w.layout = fb::TensorLayout::ROW_MAJOR;
+       w.data.resize(128 * 32);
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.base_blocks[0].mlp.fc.weight.layout: ROW_MAJOR, expected INT8_GEMM_16X4"},
+    {"LookupTablePacked",
+     [](fb::ModelT& m) { m.gpt->token_embedding->layout = fb::TensorLayout::INT8_GEMM_16X4; },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.token_embedding.layout: INT8_GEMM_16X4, expected ROW_MAJOR"},
+    {"UnknownTensorLayout",
+     [](fb::ModelT& m) {
+       m.text_encoder->ln_final->weight->layout = static_cast<fb::TensorLayout>(7);
+     },
+     nullptr, StatusCode::kInvalidFile, "text_encoder.ln_final.weight.layout: unknown TensorLayout value 7"},
+    {"PackedPaddingNotZero",
+     [](fb::ModelT& m) {
+       // Head [33, 32]: output 33 is in the third block, whose lanes 1..15 are padding.
+       auto& w = *m.gpt->branches[2]->head->weight;
+       w.data[2 * 8 * 64 + 5 * 4] = 3;
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.branches[2].head.weight.data: padding byte 1044 (output 37, input 0) is 3, expected 0"},
+    {"Int8WeightOfMinus128",
+     [](fb::ModelT& m) { m.text_encoder->blocks[0]->attn->value->weight->data[70] = 0x80; },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.blocks[0].attn.value.weight.data: byte 70 is -128"},
+    {"QuantAxisOnAFloatTensor",
+     [](fb::ModelT& m) { m.modalities[0]->codebook->quant_axis = 1; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[0].codebook.quant_axis: 1 on a fp32 tensor, expected 0"},
+    {"HumanMl3dLayoutOnAHand",
+     [](fb::ModelT& m) { m.modalities[1]->feature_layout = fb::FeatureLayout::HUMANML3D_263; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[1].feature_layout: HUMANML3D_263, but only BODY has that layout"},
+    {"BodyOf263WithTheT2mxLayout", [](fb::ModelT& m) { m.modalities[0]->feature_dim = 263; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[0].feature_dim: 263, expected 260 for BODY with the T2MX layout"},
+    {"UnknownLayoutVersion", [](fb::ModelT& m) { m.modalities[2]->layout_version = 2; }, nullptr,
+     StatusCode::kInvalidFile, "modalities[2].layout_version: 2, this reader knows version 1 of T2MX"},
+    {"MergesEditedAfterHashing",
+     [](fb::ModelT& m) {
+       std::swap(m.text_encoder->tokenizer->merges[3], m.text_encoder->tokenizer->merges[4]);
+       std::swap(m.text_encoder->tokenizer->vocab[515], m.text_encoder->tokenizer->vocab[516]);
+     },
+     nullptr, StatusCode::kInvalidFile, "text_encoder.tokenizer.merges_sha256: '"},
+    {"MergesHashMissing", [](fb::ModelT& m) { m.text_encoder->tokenizer->merges_sha256.clear(); },
+     nullptr, StatusCode::kInvalidFile, "text_encoder.tokenizer.merges_sha256: missing"},
     {"ZeroStd", [](fb::ModelT& m) { std::memset(m.modalities[2]->std->data.data() + 16, 0, 4); },
      nullptr, StatusCode::kInvalidFile, "modalities[2].std[4]: 0, expected finite and > 0"},
     {"WrongFeatureDim", [](fb::ModelT& m) { m.modalities[1]->feature_dim = 181; }, nullptr,
@@ -147,7 +202,7 @@ const Corruption kCorruptions[] = {
      nullptr, StatusCode::kInvalidFile, "gpt.cond_projection.weight: unknown DType value 9"},
     {"UnknownDTypeFromNewerMinor",
      [](fb::ModelT& m) {
-       *m.version = fb::SchemaVersion(1, 3);
+       *m.version = fb::SchemaVersion(2, 3);
        m.gpt->cond_projection->weight->dtype = static_cast<fb::DType>(9);
      },
      nullptr, StatusCode::kUnsupportedVersion,
@@ -235,7 +290,7 @@ TEST(ModelLoader, NullBytesAreABadArgument) {
 
 TEST(ModelLoader, NewerMinorVersionOfTheSameMajorLoads) {
   auto model = testing::tiny_model(1);
-  *model->version = fb::SchemaVersion(1, 9);
+  *model->version = fb::SchemaVersion(2, 9);
   const auto bytes = converter::serialize_model(*model);
   AlignedBytes aligned(bytes);
   auto loaded = Model::load_from_bytes(aligned.data(), aligned.size());

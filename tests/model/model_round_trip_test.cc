@@ -10,6 +10,7 @@
 #include <string>
 
 #include "converter/model_writer/tensor_builders.h"
+#include "runtime/kernels/int8_weight_packing.h"
 #include "runtime/model/model.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/tensor_view.h"
@@ -77,9 +78,13 @@ TEST(ModelRoundTrip, ViewsPointIntoTheBytesAndHoldTheWrittenValues) {
   EXPECT_EQ(head.shape[1], 32u);
   EXPECT_GE(head.as<std::int8_t>(), reinterpret_cast<const std::int8_t*>(aligned.data()));
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(head.data) % 64, 0u);
+  // Packed for the kernels: element (o, i) is at the layout's offset, not o * in + i.
+  ASSERT_EQ(head.layout, fb::TensorLayout::INT8_GEMM_16X4);
+  const kernels::PackedWeightShape packed{33, 1, 32};
+  EXPECT_EQ(head.bytes, packed.bytes());
   for (std::size_t i = 0; i < head.elements(); i += 97) {
-    const std::size_t row = i / head.shape[1];
-    EXPECT_FLOAT_EQ(head.as<std::int8_t>()[i] * head.scales[row],
+    const int row = static_cast<int>(i / head.shape[1]), col = static_cast<int>(i % head.shape[1]);
+    EXPECT_FLOAT_EQ(head.as<std::int8_t>()[packed.offset(row, 0, col)] * head.scales[row],
                     converter::dequantized_value(head_written, i));
   }
   // An fp16 tensor and an fp32 tensor.
@@ -99,37 +104,6 @@ TEST(ModelRoundTrip, ViewsPointIntoTheBytesAndHoldTheWrittenValues) {
   EXPECT_EQ(tokenizer->vocab()->size(), model->text_encoder().vocab_size());
   EXPECT_STREQ(tokenizer->vocab()->Get(tokenizer->eot_token())->c_str(), "<|endoftext|>");
   EXPECT_STREQ(tokenizer->vocab()->Get(0)->c_str(), "!");
-}
-
-TEST(ModelRoundTrip, ImportedEmbeddingTableGptLoads) {
-  // T2M-GPT as released: body tokens through an embedding table of K + 2 rows, no codebook
-  // projection or learned END/PAD vectors.
-  auto written = testing::tiny_model(8);
-  auto& gpt = *written->gpt;
-  gpt.body_token_input = fb::BodyTokenInput::EMBEDDING_TABLE;
-  gpt.code_projection.reset();
-  gpt.end_embedding.reset();
-  gpt.pad_embedding.reset();
-  gpt.token_embedding = std::make_unique<fb::TensorT>(
-      converter::quantize_per_channel(std::vector<float>(34 * 32, 0.25f), {34, 32}, 0));
-  const auto bytes = converter::serialize_model(*written);
-  AlignedBytes aligned(bytes);
-  auto model = Model::load_from_bytes(aligned.data(), aligned.size());
-  ASSERT_TRUE(model.ok()) << model.status().message();
-  EXPECT_EQ(model->gpt().body_token_input(), fb::BodyTokenInput::EMBEDDING_TABLE);
-  EXPECT_EQ(view_of(model->gpt().token_embedding()).shape[0], 34u);
-  EXPECT_EQ(model->gpt().code_projection(), nullptr);
-  // A leftover code projection contradicts the declared input.
-  written->gpt->code_projection = converter::make_linear(std::vector<float>(32 * 16, 0.1f), 32, 16,
-                                                         {}, converter::float_layer());
-  const auto contradictory = converter::serialize_model(*written);
-  AlignedBytes aligned2(contradictory);
-  auto rejected = Model::load_from_bytes(aligned2.data(), aligned2.size());
-  ASSERT_FALSE(rejected.ok());
-  EXPECT_NE(std::string(rejected.status().message())
-                .find("gpt.code_projection: present, but body_token_input is EMBEDDING_TABLE"),
-            std::string::npos)
-      << rejected.status().message();
 }
 
 TEST(ModelRoundTrip, ExampleIsDeterministicInItsSeed) {
@@ -185,9 +159,9 @@ TEST(ModelRoundTrip, TensorWalkVisitsEveryTensorOnceWithItsPath) {
   });
   EXPECT_TRUE(saw_head);
   EXPECT_TRUE(saw_decoder);
-  // text: 2 emb + 2 blocks x 16 + 2 + 1; gpt: 2 + 2 + 2 + 2 blocks x 16 + 3 x (16 + 2 + 1);
-  // each modality: 3 + conv_in 2 + 2 stages x (3 x 4 + 2) + 2 + 2.
-  EXPECT_EQ(count, (2u + 32 + 2 + 1) + (2 + 2 + 2 + 32 + 3 * 19) + 3 * (3 + 2 + 28 + 4));
+  // text: 2 emb + 2 blocks x 16 + 2 + 1; gpt: cond 2 + input table 1 + 2 blocks x 16 +
+  // 3 x (16 + 2 + 1); each modality: 3 + conv_in 2 + 2 stages x (3 x 4 + 2) + 2 + 2.
+  EXPECT_EQ(count, (2u + 32 + 2 + 1) + (2 + 1 + 32 + 3 * 19) + 3 * (3 + 2 + 28 + 4));
   EXPECT_LT(data_bytes, bytes.size());
 }
 

@@ -17,6 +17,7 @@ namespace {
 struct TensorRow {
   std::string module, path, dtype, shape;
   std::uint64_t bytes;
+  bool packed;  // int8 weights in the kernels' packed layout (TensorLayout INT8_GEMM_16X4)
 };
 
 struct Totals {
@@ -57,7 +58,9 @@ struct Report {
   explicit Report(const model::Model& m) {
     model::for_each_tensor(m.file(), [&](const char* module, const char* path,
                                          const fb::Tensor& t) {
-      TensorRow row{module, path, model::dtype_name(t.dtype()), shape_text(t), t.data()->size()};
+      TensorRow row{module,         path,
+                    model::dtype_name(t.dtype()), shape_text(t),
+                    t.data()->size(), t.layout() == fb::TensorLayout::INT8_GEMM_16X4};
       if (per_module.find(row.module) == per_module.end()) module_order.push_back(row.module);
       for (Totals* totals : {&per_module[row.module], &per_dtype[row.dtype], &all}) {
         ++totals->tensors;
@@ -111,19 +114,21 @@ void write_text(const model::Model& m, const char* path, std::FILE* out) {
   const fb::Gpt& g = m.gpt();
   std::fprintf(out,
                "gpt\n  embed %u, heads %u, ff %u, block_size %u, %s, positions %s, cond_dim %u, "
-               "body input %s, base blocks %u\n",
+               "token input table [%u,%u] %s, base blocks %u\n",
                g.embed_dim(), g.num_heads(), g.ff_dim(), g.block_size(),
                fb::EnumNameActivation(g.activation()),
                fb::EnumNamePositionalEncoding(g.positional_encoding()), g.cond_dim(),
-               fb::EnumNameBodyTokenInput(g.body_token_input()), g.base_blocks()->size());
+               g.token_embedding()->shape()->Get(0), g.token_embedding()->shape()->Get(1),
+               model::dtype_name(g.token_embedding()->dtype()), g.base_blocks()->size());
   for (const fb::GptBranch* b : *g.branches())
     std::fprintf(out, "  branch %-6s modality %s, blocks %u, head [%u,%u]\n", b->name()->c_str(),
                  model::modality_name(b->modality()), b->blocks()->size(),
                  b->head()->weight()->shape()->Get(0), b->head()->weight()->shape()->Get(1));
   for (const fb::Modality* mod : *f.modalities()) {
     const fb::VqDecoder& d = *mod->decoder();
-    std::fprintf(out, "modality %s\n  feature_dim %u:", model::modality_name(mod->kind()),
-                 mod->feature_dim());
+    std::fprintf(out, "modality %s\n  feature_dim %u (%s layout v%u):",
+                 model::modality_name(mod->kind()), mod->feature_dim(),
+                 fb::EnumNameFeatureLayout(mod->feature_layout()), mod->layout_version());
     for (const fb::FeatureSegment* s : *mod->segments())
       std::fprintf(out, " %s[%u+%u]", s->name()->c_str(), s->offset(), s->length());
     std::fprintf(out, "\n  codebook %u x %u (%s)\n", mod->codebook_size(), mod->code_dim(),
@@ -135,10 +140,10 @@ void write_text(const model::Model& m, const char* path, std::FILE* out) {
                  fb::EnumNamePaddingMode(d.padding_mode()), d.lookahead_frames());
   }
   std::fprintf(out, "tensors (%" PRIu64 ")\n", r.all.tensors);
-  std::fprintf(out, "  %-62s %-6s %-14s %10s\n", "name", "dtype", "shape", "bytes");
+  std::fprintf(out, "  %-62s %-6s %-14s %10s  %s\n", "name", "dtype", "shape", "bytes", "layout");
   for (const TensorRow& row : r.tensors)
-    std::fprintf(out, "  %-62s %-6s %-14s %10" PRIu64 "\n", row.path.c_str(), row.dtype.c_str(),
-                 row.shape.c_str(), row.bytes);
+    std::fprintf(out, "  %-62s %-6s %-14s %10" PRIu64 "  %s\n", row.path.c_str(), row.dtype.c_str(),
+                 row.shape.c_str(), row.bytes, row.packed ? "packed" : "row-major");
   std::fprintf(out, "totals per module\n");
   for (const std::string& module : r.module_order) {
     const Totals& t2 = r.per_module.at(module);
@@ -242,7 +247,7 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
   text("activation", fb::EnumNameActivation(g.activation()));
   text("positional_encoding", fb::EnumNamePositionalEncoding(g.positional_encoding()));
   num("cond_dim", g.cond_dim());
-  text("body_token_input", fb::EnumNameBodyTokenInput(g.body_token_input()));
+  text("token_embedding_dtype", model::dtype_name(g.token_embedding()->dtype()));
   num("base_blocks", g.base_blocks()->size());
   key("branches");
   j += "[";
@@ -264,6 +269,8 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
     j += "{";
     text("kind", model::modality_name(mod->kind()));
     num("feature_dim", mod->feature_dim());
+    text("feature_layout", fb::EnumNameFeatureLayout(mod->feature_layout()));
+    num("layout_version", mod->layout_version());
     key("segments");
     j += "[";
     for (const fb::FeatureSegment* s : *mod->segments()) {
@@ -301,6 +308,7 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
     key("shape");
     j += row.shape + ",";
     num("bytes", row.bytes);
+    text("layout", row.packed ? "INT8_GEMM_16X4" : "ROW_MAJOR");
     close('}');
     j += ",";
   }

@@ -5,6 +5,9 @@
 
 #include <mutex>
 
+#include "runtime/kernels/aligned_buffer.h"
+#include "runtime/kernels/int8_weight_packing.h"
+
 namespace t2mx::kernels::xnnpack {
 
 Status initialize_xnnpack() {
@@ -26,6 +29,16 @@ Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec
         "xnnpack qc8 convolution: output must be int8 (fp32 output needs an own kernel)");
   }
   T2MX_RETURN_IF_ERROR(initialize_xnnpack());
+  // XNNPACK packs its own copy from row-major weights; packed ones are unpacked for it first.
+  const std::int8_t* weights = spec.weights;
+  AlignedBuffer unpacked;
+  if (spec.weights_packed) {
+    const PackedWeightShape shape{spec.out_channels, spec.kernel_size, spec.in_channels};
+    T2MX_ASSIGN_OR_RETURN(unpacked, AlignedBuffer::allocate(static_cast<std::size_t>(
+                                        spec.out_channels) * spec.kernel_size * spec.in_channels));
+    unpack_int8_weights(spec.weights, shape, static_cast<std::int8_t*>(unpacked.data()));
+    weights = static_cast<const std::int8_t*>(unpacked.data());
+  }
   xnn_operator_t op = nullptr;
   const uint32_t pad = static_cast<uint32_t>(spec.padding);
   const xnn_status status = xnn_create_convolution2d_nhwc_qc8(
@@ -37,7 +50,7 @@ Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec
       /*input_channel_stride=*/static_cast<size_t>(spec.in_channels),
       /*output_channel_stride=*/static_cast<size_t>(spec.out_channels),
       static_cast<int8_t>(spec.input_zero_point), spec.input_scale, spec.weight_scales,
-      spec.weights, spec.bias_q, static_cast<int8_t>(spec.output_zero_point), spec.output_scale,
+      weights, spec.bias_q, static_cast<int8_t>(spec.output_zero_point), spec.output_scale,
       /*output_min=*/-128, /*output_max=*/127, /*flags=*/0, &op);
   if (status != xnn_status_success) {
     return Status::error(
