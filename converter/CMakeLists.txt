@@ -8,4 +8,11 @@ add_executable(t2mx-convert
   example_command.cc)
 target_link_libraries(t2mx-convert PRIVATE t2mx_cli t2mx_model_writer t2mx_model)
 t2mx_warnings(t2mx-convert)
+if(T2MX_WITH_TORCH)
+  # `model`: trained run folders, read with LibTorch (converter/torch_import).
+  add_subdirectory(torch_import)
+  target_sources(t2mx-convert PRIVATE model_command.cc)
+  target_link_libraries(t2mx-convert PRIVATE t2mx_torch_import)
+  target_compile_definitions(t2mx-convert PRIVATE T2MX_HAVE_TORCH=1)
+endif()
 add_subdirectory(rig)

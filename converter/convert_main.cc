@@ -9,6 +9,7 @@
 
 namespace t2mx::converter {
 int run_example(int argc, char** argv);
+int run_model(int argc, char** argv);
 int run_rig(int argc, char** argv);
 int run_standin_rig(int argc, char** argv);
 }  // namespace t2mx::converter
@@ -16,6 +17,10 @@ int run_standin_rig(int argc, char** argv);
 namespace {
 
 const t2mx::cli::Subcommand kSubcommands[] = {
+#if defined(T2MX_HAVE_TORCH)
+    {"model", "convert a trained run folder (t2mx-train, import-t2mgpt) into an int8 .t2mx",
+     t2mx::converter::run_model},
+#endif
     {"example", "write a complete model with seeded random weights (for demos and tests)",
      t2mx::converter::run_example},
     {"rig", "convert an SMPL-X model file (SMPLX_NEUTRAL.npz) into a .t2mxrig",

@@ -10,6 +10,7 @@
 #include "converter/model_writer/tensor_builders.h"
 #include "runtime/core/sha256.h"
 #include "runtime/model/model_version.h"
+#include "runtime/model/tensor_view.h"
 #include "runtime/motion/feature_layout.h"
 #include "runtime/motion/humanml3d.h"
 #include "runtime/text/byte_alphabet.h"
@@ -119,7 +120,9 @@ Result<std::unique_ptr<fb::Conv1dT>> FileBuilder::conv(const FloatConv1d& c,
   }
   T2MX_RETURN_IF_ERROR(check_values(c.weight, static_cast<std::size_t>(out) * in * kernel,
                                     path + ".weight"));
-  if (!c.bias.empty()) T2MX_RETURN_IF_ERROR(check_values(c.bias, out, path + ".bias"));
+  if (!c.bias.empty()) {
+    T2MX_RETURN_IF_ERROR(check_values(c.bias, out, path + ".bias"));
+  }
   const fb::DType dtype = weight_dtype(path);
   record(path, dtype, c.weight.size() + c.bias.size());
   return make_conv1d(c.weight, out, in, kernel, c.bias, dilation, dilation * (kernel - 1) / 2,
@@ -290,7 +293,7 @@ Result<std::unique_ptr<fb::GptT>> FileBuilder::gpt(std::uint32_t codebook_size) 
 }
 
 Result<std::unique_ptr<fb::ModalityT>> FileBuilder::modality(const FloatModality& f) {
-  const std::string path = std::string("modalities.") + fb::EnumNameModalityKind(f.kind);
+  const std::string path = std::string("modalities.") + model::modality_name(f.kind);
   const std::uint32_t dim = feature_dim_of(f.kind, f.feature_layout);
   if (dim == 0 || f.feature_dim != dim) {
     return Status::error(StatusCode::kInvalidArgument,
@@ -419,7 +422,7 @@ Result<BuiltModel> FileBuilder::build() {
       return Status::error(StatusCode::kInvalidArgument,
                            "modalities.%s.codebook_size: %u, but the body's is %u (one K for "
                            "every modality: END = K)",
-                           fb::EnumNameModalityKind(f.kind), f.codebook_size, k);
+                           model::modality_name(f.kind), f.codebook_size, k);
     }
   }
   BuiltModel built;

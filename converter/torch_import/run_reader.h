@@ -31,6 +31,8 @@ struct RunReadOptions {
   // `t2mx-train data synth` poses on by default) or a .t2mxrig path (its zero-shape rest joints:
   // what `t2mx-train data import --rig` uses).
   std::string skeleton = "standin-design";
+  // LibTorch's intra-op threads (0: its default). The result never depends on them.
+  int threads = 0;
   // Called before each step ("reading vq_body.ckpt"), for progress lines; may be empty.
   std::function<void(const std::string&)> progress;
 };

@@ -4,7 +4,11 @@
 # zip format, OrderedDict), plus every tensor in an .npz and reference outputs of small forward
 # passes, so the C++ side can compare values exactly and outputs within 1e-5.
 #
-# usage: /usr/bin/python3 make_t2mgpt_fixtures.py OUT_DIR
+# usage: /usr/bin/python3 make_t2mgpt_fixtures.py OUT_DIR [--converter]
+# --converter writes only what the converter's tests need: the small VQ-VAE and GPT, Mean/Std,
+# and clip_text.pt, a TorchScript CLIP text tower with OpenAI CLIP's names and shapes
+# (nn.MultiheadAttention's fused in_proj_weight, text_projection [width, embed]) and random
+# weights, at width 64 so the test stays small.
 import collections
 import math
 import os
@@ -15,6 +19,7 @@ import torch
 import torch.nn as nn
 
 OUT = sys.argv[1]
+CONVERTER_ONLY = len(sys.argv) > 2 and sys.argv[2] == '--converter'
 torch.manual_seed(1234)
 torch.set_num_threads(1)
 
@@ -209,39 +214,46 @@ def save_vq(prefix, net, codes):
     return state
 
 
-# Full size: T2M-GPT's released VQ-VAE (263 in, width 512, 512 x 512 codebook).
-save_vq('vq_full', HumanVQVAE(dim=263, width=512, code_dim=512, nb_code=512),
-        torch.randint(0, 512, (1, 4)))
+if not CONVERTER_ONLY:
+    # Full size: T2M-GPT's released VQ-VAE (263 in, width 512, 512 x 512 codebook).
+    save_vq('vq_full', HumanVQVAE(dim=263, width=512, code_dim=512, nb_code=512),
+            torch.randint(0, 512, (1, 4)))
 
 # Reduced widths (same key names) for the error and variant tests.
 small = HumanVQVAE(dim=263, width=32, code_dim=16, nb_code=64)
 state = save_vq('vq_small', small, torch.randint(0, 64, (2, 3)))
 
-missing = collections.OrderedDict(state)
-del missing['vqvae.decoder.model.2.0.model.1.conv1.bias']
-torch.save({'net': missing}, path('vq_small_missing.pth'))
 
-misshaped = collections.OrderedDict(state)
-misshaped['vqvae.decoder.model.4.weight'] = torch.randn(32, 32, 2)
-torch.save({'net': misshaped}, path('vq_small_misshaped.pth'))
+def write_variants():
+    missing = collections.OrderedDict(state)
+    del missing['vqvae.decoder.model.2.0.model.1.conv1.bias']
+    torch.save({'net': missing}, path('vq_small_missing.pth'))
 
-extra = collections.OrderedDict(state)
-extra['vqvae.quantizer.code_usage'] = torch.zeros(64)
-torch.save({'net': extra}, path('vq_small_extra.pth'))
+    misshaped = collections.OrderedDict(state)
+    misshaped['vqvae.decoder.model.4.weight'] = torch.randn(32, 32, 2)
+    torch.save({'net': misshaped}, path('vq_small_misshaped.pth'))
 
-torch.save({'net': state}, path('vq_small_legacy.pth'), _use_new_zipfile_serialization=False)
+    extra = collections.OrderedDict(state)
+    extra['vqvae.quantizer.code_usage'] = torch.zeros(64)
+    torch.save({'net': extra}, path('vq_small_extra.pth'))
 
-half = collections.OrderedDict((k, v.half()) for k, v in state.items())
-torch.save({'net': half}, path('vq_small_half.pth'))
-save_npz('vq_small_half.npz', half)
+    torch.save({'net': state}, path('vq_small_legacy.pth'), _use_new_zipfile_serialization=False)
 
-# A strided view with a storage offset: the codebook as a transposed slice of a larger tensor.
-view = collections.OrderedDict(state)
-big = torch.randn(20, 64)
-view['vqvae.quantizer.codebook'] = big[2:18].t()
-assert not view['vqvae.quantizer.codebook'].is_contiguous()
-torch.save({'net': view}, path('vq_small_view.pth'))
-save_npz('vq_small_view.npz', view)
+    half = collections.OrderedDict((k, v.half()) for k, v in state.items())
+    torch.save({'net': half}, path('vq_small_half.pth'))
+    save_npz('vq_small_half.npz', half)
+
+    # A strided view with a storage offset: the codebook as a transposed slice of a larger tensor.
+    view = collections.OrderedDict(state)
+    big = torch.randn(20, 64)
+    view['vqvae.quantizer.codebook'] = big[2:18].t()
+    assert not view['vqvae.quantizer.codebook'].is_contiguous()
+    torch.save({'net': view}, path('vq_small_view.pth'))
+    save_npz('vq_small_view.npz', view)
+
+
+if not CONVERTER_ONLY:
+    write_variants()
 
 # GPT at reduced width (embed 64, 4 heads, 2 + 2 layers), T2M-GPT's block size and CLIP size.
 gpt = Text2Motion_Transformer(num_vq=64, embed=64, clip_dim=512, block_size=51, layers=2,
@@ -266,4 +278,64 @@ np.save(path('gpt_small_logits.npy'), logits.numpy())
 
 np.save(path('Mean.npy'), np.random.RandomState(0).randn(263).astype(np.float32))
 np.save(path('Std.npy'), (0.5 + np.random.RandomState(1).rand(263)).astype(np.float32))
+
+
+# ---- CLIP's text tower with OpenAI CLIP's module names (clip/model.py), random weights ----
+class QuickGELU(nn.Module):
+    def forward(self, x):
+        return x * torch.sigmoid(1.702 * x)
+
+
+class ResidualAttentionBlock(nn.Module):
+    def __init__(self, width, heads, mask):
+        super().__init__()
+        self.attn = nn.MultiheadAttention(width, heads)
+        self.ln_1 = nn.LayerNorm(width)
+        self.mlp = nn.Sequential(collections.OrderedDict([
+            ('c_fc', nn.Linear(width, 4 * width)), ('gelu', QuickGELU()),
+            ('c_proj', nn.Linear(4 * width, width))]))
+        self.ln_2 = nn.LayerNorm(width)
+        self.register_buffer('mask', mask, persistent=False)
+
+    def forward(self, x):  # (L, B, W)
+        h = self.ln_1(x)
+        x = x + self.attn(h, h, h, need_weights=False, attn_mask=self.mask)[0]
+        return x + self.mlp(self.ln_2(x))
+
+
+class Transformer(nn.Module):
+    def __init__(self, width, layers, heads, mask):
+        super().__init__()
+        self.resblocks = nn.Sequential(*[ResidualAttentionBlock(width, heads, mask)
+                                         for _ in range(layers)])
+
+    def forward(self, x):
+        return self.resblocks(x)
+
+
+class ClipText(nn.Module):
+    def __init__(self, vocab=49408, context=77, width=64, layers=1, heads=1, embed=512):
+        super().__init__()
+        mask = torch.full((context, context), float('-inf')).triu(1)
+        self.token_embedding = nn.Embedding(vocab, width)
+        self.positional_embedding = nn.Parameter(0.01 * torch.randn(context, width))
+        self.transformer = Transformer(width, layers, heads, mask)
+        self.ln_final = nn.LayerNorm(width)
+        self.text_projection = nn.Parameter(width ** -0.5 * torch.randn(width, embed))
+
+    def forward(self, ids):
+        x = self.token_embedding(ids) + self.positional_embedding
+        x = self.transformer(x.permute(1, 0, 2)).permute(1, 0, 2)
+        x = self.ln_final(x)
+        return x[torch.arange(x.shape[0]), ids.argmax(-1)] @ self.text_projection
+
+
+clip_text = ClipText().eval()
+ids = torch.zeros(1, 77, dtype=torch.long)
+ids[0, :4] = torch.tensor([49406, 320, 2533, 49407])  # <|startoftext|> a person <|endoftext|>
+with torch.no_grad():
+    traced = torch.jit.trace(clip_text, ids)
+traced.save(path('clip_text.pt'))
+np.save(path('clip_text_ids.npy'), ids.numpy().astype(np.int64))
+np.save(path('clip_text_feature.npy'), traced(ids).detach().numpy())
 print('ok')
