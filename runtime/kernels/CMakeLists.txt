@@ -13,42 +13,39 @@ add_library(t2mx_kernels STATIC
   kernels.cc
   linear_int8.cc
   reference/activations.cc
-  reference/attention_step.cc
-  reference/layer_norm.cc
+  reference/float_kernels_reference.cc
   reference/linear_int8.cc
   reference/lookup.cc
   reference/quantize_rows.cc
-  reference/softmax.cc
   reference/upsample.cc
   xnnpack/qc8_convolution.cc)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_sources(t2mx_kernels PRIVATE
-    x86/attention_step_avx2.cc
-    x86/gelu_avx2.cc
+    x86/float_kernels_avx2.cc
     x86/int8_gemm_avx2.cc
     x86/int8_gemm_avx512vnni.cc
-    x86/layer_norm_avx2.cc
-    x86/quantize_rows_avx2.cc
-    x86/softmax_avx2.cc)
-  set_source_files_properties(x86/attention_step_avx2.cc x86/gelu_avx2.cc x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
-    x86/softmax_avx2.cc x86/layer_norm_avx2.cc
+    x86/quantize_rows_avx2.cc)
+  set_source_files_properties(x86/int8_gemm_avx2.cc x86/quantize_rows_avx2.cc
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(x86/float_kernels_avx2.cc
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mf16c")
   # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*).
   set_source_files_properties(x86/int8_gemm_avx512vnni.cc
     PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-Wno-uninitialized;-Wno-maybe-uninitialized")
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
   target_sources(t2mx_kernels PRIVATE
-    arm/attention_step_neon.cc
-    arm/gelu_neon.cc
+    arm/float_kernels_neon.cc
+    arm/int8_gemm_neon.cc
     arm/int8_gemm_neon_dotprod.cc
-    arm/layer_norm_neon.cc
-    arm/quantize_rows_neon.cc
-    arm/softmax_neon.cc)
+    arm/quantize_rows_neon.cc)
   set_source_files_properties(arm/int8_gemm_neon_dotprod.cc
     PROPERTIES COMPILE_OPTIONS "-march=armv8.2-a+dotprod")
 endif()
 
 target_link_libraries(t2mx_kernels PUBLIC t2mx_core t2mx_platform t2mx::xnnpack)
+# One result on every CPU (float_kernels_impl.h): no fused multiply-add the source does not ask
+# for (GCC contracts a * b + c on its own in GNU modes, and on AArch64 always could).
+target_compile_options(t2mx_kernels PRIVATE -ffp-contract=off)
 t2mx_runtime_library(t2mx_kernels)

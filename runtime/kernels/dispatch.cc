@@ -4,10 +4,8 @@
 #include <initializer_list>
 
 #include "runtime/kernels/cpu_features.h"
-#include "runtime/kernels/reference/activations.h"
-#include "runtime/kernels/reference/layer_norm.h"
+#include "runtime/kernels/float_kernels.h"
 #include "runtime/kernels/reference/quantize_rows.h"
-#include "runtime/kernels/reference/softmax.h"
 
 namespace t2mx::kernels {
 
@@ -19,22 +17,16 @@ void int8_gemm_avx2(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutpu
 void int8_gemm_avx512vnni(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutput&, int, int,
                           int, int);
 void quantize_rows_avx2(const float* x, int rows, int cols, std::int8_t* q, float* scales);
-void gelu_erf_avx2(const float* x, int count, float* y);
-void layer_norm_avx2(const float*, int, int, const float*, const float*, float, float*);
-void softmax_rows_avx2(const float* x, int rows, int cols, float* y);
-void attention_step_avx2(const AttentionStepShape&, const float*, const float*, const float*,
-                         float*, float*);
+extern const FloatKernels kFloatKernelsAvx2;
 }  // namespace x86
 #elif defined(__aarch64__)
 namespace arm {
 void int8_gemm_neon_dotprod(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutput&, int,
                             int, int, int);
+void int8_gemm_neon(const PackedInt8Gemm&, const GemmRowSource&, const GemmOutput&, int, int, int,
+                    int);
 void quantize_rows_neon(const float* x, int rows, int cols, std::int8_t* q, float* scales);
-void gelu_erf_neon(const float* x, int count, float* y);
-void layer_norm_neon(const float*, int, int, const float*, const float*, float, float*);
-void softmax_rows_neon(const float* x, int rows, int cols, float* y);
-void attention_step_neon(const AttentionStepShape&, const float*, const float*, const float*,
-                         float*, float*);
+extern const FloatKernels kFloatKernelsNeon;
 }  // namespace arm
 #endif
 
@@ -50,6 +42,8 @@ const char* int8_backend_name(Int8Backend backend) {
       return "avx512vnni";
     case Int8Backend::kNeonDotprod:
       return "neon_dotprod";
+    case Int8Backend::kNeon:
+      return "neon";
     case Int8Backend::kXnnpack:
       return "xnnpack";
   }
@@ -79,6 +73,8 @@ Int8GemmKernel int8_gemm_kernel(Int8Backend backend) {
 #elif defined(__aarch64__)
     case Int8Backend::kNeonDotprod:
       return cpu.neon_dotprod ? &arm::int8_gemm_neon_dotprod : nullptr;
+    case Int8Backend::kNeon:
+      return cpu.neon ? &arm::int8_gemm_neon : nullptr;
 #endif
     default:
       return nullptr;
@@ -88,7 +84,8 @@ Int8GemmKernel int8_gemm_kernel(Int8Backend backend) {
 namespace {
 
 Int8Backend best_own_backend() {
-  for (Int8Backend b : {Int8Backend::kAvx512Vnni, Int8Backend::kAvx2, Int8Backend::kNeonDotprod}) {
+  for (Int8Backend b : {Int8Backend::kAvx512Vnni, Int8Backend::kAvx2, Int8Backend::kNeonDotprod,
+                        Int8Backend::kNeon}) {
     if (int8_gemm_kernel(b) != nullptr) return b;
   }
   return Int8Backend::kReference;
@@ -120,48 +117,14 @@ QuantizeRowsKernel quantize_rows_kernel() {
   return &reference::quantize_rows;
 }
 
-namespace {
-
-void gelu_erf_reference(const float* x, int count, float* y) {
-  reference::gelu(x, count, GeluApproximation::kErf, y);
-}
-
-}  // namespace
-
-GeluKernel gelu_erf_kernel() {
+const FloatKernels& float_kernels() {
 #if defined(__x86_64__)
-  if (cpu_features().avx2) return &x86::gelu_erf_avx2;
+  // The AVX2 table also needs F16C (fp16 weights); every AVX2 CPU has it, but say so.
+  if (cpu_features().f16c) return x86::kFloatKernelsAvx2;
 #elif defined(__aarch64__)
-  if (cpu_features().neon) return &arm::gelu_erf_neon;        // baseline NEON
+  if (cpu_features().neon) return arm::kFloatKernelsNeon;
 #endif
-  return &gelu_erf_reference;
-}
-
-AttentionStepKernel attention_step_kernel() {
-#if defined(__x86_64__)
-  if (cpu_features().avx2) return &x86::attention_step_avx2;
-#elif defined(__aarch64__)
-  if (cpu_features().neon) return &arm::attention_step_neon;  // baseline NEON
-#endif
-  return &reference::attention_step;
-}
-
-SoftmaxKernel softmax_kernel() {
-#if defined(__x86_64__)
-  if (cpu_features().avx2) return &x86::softmax_rows_avx2;
-#elif defined(__aarch64__)
-  if (cpu_features().neon) return &arm::softmax_rows_neon;    // baseline NEON
-#endif
-  return &reference::softmax;
-}
-
-LayerNormKernel layer_norm_kernel() {
-#if defined(__x86_64__)
-  if (cpu_features().avx2) return &x86::layer_norm_avx2;
-#elif defined(__aarch64__)
-  if (cpu_features().neon) return &arm::layer_norm_neon;      // baseline NEON
-#endif
-  return &reference::layer_norm;
+  return reference_float_kernels();
 }
 
 }  // namespace t2mx::kernels

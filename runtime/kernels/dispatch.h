@@ -27,10 +27,11 @@ enum class Int8Backend {
   kAvx2,         // x86/int8_gemm_avx2.cc
   kAvx512Vnni,   // x86/int8_gemm_avx512vnni.cc
   kNeonDotprod,  // arm/int8_gemm_neon_dotprod.cc
+  kNeon,         // arm/int8_gemm_neon.cc (baseline ARMv8.0, SDOT emulated exactly)
   kXnnpack,      // XNNPACK qc8 convolution (static per-tensor input, int8 output only)
 };
 
-// "reference", "avx2", "avx512vnni", "neon_dotprod", "xnnpack", "auto".
+// "reference", "avx2", "avx512vnni", "neon_dotprod", "neon", "xnnpack", "auto".
 const char* int8_backend_name(Int8Backend backend);
 
 // Whether this build on this CPU can run `backend` at all (kAuto, kReference: always).
@@ -49,23 +50,7 @@ using QuantizeRowsKernel = void (*)(const float* x, int rows, int cols, std::int
                                     float* scales);
 QuantizeRowsKernel quantize_rows_kernel();
 
-// GELU, erf form (reference::gelu with kErf, to a few ulp of erf), the fastest available.
-using GeluKernel = void (*)(const float* x, int count, float* y);
-GeluKernel gelu_erf_kernel();
-
-// Attention step (reference/attention_step.h; float-rounding agreement), the fastest available.
-using AttentionStepKernel = void (*)(const AttentionStepShape& shape, const float* q,
-                                     const float* k_cache, const float* v_cache, float* scores,
-                                     float* out);
-AttentionStepKernel attention_step_kernel();
-
-// Softmax over rows (reference/softmax.h; float-rounding agreement), the fastest available.
-using SoftmaxKernel = void (*)(const float* x, int rows, int cols, float* y);
-SoftmaxKernel softmax_kernel();
-
-// Layer norm (reference/layer_norm.h; float-rounding agreement), the fastest available.
-using LayerNormKernel = void (*)(const float* x, int rows, int cols, const float* gamma,
-                                 const float* beta, float eps, float* y);
-LayerNormKernel layer_norm_kernel();
+// The fp32 kernels (GELU, QuickGELU, softmax, layer norm, attention, float linear) are one
+// table per ISA with the same bits everywhere: float_kernels.h, float_kernels().
 
 }  // namespace t2mx::kernels

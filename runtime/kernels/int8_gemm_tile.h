@@ -2,7 +2,7 @@
 // intrinsics, written once: where an input row comes from, the walk over row tiles and
 // output blocks, the int8 clamp bounds of the epilogue, and the store of one row of a block.
 // Include only from the micro-kernel files. Everything here is internal to each including
-// file (an unnamed namespace, as x86/exp_avx2.h): every SIMD file compiles its own copy with
+// file (an unnamed namespace, as float_lanes_*.h): every SIMD file compiles its own copy with
 // its own -m flags, so the linker never shares one built with AVX-512 (say) with a caller
 // that runs on a CPU without it.
 #pragma once

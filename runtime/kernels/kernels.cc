@@ -4,6 +4,7 @@
 #include "runtime/kernels/kernels.h"
 
 #include "runtime/kernels/dispatch.h"
+#include "runtime/kernels/float_kernels.h"
 #include "runtime/kernels/reference/attention_step.h"
 #include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/lookup.h"
@@ -63,7 +64,7 @@ Status layer_norm(const float* x, int rows, int cols, const float* gamma, const 
   T2MX_RETURN_IF_ERROR(check_positive("layer_norm", "cols", cols));
   if (!(eps > 0.0f))
     return Status::error(StatusCode::kInvalidArgument, "layer_norm: eps = %g must be > 0", eps);
-  layer_norm_kernel()(x, rows, cols, gamma, beta, eps, y);
+  float_kernels().layer_norm(x, rows, cols, gamma, beta, eps, y);
   return Status::success();
 }
 
@@ -71,7 +72,7 @@ Status gelu(const float* x, int count, GeluApproximation approximation, float* y
   T2MX_RETURN_IF_ERROR(check_buffers("gelu", x, y));
   T2MX_RETURN_IF_ERROR(check_positive("gelu", "count", count));
   if (approximation == GeluApproximation::kErf) {
-    gelu_erf_kernel()(x, count, y);
+    float_kernels().gelu_erf(x, count, y);
   } else {
     reference::gelu(x, count, approximation, y);
   }
@@ -100,7 +101,7 @@ Status softmax(const float* x, int rows, int cols, float* y) {
   T2MX_RETURN_IF_ERROR(check_buffers("softmax", x, y));
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "rows", rows));
   T2MX_RETURN_IF_ERROR(check_positive("softmax", "cols", cols));
-  softmax_kernel()(x, rows, cols, y);
+  float_kernels().softmax(x, rows, cols, y);
   return Status::success();
 }
 
@@ -119,7 +120,7 @@ Status attention_step(const AttentionStepShape& shape, const float* q, const flo
                          "attention_step: length = %d outside [1, max_len = %d]", shape.length,
                          shape.max_len);
   }
-  attention_step_kernel()(shape, q, k_cache, v_cache, scores, out);
+  float_kernels().attention_step(shape, q, k_cache, v_cache, scores, out);
   return Status::success();
 }
 

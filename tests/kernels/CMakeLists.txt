@@ -4,7 +4,7 @@
 # (tests/CMakeLists.txt).
 t2mx_add_test(kernels_test ISA_VARIANTS
   SOURCES reference_kernels_test.cc int8_parity_test.cc int8_operator_errors_test.cc
-          cpu_features_test.cc int8_packing_test.cc
+          cpu_features_test.cc int8_packing_test.cc float_kernels_test.cc
   LIBS t2mx_kernels t2mx_platform)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")

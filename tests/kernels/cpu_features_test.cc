@@ -76,6 +76,7 @@ TEST(IsaCap, ForcedRunUsesTheForcedLevel) {
   if (qemu_cpu != nullptr && std::strcmp(qemu_cpu, "cortex-a72") == 0) {
     EXPECT_STREQ(cpu_isa_level_name(), "neon") << "an ARMv8.0 core has no dot product";
     EXPECT_EQ(int8_gemm_kernel(Int8Backend::kNeonDotprod), nullptr);
+    EXPECT_NE(int8_gemm_kernel(Int8Backend::kNeon), nullptr) << "the baseline NEON kernel runs";
     return;
   }
   const char* forced = std::getenv("T2MX_FORCE_ISA");
@@ -85,7 +86,8 @@ TEST(IsaCap, ForcedRunUsesTheForcedLevel) {
     EXPECT_EQ(level, "reference");
     EXPECT_EQ(quantize_rows_kernel(), &reference::quantize_rows);
     for (Int8Backend b :
-         {Int8Backend::kAvx2, Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod}) {
+         {Int8Backend::kAvx2, Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
+          Int8Backend::kNeon}) {
       EXPECT_EQ(int8_gemm_kernel(b), nullptr) << int8_backend_name(b);
     }
   } else if (std::strcmp(forced, "avx2") == 0) {

@@ -167,7 +167,7 @@ TEST_P(PackedWeightsParity, PackedConvComputesWhatRowMajorComputes) {
 INSTANTIATE_TEST_SUITE_P(Backends, PackedWeightsParity,
                          ::testing::Values(Int8Backend::kReference, Int8Backend::kAvx2,
                                            Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
-                                           Int8Backend::kXnnpack),
+                                           Int8Backend::kNeon, Int8Backend::kXnnpack),
                          [](const ::testing::TestParamInfo<Int8Backend>& info) {
                            return std::string(int8_backend_name(info.param));
                          });

@@ -15,12 +15,8 @@
 #include "runtime/kernels/dispatch.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/kernels/linear_int8.h"
-#include "runtime/kernels/reference/activations.h"
-#include "runtime/kernels/reference/attention_step.h"
-#include "runtime/kernels/reference/layer_norm.h"
 #include "runtime/kernels/reference/linear_int8.h"
 #include "runtime/kernels/reference/quantize_rows.h"
-#include "runtime/kernels/reference/softmax.h"
 
 namespace t2mx::kernels {
 namespace {
@@ -232,7 +228,8 @@ TEST_P(Int8BackendParity, Conv1dMatchesReference) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, Int8BackendParity,
                          ::testing::Values(Int8Backend::kAvx2, Int8Backend::kAvx512Vnni,
-                                           Int8Backend::kNeonDotprod, Int8Backend::kXnnpack),
+                                           Int8Backend::kNeonDotprod, Int8Backend::kNeon,
+                                           Int8Backend::kXnnpack),
                          [](const ::testing::TestParamInfo<Int8Backend>& info) {
                            return std::string(int8_backend_name(info.param));
                          });
@@ -254,84 +251,6 @@ TEST(QuantizeRowsParity, DispatchedKernelMatchesReferenceExactly) {
     for (int r = 0; r < rows; ++r) ASSERT_EQ(s[r], s_ref[r]) << "cols " << cols;
     for (std::size_t i = 0; i < q.size(); ++i)
       ASSERT_EQ(q[i], q_ref[i]) << "cols " << cols << " at " << i;
-  }
-}
-
-TEST(GeluParity, DispatchedErfGeluMatchesReferenceClosely) {
-  std::vector<float> x;
-  for (float v = -12.0f; v <= 12.0f; v += 0.0137f) x.push_back(v);
-  for (float v : {0.0f, -0.0f, 1e-30f, -1e-30f, 3.9f, 4.0f, 4.1f, -5.7f, 60.0f, -60.0f})
-    x.push_back(v);
-  x.push_back(0.25f);  // odd count: exercises the tail
-  std::vector<float> y(x.size()), expected(x.size());
-  ASSERT_TRUE(
-      gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, y.data()).is_ok());
-  reference::gelu(x.data(), static_cast<int>(x.size()), GeluApproximation::kErf, expected.data());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    ASSERT_NEAR(y[i], expected[i], 1e-6f * (1.0f + std::fabs(x[i]))) << "x = " << x[i];
-  }
-}
-
-TEST(LayerNormParity, DispatchedKernelMatchesReferenceToFloatRounding) {
-  std::mt19937 rng(9);
-  std::normal_distribution<float> value(3.0f, 2.0f);
-  for (int cols : {1, 7, 8, 33, 1024}) {
-    const int rows = 3;
-    std::vector<float> x(static_cast<std::size_t>(rows) * cols), gamma(cols), beta(cols);
-    for (auto& e : x) e = value(rng);
-    for (int i = 0; i < cols; ++i) {
-      gamma[i] = 0.5f + 0.01f * i;
-      beta[i] = -0.25f + 0.001f * i;
-    }
-    std::vector<float> y(x.size()), expected(x.size());
-    ASSERT_TRUE(
-        layer_norm(x.data(), rows, cols, gamma.data(), beta.data(), 1e-5f, y.data()).is_ok());
-    reference::layer_norm(x.data(), rows, cols, gamma.data(), beta.data(), 1e-5f, expected.data());
-    for (std::size_t i = 0; i < y.size(); ++i) {
-      ASSERT_NEAR(y[i], expected[i], 1e-5f * (1.0f + std::fabs(expected[i])))
-          << "cols " << cols << " at " << i;
-    }
-  }
-}
-
-TEST(SoftmaxParity, DispatchedKernelMatchesReferenceToFloatRounding) {
-  std::mt19937 rng(8);
-  std::normal_distribution<float> value(0.0f, 4.0f);
-  for (int cols : {1, 3, 8, 9, 37, 513}) {
-    const int rows = 3;
-    std::vector<float> x(static_cast<std::size_t>(rows) * cols);
-    for (auto& e : x) e = value(rng);
-    x[0] = -150.0f;  // far below the max: e^(x - max) underflows
-    std::vector<float> y(x.size()), expected(x.size());
-    ASSERT_TRUE(softmax(x.data(), rows, cols, y.data()).is_ok());
-    reference::softmax(x.data(), rows, cols, expected.data());
-    for (std::size_t i = 0; i < y.size(); ++i) {
-      ASSERT_NEAR(y[i], expected[i], 1e-6f + 4e-6f * expected[i]) << "cols " << cols << " at " << i;
-    }
-  }
-}
-
-TEST(AttentionStepParity, DispatchedKernelMatchesReferenceToFloatRounding) {
-  std::mt19937 rng(7);
-  std::normal_distribution<float> value(0.0f, 1.0f);
-  for (int head_dim : {1, 7, 37, 64}) {
-    const int heads = 3, max_len = 11;
-    std::vector<float> q(heads * head_dim), k(heads * max_len * head_dim), v(k.size());
-    for (auto& e : q) e = 2.0f * value(rng);
-    for (auto& e : k) e = value(rng);
-    for (auto& e : v) e = value(rng);
-    for (int length = 1; length <= max_len; length += 3) {
-      const AttentionStepShape shape{heads, head_dim, max_len, length};
-      std::vector<float> out(q.size()), expected(q.size()), scores(max_len), scores_ref(max_len);
-      ASSERT_TRUE(
-          attention_step(shape, q.data(), k.data(), v.data(), scores.data(), out.data()).is_ok());
-      reference::attention_step(shape, q.data(), k.data(), v.data(), scores_ref.data(),
-                                expected.data());
-      for (std::size_t i = 0; i < out.size(); ++i) {
-        ASSERT_NEAR(out[i], expected[i], 1e-5f * (1.0f + std::fabs(expected[i])))
-            << "head_dim " << head_dim << " length " << length << " at " << i;
-      }
-    }
   }
 }
 

@@ -19,7 +19,7 @@ namespace {
 
 constexpr Int8Backend kBackends[] = {Int8Backend::kReference, Int8Backend::kAvx2,
                                      Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
-                                     Int8Backend::kXnnpack};
+                                     Int8Backend::kNeon,      Int8Backend::kXnnpack};
 
 TEST(NoHeapAllocation, LinearRunAllocatesNothingOnAnyBackend) {
   const int in = 67, out = 45, rows = 3;

@@ -1,95 +1,16 @@
 // int8 GEMM micro-kernel for AArch64 NEON with the dot-product extension (compiled with
 // -march=armv8.2-a+dotprod; called only when getauxval(AT_HWCAP) has HWCAP_ASIMDDP).
 // sdot multiplies signed by signed bytes: the sums are exact without any correction.
-#include <arm_neon.h>
-
-#include <cstddef>
-#include <cstdint>
-#include <cstring>
-
-#include "runtime/kernels/int8_gemm_kernel.h"
-#include "runtime/kernels/int8_gemm_tile.h"
+#include "runtime/kernels/arm/int8_gemm_neon_tile.h"
 
 namespace t2mx::kernels::arm {
-namespace {
-
-int8x16_t broadcast4(const std::int8_t* p) {
-  std::int32_t v;
-  std::memcpy(&v, p, sizeof v);
-  return vreinterpretq_s8_s32(vdupq_n_s32(v));
-}
-
-template <int NR>
-void compute_tile(const PackedInt8Gemm& g, const GemmRowSource& src, const GemmOutput& out, int r0,
-                  int b) {
-  constexpr int kSplit = NR == 1 ? 4 : (NR == 2 ? 2 : 1);
-  int32x4_t acc[NR][kSplit][4];
-  for (int r = 0; r < NR; ++r)
-    for (int s = 0; s < kSplit; ++s)
-      for (int q = 0; q < 4; ++q) acc[r][s][q] = vdupq_n_s32(0);
-
-  for (int j = 0; j < g.taps; ++j) {
-    const std::int8_t* x[NR];
-    for (int r = 0; r < NR; ++r) x[r] = gemm_row_pointer(src, r0 + r, j);
-    const std::int8_t* w = gemm_tap_weights(g, b, j);
-    int k = 0;
-    for (; k + kSplit <= g.groups; k += kSplit) {
-      for (int s = 0; s < kSplit; ++s) {
-        const std::int8_t* line = w + static_cast<std::size_t>(k + s) * 64;
-        int8x16_t wq[4];
-        for (int q = 0; q < 4; ++q) wq[q] = vld1q_s8(line + 16 * q);
-        for (int r = 0; r < NR; ++r) {
-          const int8x16_t xb = broadcast4(x[r] + 4 * (k + s));
-          for (int q = 0; q < 4; ++q) acc[r][s][q] = vdotq_s32(acc[r][s][q], wq[q], xb);
-        }
-      }
-    }
-    for (; k < g.groups; ++k) {
-      const std::int8_t* line = w + static_cast<std::size_t>(k) * 64;
-      int8x16_t wq[4];
-      for (int q = 0; q < 4; ++q) wq[q] = vld1q_s8(line + 16 * q);
-      for (int r = 0; r < NR; ++r) {
-        const int8x16_t xb = broadcast4(x[r] + 4 * k);
-        for (int q = 0; q < 4; ++q) acc[r][0][q] = vdotq_s32(acc[r][0][q], wq[q], xb);
-      }
-    }
-  }
-
-  const int o0 = b * kGemmBlockOutputs;
-  const int valid = gemm_block_outputs(g, b);
-  const Int8OutputClamp clamp = int8_output_clamp(out.zero_point);
-  for (int r = 0; r < NR; ++r) {
-    float values[kGemmBlockOutputs];
-    std::int32_t rounded[kGemmBlockOutputs];
-    for (int q = 0; q < 4; ++q) {
-      int32x4_t sum = acc[r][0][q];
-      for (int s = 1; s < kSplit; ++s) sum = vaddq_s32(sum, acc[r][s][q]);
-      const float32x4_t v = vcvtq_f32_s32(vaddq_s32(sum, vld1q_s32(g.acc_offset + o0 + 4 * q)));
-      float32x4_t scale = vld1q_f32(g.out_multiplier + o0 + 4 * q);
-      if (!out.int8 && out.row_scales != nullptr)
-        scale = vmulq_n_f32(scale, out.row_scales[r0 + r]);
-      float32x4_t y = vmulq_f32(v, scale);
-      if (out.int8) {
-        y = vmaxq_f32(y, vdupq_n_f32(clamp.lo));
-        y = vminq_f32(y, vdupq_n_f32(clamp.hi));
-        vst1q_s32(rounded + 4 * q, vcvtnq_s32_f32(y));  // round half to even
-      } else {
-        if (g.bias != nullptr) y = vaddq_f32(y, vld1q_f32(g.bias + o0 + 4 * q));
-        vst1q_f32(values + 4 * q, y);
-      }
-    }
-    store_gemm_row(g, out, r0 + r, b, valid, values, rounded);
-  }
-}
-
-}  // namespace
 
 void int8_gemm_neon_dotprod(const PackedInt8Gemm& gemm, const GemmRowSource& rows,
                             const GemmOutput& output, int row_begin, int row_end, int block_begin,
                             int block_end) {
-  for_each_gemm_tile(row_begin, row_end, block_begin, block_end, [&](auto nr, int r, int b) {
-    compute_tile<decltype(nr)::value>(gemm, rows, output, r, b);
-  });
+  int8_gemm_neon_tiles(
+      [](int32x4_t acc, int8x16_t w, int8x16_t x) { return vdotq_s32(acc, w, x); }, gemm, rows,
+      output, row_begin, row_end, block_begin, block_end);
 }
 
 }  // namespace t2mx::kernels::arm

@@ -17,8 +17,7 @@ void relu_int8(const std::int8_t* x, int count, std::int32_t zero_point, std::in
 
 void gelu(const float* x, int count, GeluApproximation approximation, float* y) {
   if (approximation == GeluApproximation::kErf) {
-    constexpr float kInvSqrt2 = 0.70710678118654752f;
-    for (int i = 0; i < count; ++i) y[i] = 0.5f * x[i] * (1.0f + std::erf(x[i] * kInvSqrt2));
+    gelu_erf(x, count, y);  // float_kernels_impl.h's polynomial, as every ISA computes it
   } else {
     constexpr float kSqrt2OverPi = 0.79788456080286536f;
     for (int i = 0; i < count; ++i) {

@@ -17,6 +17,12 @@ namespace t2mx::kernels::reference {
 void relu_f32(const float* x, int count, float* y);
 // int8 with zero point zp: real 0 is zp, so y = max(x, zp).
 void relu_int8(const std::int8_t* x, int count, std::int32_t zero_point, std::int8_t* y);
+// kErf is gelu_erf below (the rational erf of float_kernels_impl.h, within a few ulp of
+// libm's); kTanh uses libm's tanhf (no model of t2mx uses it).
 void gelu(const float* x, int count, GeluApproximation approximation, float* y);
+// The exact-erf GELU and CLIP's QuickGELU x / (1 + exp(-1.702 x)), as float_kernels_impl.h
+// defines them (defined in float_kernels_reference.cc). In place allowed.
+void gelu_erf(const float* x, int count, float* y);
+void quick_gelu(const float* x, int count, float* y);
 
 }  // namespace t2mx::kernels::reference
