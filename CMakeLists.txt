@@ -36,6 +36,12 @@ if(T2MX_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# IEEE arithmetic as written, everywhere: GCC otherwise fuses a * b + c into one rounding where
+# the CPU has FMA (always on AArch64), so the same source would give x86-64 and aarch64
+# different bits (a model file written on one, a token drawn on the other). Kernels that want
+# a fused multiply-add say so (std::fma, intrinsics).
+add_compile_options(-ffp-contract=off)
+
 # force_align: 64 in the schemas needs this wherever flatbuffers headers are used.
 add_compile_definitions(FLATBUFFERS_MAX_ALIGNMENT=64)
 

@@ -67,9 +67,9 @@ std::string summary_json(const std::string& output, std::size_t bytes, const Flo
     t.first += 1;
     t.second += l.parameters;
     if (layers.size() > 1) layers += ",";
-    layers += "{\"path\":" + json_string(l.path) + ",\"dtype\":" +
-              json_string(model::dtype_name(l.dtype)) + ",\"parameters\":" +
-              std::to_string(l.parameters) + "}";
+    layers += "{\"path\":" + json_string(l.path) +
+              ",\"dtype\":" + json_string(model::dtype_name(l.dtype)) +
+              ",\"parameters\":" + std::to_string(l.parameters) + "}";
   }
   layers += "]";
   std::string totals = "{";
@@ -103,10 +103,10 @@ std::string summary_json(const std::string& output, std::size_t bytes, const Flo
   char timing[64];
   std::snprintf(timing, sizeof timing, "%.3f", seconds);
   return "{\"output\":" + json_string(output) + ",\"bytes\":" + std::to_string(bytes) +
-         ",\"fps\":" + std::to_string(model.fps) + ",\"max_tokens\":" +
-         std::to_string(model.max_tokens) + ",\"modalities\":" + modalities +
-         ",\"branches\":" + branches + ",\"totals_per_dtype\":" + totals + ",\"layers\":" +
-         layers + ",\"sources\":" + sources + ",\"seconds\":" + timing + "}\n";
+         ",\"fps\":" + std::to_string(model.fps) +
+         ",\"max_tokens\":" + std::to_string(model.max_tokens) + ",\"modalities\":" + modalities +
+         ",\"branches\":" + branches + ",\"totals_per_dtype\":" + totals + ",\"layers\":" + layers +
+         ",\"sources\":" + sources + ",\"seconds\":" + timing + "}\n";
 }
 
 }  // namespace
@@ -193,7 +193,8 @@ int run_model(int argc, char** argv) {
   // The runtime's loader judges the bytes before anything reaches the disk.
   {
     std::vector<std::uint8_t> copy(bytes.size() + 64);
-    std::uint8_t* aligned = copy.data() + (64 - reinterpret_cast<std::uintptr_t>(copy.data()) % 64) % 64;
+    std::uint8_t* aligned =
+        copy.data() + (64 - reinterpret_cast<std::uintptr_t>(copy.data()) % 64) % 64;
     std::memcpy(aligned, bytes.data(), bytes.size());
     auto loaded = model::Model::load_from_bytes(aligned, bytes.size());
     if (!loaded.ok()) {
@@ -211,7 +212,8 @@ int run_model(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::fprintf(stderr, "t2mx-convert model: wrote %s (%zu bytes, %zu layers, %.1f s)\n",
                output.c_str(), bytes.size(), built->layers.size(), seconds);
-  if (json) std::fputs(summary_json(output, bytes.size(), *source, *built, seconds).c_str(), stdout);
+  if (json)
+    std::fputs(summary_json(output, bytes.size(), *source, *built, seconds).c_str(), stdout);
   return 0;
 }
 

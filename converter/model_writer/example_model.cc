@@ -115,7 +115,8 @@ class ExampleBuilder {
     g.cond_projection = linear(e, c_.text_embed_dim, true);
     g.token_embedding =
         rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size + 2) * e, 0.1f);
-    for (std::uint32_t i = 0; i < c_.gpt_base_layers; ++i) g.base_blocks.push_back(block(e, g.ff_dim));
+    for (std::uint32_t i = 0; i < c_.gpt_base_layers; ++i)
+      g.base_blocks.push_back(block(e, g.ff_dim));
     const std::pair<const char*, fb::ModalityKind> branches[] = {{"body", fb::ModalityKind::BODY},
                                                                  {"hand", fb::ModalityKind::HAND},
                                                                  {"face", fb::ModalityKind::FACE}};
@@ -123,7 +124,8 @@ class ExampleBuilder {
       FloatGptBranch b;
       b.name = name;
       b.modality = kind;
-      for (std::uint32_t i = 0; i < c_.gpt_branch_layers; ++i) b.blocks.push_back(block(e, g.ff_dim));
+      for (std::uint32_t i = 0; i < c_.gpt_branch_layers; ++i)
+        b.blocks.push_back(block(e, g.ff_dim));
       b.ln_f = layer_norm(e);
       b.head = linear(c_.codebook_size + 1, e, false);
       g.branches.push_back(std::move(b));
@@ -141,7 +143,8 @@ class ExampleBuilder {
     for (auto& x : m.std) x = rng_.uniform(0.1f, 1.5f);
     m.codebook_size = c_.codebook_size;
     m.code_dim = c_.code_dim;
-    m.codebook = rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size) * c_.code_dim, 1.0f);
+    m.codebook =
+        rng_.uniform_vector(static_cast<std::size_t>(c_.codebook_size) * c_.code_dim, 1.0f);
     FloatDecoder& d = m.decoder;
     const std::uint32_t w = c_.decoder_width;
     d.width = w;
@@ -249,8 +252,8 @@ Result<FloatModel> make_example_float_model(const ExampleConfig& config, std::ui
   std::vector<std::string> merges;
   if (config.text_merges == 0) {
     Result<std::vector<std::string>> clip = text::read_clip_merges(config.clip_merges_path.c_str());
-    if (!clip.ok()) return clip.status().with_context("CLIP merges for the '%s' example",
-                                                      config.name.c_str());
+    if (!clip.ok())
+      return clip.status().with_context("CLIP merges for the '%s' example", config.name.c_str());
     merges = std::move(clip).value();
   } else {
     merges = ExampleBuilder::learn_merges(config.text_merges);

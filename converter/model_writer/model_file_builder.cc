@@ -31,8 +31,8 @@ Status bad(const std::string& path, const char* what) {
 Status check_values(const std::vector<float>& values, std::size_t expected,
                     const std::string& path) {
   if (values.size() != expected) {
-    return Status::error(StatusCode::kInvalidArgument, "%s: %zu values, expected %zu",
-                         path.c_str(), values.size(), expected);
+    return Status::error(StatusCode::kInvalidArgument, "%s: %zu values, expected %zu", path.c_str(),
+                         values.size(), expected);
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
@@ -73,8 +73,7 @@ class FileBuilder {
                                             std::uint32_t kernel, std::uint32_t dilation);
   Result<std::unique_ptr<fb::LayerNormT>> layer_norm(const FloatLayerNorm& ln,
                                                      const std::string& path, std::uint32_t dim);
-  Result<std::unique_ptr<fb::TransformerBlockT>> block(const FloatBlock& b,
-                                                       const std::string& path,
+  Result<std::unique_ptr<fb::TransformerBlockT>> block(const FloatBlock& b, const std::string& path,
                                                        std::uint32_t width, std::uint32_t ff);
   Result<std::unique_ptr<fb::TensorT>> table(const std::vector<float>& values, std::uint32_t rows,
                                              std::uint32_t width, const std::string& path);
@@ -90,14 +89,14 @@ class FileBuilder {
 };
 
 Result<std::unique_ptr<fb::LinearT>> FileBuilder::linear(const FloatLinear& l,
-                                                         const std::string& path,
-                                                         std::uint32_t out, std::uint32_t in,
-                                                         bool bias_ok) {
+                                                         const std::string& path, std::uint32_t out,
+                                                         std::uint32_t in, bool bias_ok) {
   if (l.out != out || l.in != in) {
     return Status::error(StatusCode::kInvalidArgument, "%s: [%u, %u], expected [%u, %u]",
                          path.c_str(), l.out, l.in, out, in);
   }
-  T2MX_RETURN_IF_ERROR(check_values(l.weight, static_cast<std::size_t>(out) * in, path + ".weight"));
+  T2MX_RETURN_IF_ERROR(
+      check_values(l.weight, static_cast<std::size_t>(out) * in, path + ".weight"));
   if (!l.bias.empty()) {
     if (!bias_ok) return bad(path + ".bias", "present, but this layer has no bias");
     T2MX_RETURN_IF_ERROR(check_values(l.bias, out, path + ".bias"));
@@ -118,8 +117,8 @@ Result<std::unique_ptr<fb::Conv1dT>> FileBuilder::conv(const FloatConv1d& c,
                          path.c_str(), c.out, c.in, c.kernel, c.dilation, out, in, kernel,
                          dilation);
   }
-  T2MX_RETURN_IF_ERROR(check_values(c.weight, static_cast<std::size_t>(out) * in * kernel,
-                                    path + ".weight"));
+  T2MX_RETURN_IF_ERROR(
+      check_values(c.weight, static_cast<std::size_t>(out) * in * kernel, path + ".weight"));
   if (!c.bias.empty()) {
     T2MX_RETURN_IF_ERROR(check_values(c.bias, out, path + ".bias"));
   }
@@ -145,9 +144,11 @@ Result<std::unique_ptr<fb::TransformerBlockT>> FileBuilder::block(const FloatBlo
   auto out = std::make_unique<fb::TransformerBlockT>();
   T2MX_ASSIGN_OR_RETURN(out->ln1, layer_norm(b.ln1, path + ".ln1", width));
   out->attn = std::make_unique<fb::AttentionT>();
-  T2MX_ASSIGN_OR_RETURN(out->attn->query, linear(b.query, path + ".attn.query", width, width, true));
+  T2MX_ASSIGN_OR_RETURN(out->attn->query,
+                        linear(b.query, path + ".attn.query", width, width, true));
   T2MX_ASSIGN_OR_RETURN(out->attn->key, linear(b.key, path + ".attn.key", width, width, true));
-  T2MX_ASSIGN_OR_RETURN(out->attn->value, linear(b.value, path + ".attn.value", width, width, true));
+  T2MX_ASSIGN_OR_RETURN(out->attn->value,
+                        linear(b.value, path + ".attn.value", width, width, true));
   T2MX_ASSIGN_OR_RETURN(out->attn->out, linear(b.out, path + ".attn.out", width, width, true));
   T2MX_ASSIGN_OR_RETURN(out->ln2, layer_norm(b.ln2, path + ".ln2", width));
   out->mlp = std::make_unique<fb::MlpT>();
@@ -178,8 +179,9 @@ Result<std::unique_ptr<fb::TextEncoderT>> FileBuilder::text_encoder() {
   const std::string path = "text_encoder";
   if (f.width == 0 || f.num_heads == 0 || f.width % f.num_heads != 0 || f.ff_dim == 0 ||
       f.embed_dim == 0 || f.context_length < 2) {
-    return bad(path, "width, num_heads (dividing width), ff_dim, embed_dim must be >= 1 and "
-                     "context_length >= 2");
+    return bad(path,
+               "width, num_heads (dividing width), ff_dim, embed_dim must be >= 1 and "
+               "context_length >= 2");
   }
   if (f.merges.empty()) return bad(path + ".tokenizer.merges", "empty");
   auto t = std::make_unique<fb::TextEncoderT>();
@@ -226,8 +228,8 @@ Result<std::unique_ptr<fb::TextEncoderT>> FileBuilder::text_encoder() {
               : fp16_tensor(f.positional_embedding, {f.context_length, f.width}));
   if (f.blocks.empty()) return bad(path + ".blocks", "empty");
   for (std::size_t i = 0; i < f.blocks.size(); ++i) {
-    T2MX_ASSIGN_OR_RETURN(auto b, block(f.blocks[i], indexed(path + ".blocks", i), f.width,
-                                        f.ff_dim));
+    T2MX_ASSIGN_OR_RETURN(auto b,
+                          block(f.blocks[i], indexed(path + ".blocks", i), f.width, f.ff_dim));
     t->blocks.push_back(std::move(b));
   }
   T2MX_ASSIGN_OR_RETURN(t->ln_final, layer_norm(f.ln_final, path + ".ln_final", f.width));
@@ -256,14 +258,14 @@ Result<std::unique_ptr<fb::GptT>> FileBuilder::gpt(std::uint32_t codebook_size) 
   g->block_size = f.block_size;
   g->positional_encoding = fb::PositionalEncoding::SINUSOIDAL;
   g->cond_dim = m_.text.embed_dim;
-  T2MX_ASSIGN_OR_RETURN(g->cond_projection, linear(f.cond_projection, path + ".cond_projection",
-                                                   e, m_.text.embed_dim, true));
+  T2MX_ASSIGN_OR_RETURN(g->cond_projection, linear(f.cond_projection, path + ".cond_projection", e,
+                                                   m_.text.embed_dim, true));
   T2MX_ASSIGN_OR_RETURN(g->token_embedding,
                         table(f.token_embedding, codebook_size + 2, e, path + ".token_embedding"));
   if (f.base_blocks.empty()) return bad(path + ".base_blocks", "empty");
   for (std::size_t i = 0; i < f.base_blocks.size(); ++i) {
-    T2MX_ASSIGN_OR_RETURN(auto b, block(f.base_blocks[i], indexed(path + ".base_blocks", i), e,
-                                        f.ff_dim));
+    T2MX_ASSIGN_OR_RETURN(auto b,
+                          block(f.base_blocks[i], indexed(path + ".base_blocks", i), e, f.ff_dim));
     g->base_blocks.push_back(std::move(b));
   }
   bool has_body = false;
@@ -279,13 +281,13 @@ Result<std::unique_ptr<fb::GptT>> FileBuilder::gpt(std::uint32_t codebook_size) 
     b->modality = fb_branch.modality;
     if (fb_branch.blocks.empty()) return bad(bpath + ".blocks", "empty");
     for (std::size_t i = 0; i < fb_branch.blocks.size(); ++i) {
-      T2MX_ASSIGN_OR_RETURN(auto block_t, block(fb_branch.blocks[i], indexed(bpath + ".blocks", i),
-                                                e, f.ff_dim));
+      T2MX_ASSIGN_OR_RETURN(auto block_t,
+                            block(fb_branch.blocks[i], indexed(bpath + ".blocks", i), e, f.ff_dim));
       b->blocks.push_back(std::move(block_t));
     }
     T2MX_ASSIGN_OR_RETURN(b->ln_f, layer_norm(fb_branch.ln_f, bpath + ".ln_f", e));
-    T2MX_ASSIGN_OR_RETURN(b->head, linear(fb_branch.head, bpath + ".head", codebook_size + 1, e,
-                                          false));
+    T2MX_ASSIGN_OR_RETURN(b->head,
+                          linear(fb_branch.head, bpath + ".head", codebook_size + 1, e, false));
     g->branches.push_back(std::move(b));
   }
   if (!has_body) return bad(path + ".branches", "no body branch");
@@ -325,14 +327,16 @@ Result<std::unique_ptr<fb::ModalityT>> FileBuilder::modality(const FloatModality
   T2MX_RETURN_IF_ERROR(check_values(
       f.codebook, static_cast<std::size_t>(f.codebook_size) * f.code_dim, path + ".codebook"));
   // Decoded tokens start here: the codebook stays fp32 (small, and exact for the decoders).
-  m->codebook = std::make_unique<fb::TensorT>(float_tensor(f.codebook, {f.codebook_size, f.code_dim}));
+  m->codebook =
+      std::make_unique<fb::TensorT>(float_tensor(f.codebook, {f.codebook_size, f.code_dim}));
 
   const FloatDecoder& d = f.decoder;
   const std::string dpath = path + ".decoder";
   if (d.width == 0 || d.depth == 0 || d.dilations.size() != d.depth ||
       d.stages.size() != d.down_t || (1u << d.down_t) != m_.downsampling) {
-    return bad(dpath, "width, depth (= dilations), down_t (= stages, 2^down_t = downsampling) "
-                      "disagree");
+    return bad(dpath,
+               "width, depth (= dilations), down_t (= stages, 2^down_t = downsampling) "
+               "disagree");
   }
   auto dec = std::make_unique<fb::VqDecoderT>();
   dec->width = d.width;
@@ -392,8 +396,8 @@ std::unique_ptr<fb::ProvenanceT> FileBuilder::provenance() const {
         "(INT8_GEMM_16X4); embedding tables int8 per row; codebooks, norms, statistics fp32; "
         "text positional embedding fp16";
     for (const KeepFloat& k : o_.keep_float) {
-      q.weights += std::string("; kept ") + (k.dtype == fb::DType::FP16 ? "fp16" : "fp32") +
-                   ": " + k.pattern;
+      q.weights += std::string("; kept ") + (k.dtype == fb::DType::FP16 ? "fp16" : "fp32") + ": " +
+                   k.pattern;
     }
     q.activations =
         "int8 layers take dynamic per-row int8 input (one scale per row or frame, measured at "

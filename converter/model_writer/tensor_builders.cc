@@ -34,12 +34,12 @@ std::unique_ptr<fb::ActivationQuantT> copy_quant(const fb::ActivationQuantT& q) 
   return std::make_unique<fb::ActivationQuantT>(q);
 }
 
-kernels::PackedWeightShape packed_shape(const std::vector<std::uint32_t>& shape) {
-  kernels::PackedWeightShape p;
-  p.out_channels = static_cast<int>(shape.at(0));
-  p.in_channels = static_cast<int>(shape.at(1));
-  p.taps = shape.size() == 3 ? static_cast<int>(shape[2]) : 1;
-  return p;
+kernels::FileWeightLayout file_layout(const std::vector<std::uint32_t>& shape) {
+  kernels::FileWeightLayout l;
+  l.out_channels = static_cast<int>(shape.at(0));
+  l.in_channels = static_cast<int>(shape.at(1));
+  l.taps = shape.size() == 3 ? static_cast<int>(shape[2]) : 1;
+  return l;
 }
 
 // Weight and bias tensors for Linear and Conv1d alike; `rows` = out channels.
@@ -81,49 +81,6 @@ std::unique_ptr<fb::TensorT> layer_bias(const std::vector<float>& bias, const fb
 }
 
 }  // namespace
-
-std::uint16_t float_to_half(float value) {
-  std::uint32_t x;
-  std::memcpy(&x, &value, 4);
-  const std::uint32_t sign = (x >> 16) & 0x8000u;
-  const std::uint32_t abs = x & 0x7fffffffu;
-  if (abs >= 0x7f800000u) {  // inf or NaN
-    return static_cast<std::uint16_t>(sign | 0x7c00u | (abs > 0x7f800000u ? 0x200u : 0u));
-  }
-  if (abs >= 0x477ff000u) return static_cast<std::uint16_t>(sign | 0x7c00u);  // overflow -> inf
-  if (abs < 0x38800000u) {  // subnormal half (or zero): value = m * 2^-24
-    float f;
-    std::memcpy(&f, &abs, 4);
-    float scaled = std::nearbyint(f * 16777216.0f);  // ties to even in the default mode
-    return static_cast<std::uint16_t>(sign | static_cast<std::uint32_t>(scaled));
-  }
-  // Normal: rebias the exponent, round the 13 dropped mantissa bits to nearest even.
-  std::uint32_t mant = abs + 0xc8000000u;  // exponent - 112 (127 - 15) in place
-  std::uint32_t round = 0xfffu + ((mant >> 13) & 1u);
-  mant += round;
-  return static_cast<std::uint16_t>(sign | (mant >> 13));
-}
-
-float half_to_float(std::uint16_t bits) {
-  const std::uint32_t sign = static_cast<std::uint32_t>(bits & 0x8000u) << 16;
-  const std::uint32_t exp = (bits >> 10) & 0x1fu;
-  const std::uint32_t mant = bits & 0x3ffu;
-  float magnitude;
-  if (exp == 0) {
-    magnitude = std::ldexp(static_cast<float>(mant), -24);
-  } else if (exp == 31) {
-    magnitude =
-        mant ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
-  } else {
-    magnitude = std::ldexp(static_cast<float>(mant | 0x400u), static_cast<int>(exp) - 25);
-  }
-  std::uint32_t out;
-  std::memcpy(&out, &magnitude, 4);
-  out |= sign;
-  float f;
-  std::memcpy(&f, &out, 4);
-  return f;
-}
 
 fb::TensorT float_tensor(const std::vector<float>& values, std::vector<std::uint32_t> shape) {
   check_count(values, shape);
@@ -182,18 +139,21 @@ fb::TensorT quantize_gemm_weight(const std::vector<float>& values,
   if (shape.size() != 2 && shape.size() != 3)
     throw std::invalid_argument("quantize_gemm_weight: shape must be [out, in] or [out, in, k]");
   fb::TensorT row_major = quantize_per_channel(values, shape, 0);
-  const kernels::PackedWeightShape p = packed_shape(shape);
-  // PyTorch's [out, in, k] -> the kernels' [out][k][in], then the packed layout.
-  std::vector<std::int8_t> reordered(row_major.data.size());
-  for (int o = 0; o < p.out_channels; ++o)
-    for (int i = 0; i < p.in_channels; ++i)
-      for (int j = 0; j < p.taps; ++j)
-        reordered[(static_cast<std::size_t>(o) * p.taps + j) * p.in_channels + i] =
-            static_cast<std::int8_t>(
-                row_major.data[(static_cast<std::size_t>(o) * p.in_channels + i) * p.taps + j]);
-  row_major.data.assign(p.bytes(), 0);
-  kernels::pack_int8_weights(reordered.data(), p,
-                             reinterpret_cast<std::int8_t*>(row_major.data.data()));
+  const kernels::FileWeightLayout file = file_layout(shape);
+  // Each tap j of PyTorch's [out, in, k] is packed as a Linear [out][in], taps one after another
+  // (runtime/kernels/int8_weight_packing.h).
+  std::vector<std::uint8_t> packed(file.bytes(), 0);
+  std::vector<std::int8_t> tap(static_cast<std::size_t>(file.out_channels) * file.in_channels);
+  for (int j = 0; j < file.taps; ++j) {
+    for (int o = 0; o < file.out_channels; ++o)
+      for (int i = 0; i < file.in_channels; ++i)
+        tap[static_cast<std::size_t>(o) * file.in_channels + i] = static_cast<std::int8_t>(
+            row_major.data[(static_cast<std::size_t>(o) * file.in_channels + i) * file.taps + j]);
+    kernels::pack_int8_weights(
+        tap.data(), file.tap(),
+        reinterpret_cast<std::int8_t*>(packed.data() + j * file.tap_bytes()));
+  }
+  row_major.data = std::move(packed);
   row_major.layout = fb::TensorLayout::INT8_GEMM_16X4;
   return row_major;
 }
@@ -206,12 +166,12 @@ float dequantized_value(const fb::TensorT& t, std::size_t index) {
       std::size_t channel = (index / inner) % t.shape[t.quant_axis];
       std::size_t at = index;
       if (t.layout == fb::TensorLayout::INT8_GEMM_16X4) {
-        const kernels::PackedWeightShape p = packed_shape(t.shape);
-        const std::size_t per_out = static_cast<std::size_t>(p.in_channels) * p.taps;
+        const kernels::FileWeightLayout l = file_layout(t.shape);
+        const std::size_t per_out = static_cast<std::size_t>(l.in_channels) * l.taps;
         const int o = static_cast<int>(index / per_out);
-        const int i = static_cast<int>(index % per_out / p.taps);
-        const int j = static_cast<int>(index % p.taps);
-        at = p.offset(o, j, i);
+        const int i = static_cast<int>(index % per_out / l.taps);
+        const int j = static_cast<int>(index % l.taps);
+        at = l.offset(o, i, j);
       }
       return static_cast<float>(static_cast<std::int8_t>(t.data.at(at))) * t.scales[channel];
     }

@@ -8,13 +8,15 @@
 #include <memory>
 #include <vector>
 
+#include "runtime/core/half.h"
 #include "schemas/t2mx_model_generated.h"
 
 namespace t2mx::converter {
 
-// IEEE binary16 <-> binary32, round to nearest even (no dependence on F16C/NEON).
-std::uint16_t float_to_half(float value);
-float half_to_float(std::uint16_t bits);
+// IEEE binary16 <-> binary32, round to nearest even: runtime/core/half.h's, the ones every
+// reader of the file uses.
+using ::t2mx::float_to_half;
+using ::t2mx::half_to_float;
 
 // FP32 / FP16 tensor with `shape` (product must equal values.size()).
 fb::TensorT float_tensor(const std::vector<float>& values, std::vector<std::uint32_t> shape);

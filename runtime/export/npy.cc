@@ -2,6 +2,8 @@
 // Fortran-order conversion, and the version 1.0 writer.
 #include "runtime/export/npy.h"
 
+#include "runtime/core/half.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -388,32 +390,6 @@ void transpose_layout(const std::uint8_t* src, std::uint8_t* dst,
       index[k] = 0;
     }
   }
-}
-
-float half_to_float(std::uint16_t h) {
-  std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
-  std::uint32_t exponent = (h >> 10) & 0x1fu;
-  std::uint32_t mantissa = h & 0x3ffu;
-  std::uint32_t bits;
-  if (exponent == 0) {
-    if (mantissa == 0) {
-      bits = sign;
-    } else {  // subnormal: normalise
-      int e = -1;
-      do {
-        ++e;
-        mantissa <<= 1;
-      } while ((mantissa & 0x400u) == 0);
-      bits = sign | static_cast<std::uint32_t>(127 - 15 - e) << 23 | (mantissa & 0x3ffu) << 13;
-    }
-  } else if (exponent == 31) {
-    bits = sign | 0x7f800000u | mantissa << 13;
-  } else {
-    bits = sign | (exponent + 127 - 15) << 23 | mantissa << 13;
-  }
-  float f;
-  std::memcpy(&f, &bits, sizeof(f));
-  return f;
 }
 
 template <typename Out>

@@ -45,7 +45,4 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
 endif()
 
 target_link_libraries(t2mx_kernels PUBLIC t2mx_core t2mx_platform t2mx::xnnpack)
-# One result on every CPU (float_kernels_impl.h): no fused multiply-add the source does not ask
-# for (GCC contracts a * b + c on its own in GNU modes, and on AArch64 always could).
-target_compile_options(t2mx_kernels PRIVATE -ffp-contract=off)
 t2mx_runtime_library(t2mx_kernels)

@@ -112,7 +112,7 @@ QuantizeRowsKernel quantize_rows_kernel() {
 #if defined(__x86_64__)
   if (cpu_features().avx2) return &x86::quantize_rows_avx2;
 #elif defined(__aarch64__)
-  if (cpu_features().neon) return &arm::quantize_rows_neon;   // baseline NEON
+  if (cpu_features().neon) return &arm::quantize_rows_neon;  // baseline NEON
 #endif
   return &reference::quantize_rows;
 }

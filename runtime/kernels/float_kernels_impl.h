@@ -154,8 +154,7 @@ void layer_norm_impl(const float* x, int rows, int cols, const float* gamma, con
     const float var = acc.reduce_sum() / static_cast<float>(cols);
     const V inv = V::set1(1.0f / std::sqrt(var + eps));
     for (i = 0; i + 16 <= cols; i += 16) {
-      V::fma((V::load(in + i) - vmean) * inv, V::load(gamma + i), V::load(beta + i))
-          .store(out + i);
+      V::fma((V::load(in + i) - vmean) * inv, V::load(gamma + i), V::load(beta + i)).store(out + i);
     }
     if (i < cols) {
       const int n = cols - i;
@@ -215,8 +214,8 @@ void attention_step_impl(const AttentionStepShape& shape, const float* q, const 
   const std::size_t hd = static_cast<std::size_t>(shape.head_dim);
   for (int h = 0; h < shape.heads; ++h) {
     const std::size_t base = static_cast<std::size_t>(h) * shape.max_len * hd;
-    attend<V>(q + h * hd, k_cache + base, v_cache + base, hd, shape.length, shape.head_dim,
-              scores, out + h * hd);
+    attend<V>(q + h * hd, k_cache + base, v_cache + base, hd, shape.length, shape.head_dim, scores,
+              out + h * hd);
   }
 }
 
@@ -238,8 +237,8 @@ void attention_causal_rows_impl(const float* q, const float* k, const float* v, 
 
 // y[r][o] = dot(x_r, w_o) + bias[o] for outputs [o_begin, o_end); w fp32 [out][in].
 template <typename V>
-void linear_f32_impl(const float* x, int rows, int in, const float* w, const float* bias,
-                     int out, int o_begin, int o_end, float* y) {
+void linear_f32_impl(const float* x, int rows, int in, const float* w, const float* bias, int out,
+                     int o_begin, int o_end, float* y) {
   for (int r = 0; r < rows; ++r) {
     const float* xr = x + static_cast<std::size_t>(r) * in;
     float* yr = y + static_cast<std::size_t>(r) * out;

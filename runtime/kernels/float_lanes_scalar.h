@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "runtime/core/half.h"
+
 namespace t2mx::kernels {
 namespace {
 
@@ -39,7 +41,7 @@ struct ScalarLanes {
   static ScalarLanes load_half(const std::uint16_t* p) { return load_half_partial(p, 16); }
   static ScalarLanes load_half_partial(const std::uint16_t* p, int n) {
     ScalarLanes r = zero();
-    for (int i = 0; i < n; ++i) r.v[i] = half_to_float(p[i]);
+    for (int i = 0; i < n; ++i) r.v[i] = ::t2mx::half_to_float(p[i]);
     return r;
   }
   void store(float* p) const { std::memcpy(p, v, sizeof v); }
@@ -110,32 +112,6 @@ struct ScalarLanes {
     float m = v[0];
     for (int i = 1; i < 16; ++i) m = v[i] > m ? v[i] : m;
     return m;
-  }
-
-  static float half_to_float(std::uint16_t h) {
-    const std::uint32_t sign = static_cast<std::uint32_t>(h & 0x8000u) << 16;
-    const std::uint32_t exponent = (h >> 10) & 0x1fu, mantissa = h & 0x3ffu;
-    std::uint32_t bits;
-    if (exponent == 0) {
-      if (mantissa == 0) {
-        bits = sign;
-      } else {  // subnormal half: normalise
-        int e = -1;
-        std::uint32_t m = mantissa;
-        do {
-          ++e;
-          m <<= 1;
-        } while ((m & 0x400u) == 0);
-        bits = sign | static_cast<std::uint32_t>(127 - 15 - e) << 23 | (m & 0x3ffu) << 13;
-      }
-    } else if (exponent == 31) {
-      bits = sign | 0x7f800000u | mantissa << 13;
-    } else {
-      bits = sign | (exponent + 112) << 23 | mantissa << 13;
-    }
-    float f;
-    std::memcpy(&f, &bits, 4);
-    return f;
   }
 };
 

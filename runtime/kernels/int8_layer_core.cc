@@ -92,6 +92,19 @@ Result<Int8LayerCore> Int8LayerCore::create(const Conv1dInt8Spec& conv, bool dyn
   return core;
 }
 
+void Int8LayerCore::run_blocks(const std::int8_t* x, int rows, const float* row_scales, float* y,
+                               int block_begin, int block_end) const {
+  GemmRowSource source;
+  source.base = x;
+  source.row_bytes = static_cast<std::size_t>(conv_.in_channels);
+  source.input_rows = rows;
+  source.zero_row = zero_row_;
+  GemmOutput output;
+  output.row_scales = row_scales;
+  output.data = y;
+  kernel_(gemm_, source, output, 0, rows, block_begin, block_end);
+}
+
 Status Int8LayerCore::run(const std::int8_t* x, int input_rows, int output_rows,
                           const float* row_scales, void* y, platform::ThreadPool* pool) const {
   if (xnnpack_.has_value()) {

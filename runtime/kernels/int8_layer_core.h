@@ -31,6 +31,13 @@ class Int8LayerCore {
   Status run(const std::int8_t* x, int input_rows, int output_rows, const float* row_scales,
              void* y, platform::ThreadPool* pool) const;
 
+  // fp32 output rows [0, rows) of output blocks [block_begin, block_end) (16 channels each), on
+  // the calling thread, for callers that put several layers' blocks in one dispatch (own
+  // kernels only; not for XNNPACK).
+  void run_blocks(const std::int8_t* x, int rows, const float* row_scales, float* y,
+                  int block_begin, int block_end) const;
+  int blocks() const { return gemm_.blocks; }
+
   Int8Backend backend() const { return backend_; }
 
  private:

@@ -140,6 +140,12 @@ Status validate_conv1d_spec(const Conv1dInt8Spec& spec) {
   }
   T2MX_RETURN_IF_ERROR(
       check_output(spec.output, spec.output_scale, spec.output_zero_point, "conv1d"));
+  if (spec.weights_packed && spec.kernel_size > 1) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "conv1d.weights_packed with kernel_size %d: files pack a conv per tap "
+                         "(int8_weight_packing.h FileWeightLayout); run each tap as a LinearInt8",
+                         spec.kernel_size);
+  }
   return check_weights(spec.weights, spec.weights_packed, spec.weight_scales, spec.out_channels,
                        spec.kernel_size, spec.in_channels, "conv1d");
 }

@@ -41,6 +41,25 @@ struct PackedWeightShape {
   }
 };
 
+// How a model file stores an int8 layer's weights (schema TensorLayout INT8_GEMM_16X4): a Linear
+// [out, in] as one packed layer; a Conv1d [out, in, k] as its k taps one after another, tap j
+// (weight[o, i, j]) packed as a Linear [out][in]. So every tap of a conv runs in place as a
+// linear product: the VQ decoders quantize each frame with its own scale, and a sum over frames
+// with different scales cannot stay in int32 (runtime/vq sums the taps in float).
+struct FileWeightLayout {
+  int out_channels = 0;
+  int in_channels = 0;
+  int taps = 1;
+
+  PackedWeightShape tap() const { return {out_channels, 1, in_channels}; }
+  std::size_t tap_bytes() const { return tap().bytes(); }
+  std::size_t bytes() const { return tap_bytes() * static_cast<std::size_t>(taps); }
+  // Byte offset of weight[o, i, j] (j = 0 for a Linear).
+  std::size_t offset(int o, int i, int j) const {
+    return static_cast<std::size_t>(j) * tap_bytes() + tap().offset(o, 0, i);
+  }
+};
+
 // Packs row-major `weights` [out][taps][in] into `packed` (shape.bytes() bytes, every byte
 // written: padding is zero). No allocation.
 void pack_int8_weights(const std::int8_t* weights, const PackedWeightShape& shape,

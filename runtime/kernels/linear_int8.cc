@@ -1,6 +1,8 @@
 // LinearInt8 operator (see linear_int8.h).
 #include "runtime/kernels/linear_int8.h"
 
+#include <algorithm>
+
 #include "runtime/kernels/reference/linear_int8.h"
 
 namespace t2mx::kernels {
@@ -55,6 +57,27 @@ Status LinearInt8::run(const std::int8_t* x, const float* row_scales, int rows, 
     return Status::success();
   }
   return core_->run(x, rows, rows, row_scales, y, pool);
+}
+
+Status LinearInt8::run_blocks(const std::int8_t* x, const float* row_scales, int rows, float* y,
+                              int block_begin, int block_end) const {
+  T2MX_RETURN_IF_ERROR(check(x, row_scales, rows, y, OutputType::kFloat32));
+  if (block_begin < 0 || block_end > blocks() || block_begin > block_end) {
+    return Status::error(StatusCode::kOutOfRange, "linear run_blocks: [%d, %d) outside [0, %d)",
+                         block_begin, block_end, blocks());
+  }
+  if (backend_ == Int8Backend::kXnnpack) {
+    return Status::error(StatusCode::kFailedPrecondition,
+                         "linear run_blocks: the xnnpack backend runs whole layers only");
+  }
+  if (!core_.has_value()) {
+    const int o0 = 16 * block_begin;
+    const int o1 = std::min(16 * block_end, spec_.out_features);
+    reference::linear_int8_f32_outputs(spec_, x, row_scales, rows, o0, o1, y);
+    return Status::success();
+  }
+  core_->run_blocks(x, rows, row_scales, y, block_begin, block_end);
+  return Status::success();
 }
 
 Status LinearInt8::run(const std::int8_t* x, int rows, std::int8_t* y,

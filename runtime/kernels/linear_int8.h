@@ -35,6 +35,14 @@ class LinearInt8 {
   // int8 output (static input, spec.output == kInt8).
   Status run(const std::int8_t* x, int rows, std::int8_t* y, platform::ThreadPool* pool) const;
 
+  // Output blocks of 16 channels (the unit run_blocks splits work in).
+  int blocks() const { return (spec_.out_features + 15) / 16; }
+  // fp32 output channels [16 * block_begin, 16 * block_end) of every row, on the calling thread,
+  // so a caller can run several layers' blocks in one dispatch (a GPT step's query, key and
+  // value). Arguments as run(); not for the XNNPACK backend (kFailedPrecondition).
+  Status run_blocks(const std::int8_t* x, const float* row_scales, int rows, float* y,
+                    int block_begin, int block_end) const;
+
   const LinearInt8Spec& spec() const { return spec_; }
   Int8Backend backend() const { return backend_; }
 

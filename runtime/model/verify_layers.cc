@@ -128,9 +128,9 @@ const char* layout_name(fb::TensorLayout layout) {
   return "unknown";
 }
 
-// The packed shape of an INT8 GEMM weight: Linear [out, in] (one tap), Conv1d [out, in, k].
-kernels::PackedWeightShape packed_shape_of(const flatbuffers::Vector<std::uint32_t>& shape) {
-  kernels::PackedWeightShape p;
+// The file layout of an INT8 GEMM weight: Linear [out, in] (one tap), Conv1d [out, in, k].
+kernels::FileWeightLayout packed_shape_of(const flatbuffers::Vector<std::uint32_t>& shape) {
+  kernels::FileWeightLayout p;
   p.out_channels = static_cast<int>(shape.Get(0));
   p.in_channels = static_cast<int>(shape.Get(1));
   p.taps = shape.size() == 3 ? static_cast<int>(shape.Get(2)) : 1;
@@ -149,10 +149,13 @@ Status check_int8_values(VerifyContext& ctx, const fb::Tensor& tensor) {
     }
   }
   if (tensor.layout() != fb::TensorLayout::INT8_GEMM_16X4) return Status::success();
-  const kernels::PackedWeightShape p = packed_shape_of(*tensor.shape());
-  // Only the last block of outputs and the last group of inputs can hold padding.
-  for (int b = 0; b < p.blocks(); ++b) {
-    for (int j = 0; j < p.taps; ++j) {
+  const kernels::FileWeightLayout layout = packed_shape_of(*tensor.shape());
+  const kernels::PackedWeightShape p = layout.tap();
+  // Each tap is a packed [out][in]; only its last block of outputs and last group of inputs can
+  // hold padding.
+  for (int j = 0; j < layout.taps; ++j) {
+    const std::size_t tap = static_cast<std::size_t>(j) * layout.tap_bytes();
+    for (int b = 0; b < p.blocks(); ++b) {
       for (int g = 0; g < p.groups(); ++g) {
         if (b + 1 < p.blocks() && g + 1 < p.groups()) continue;
         for (int c = 0; c < 16; ++c) {
@@ -160,11 +163,11 @@ Status check_int8_values(VerifyContext& ctx, const fb::Tensor& tensor) {
             const int o = b * 16 + c, i = g * 4 + lane;
             if (o < p.out_channels && i < p.in_channels) continue;
             const std::size_t at =
-                ((static_cast<std::size_t>(b) * p.taps + j) * p.groups() + g) * 64 + c * 4 + lane;
+                tap + (static_cast<std::size_t>(b) * p.groups() + g) * 64 + c * 4 + lane;
             if (data[at] != 0) {
               auto f = ctx.path.field("data");
-              return ctx.fail("padding byte %zu (output %d, input %d) is %d, expected 0", at, o,
-                              i, data[at]);
+              return ctx.fail("padding byte %zu (tap %d, output %d, input %d) is %d, expected 0",
+                              at, j, o, i, data[at]);
             }
           }
         }

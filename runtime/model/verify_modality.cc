@@ -126,7 +126,8 @@ Status verify_modality(VerifyContext& ctx, const fb::Model& model, const fb::Mod
   const std::uint32_t expected_dim = expected_feature_dim(m.kind(), m.feature_layout());
   if (expected_dim == 0) {
     auto f = ctx.path.field("feature_layout");
-    return ctx.fail("%s, but only BODY has that layout", fb::EnumNameFeatureLayout(m.feature_layout()));
+    return ctx.fail("%s, but only BODY has that layout",
+                    fb::EnumNameFeatureLayout(m.feature_layout()));
   }
   if (m.layout_version() != 1) {
     auto f = ctx.path.field("layout_version");
@@ -136,7 +137,8 @@ Status verify_modality(VerifyContext& ctx, const fb::Model& model, const fb::Mod
   if (m.feature_dim() != expected_dim) {
     auto f = ctx.path.field("feature_dim");
     return ctx.fail("%u, expected %u for %s with the %s layout", m.feature_dim(), expected_dim,
-                    fb::EnumNameModalityKind(m.kind()), fb::EnumNameFeatureLayout(m.feature_layout()));
+                    fb::EnumNameModalityKind(m.kind()),
+                    fb::EnumNameFeatureLayout(m.feature_layout()));
   }
   T2MX_RETURN_IF_ERROR(verify_segments(ctx, m));
   const std::pair<const char*, const fb::Tensor*> stats[] = {{"mean", m.mean()}, {"std", m.std()}};

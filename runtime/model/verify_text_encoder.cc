@@ -112,10 +112,11 @@ Status verify_tokenizer(VerifyContext& ctx, const fb::TextEncoder& text) {
   hash.finish_hex(hex);
   if (!equals(t.merges_sha256(), hex, 64)) {
     char shown[72];
-    escape_unprintable(t.merges_sha256()->c_str(), t.merges_sha256()->size() < 64 ? t.merges_sha256()->size() : 64,
-                       shown, sizeof shown);
-    return ctx.fail("'%s', but the merges hash to %s (merges edited, or another tokenizer)",
-                    shown, hex);
+    escape_unprintable(t.merges_sha256()->c_str(),
+                       t.merges_sha256()->size() < 64 ? t.merges_sha256()->size() : 64, shown,
+                       sizeof shown);
+    return ctx.fail("'%s', but the merges hash to %s (merges edited, or another tokenizer)", shown,
+                    hex);
   }
   return Status::success();
 }

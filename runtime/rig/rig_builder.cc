@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "platform/atomic_file.h"
-#include "runtime/rig/half.h"
+#include "runtime/core/half.h"
 #include "runtime/rig/rig.h"
 #include "schemas/t2mx_rig_generated.h"
 

@@ -4,8 +4,8 @@
 // when a block's vertices are consecutive.
 #include "runtime/rig/skinning_kernels.h"
 
+#include "runtime/core/half.h"
 #include "runtime/kernels/cpu_features.h"
-#include "runtime/rig/half.h"
 
 #if defined(__x86_64__)
 #include <immintrin.h>

@@ -93,11 +93,13 @@ float file_int8_value(const fb::Tensor* tensor, std::size_t index) {
   const std::size_t row = index / inner;
   std::size_t at = index;
   if (v.layout == fb::TensorLayout::INT8_GEMM_16X4) {
-    const kernels::PackedWeightShape p{static_cast<int>(v.shape[0]), v.rank == 3 ? static_cast<int>(v.shape[2]) : 1,
-                                       static_cast<int>(v.shape[1])};
-    const std::size_t taps = static_cast<std::size_t>(p.taps);
-    at = p.offset(static_cast<int>(row), static_cast<int>(index % inner % taps),
-                  static_cast<int>(index % inner / taps));
+    kernels::FileWeightLayout l;
+    l.out_channels = static_cast<int>(v.shape[0]);
+    l.in_channels = static_cast<int>(v.shape[1]);
+    l.taps = v.rank == 3 ? static_cast<int>(v.shape[2]) : 1;
+    const std::size_t taps = static_cast<std::size_t>(l.taps);
+    at = l.offset(static_cast<int>(row), static_cast<int>(index % inner / taps),
+                  static_cast<int>(index % inner % taps));
   }
   return static_cast<float>(v.as<std::int8_t>()[at]) * v.scales[row];
 }
@@ -283,11 +285,16 @@ TEST_F(ConvertRunTest, BrokenRunsAreNamedAndNothingIsWritten) {
          models::ModelConfig other = gpt_config;
          other.body.causal_right_pad = 2;
          other.body.padding = models::ConvPadding::kCausal;
-         resave_vq_body(run, [](RunModules&) {}, models::config_to_text(other));
+         resave_vq_body(
+             run, [](RunModules&) {}, models::config_to_text(other));
        },
        "the body expert's config"},
       {"text encoder missing from gpt.ckpt",
-       [](const std::string& run) { resave_gpt(run, [](RunModules&) {}, false); }, "text"},
+       [](const std::string& run) {
+         resave_gpt(
+             run, [](RunModules&) {}, false);
+       },
+       "text"},
   };
   for (const BrokenRun& c : cases) {
     std::string name = c.name;
@@ -331,10 +338,10 @@ TEST(ConvertModelCommand, ImportedT2mGptConvertsWithClipAndLoads) {
       run_host_command(std::string("/usr/bin/python3 ") + source +
                        "/tests/import_t2mgpt/make_t2mgpt_fixtures.py " + dir + " --converter");
   ASSERT_EQ(fixtures.exit_code, 0) << fixtures.output;
-  const CommandResult imported = run_host_command(
-      std::string(T2MX_TRAIN_EXE) + " import-t2mgpt --vq " + dir + "/vq_small.pth --gpt " + dir +
-      "/gpt_small.pth --mean " + dir + "/Mean.npy --std " + dir + "/Std.npy --heads 4 -o " + dir +
-      "/run");
+  const CommandResult imported =
+      run_host_command(std::string(T2MX_TRAIN_EXE) + " import-t2mgpt --vq " + dir +
+                       "/vq_small.pth --gpt " + dir + "/gpt_small.pth --mean " + dir +
+                       "/Mean.npy --std " + dir + "/Std.npy --heads 4 -o " + dir + "/run");
   ASSERT_EQ(imported.exit_code, 0) << imported.output;
   const std::string out = dir + "/t2mgpt.t2mx";
   CommandResult run = convert("--run " + dir + "/run -o " + out);

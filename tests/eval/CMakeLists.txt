@@ -1,6 +1,6 @@
 # Tests of training/eval. eval_core_test is torch-free (metrics, sampler rules, accuracy).
 t2mx_add_test(eval_core_test HOST_ONLY
-  SOURCES metrics_test.cc token_sampler_test.cc token_sequence_test.cc label_accuracy_test.cc
+  SOURCES metrics_test.cc token_sequence_test.cc label_accuracy_test.cc
   LIBS t2mx_eval_core)
 
 t2mx_add_test(eval_test HOST_ONLY TORCH WRITES_FILES

@@ -1,5 +1,6 @@
 // The token loop on scripted per-step logits: body END stops it, hand END before that takes the
-// second best, only body tokens are fed back, max_tokens cuts, first-step END is not empty.
+// second best, only body tokens are fed back, max_tokens cuts, first-step END is not empty
+// (the runtime sampler's min_tokens = 1).
 #include "training/eval/token_sequence.h"
 
 #include <vector>
@@ -10,6 +11,12 @@ namespace t2mx::eval {
 namespace {
 
 constexpr int kCount = 4;  // codes 0..2, END = 3
+
+gpt::SamplingOptions greedy() {
+  gpt::SamplingOptions o;
+  o.greedy = true;
+  return o;
+}
 
 // A scripted "model": step t's logits are rows t of the tables (the last row repeats).
 struct Script {
@@ -30,9 +37,9 @@ TEST(TokenSequence, BodyEndStopsAndHandEndBeforeItTakesSecondBest) {
   Script script;
   script.body = {{5, 0, 0, 0}, {0, 5, 0, 0}, {0, 0, 0, 5}};  // 0, 1, END
   script.hand = {{0, 0, 2, 9}, {1, 0, 0, 0}};                // END (-> 2), then 0
-  TokenSampler sampler({true, 1.0f, 0}, 1);
+  OwnedTokenSampler sampler(greedy(), 1, kCount);
   const TokenSequences s =
-      sample_token_sequences([&](const auto& t) { return script(t); }, 10, &sampler);
+      sample_token_sequences([&](const auto& t) { return script(t); }, 10, sampler.get());
   EXPECT_TRUE(s.ended);
   EXPECT_EQ(s.body, (std::vector<std::int64_t>{0, 1}));
   EXPECT_EQ(s.hand, (std::vector<std::int64_t>{2, 0}));
@@ -45,9 +52,9 @@ TEST(TokenSequence, BodyEndStopsAndHandEndBeforeItTakesSecondBest) {
 TEST(TokenSequence, MaxTokensCutsALongMotion) {
   Script script;
   script.body = {{0, 0, 5, 0}};
-  TokenSampler sampler({true, 1.0f, 0}, 1);
+  OwnedTokenSampler sampler(greedy(), 1, kCount);
   const TokenSequences s =
-      sample_token_sequences([&](const auto& t) { return script(t); }, 6, &sampler);
+      sample_token_sequences([&](const auto& t) { return script(t); }, 6, sampler.get());
   EXPECT_FALSE(s.ended);
   EXPECT_EQ(s.body.size(), 6u);
 }
@@ -55,9 +62,9 @@ TEST(TokenSequence, MaxTokensCutsALongMotion) {
 TEST(TokenSequence, FirstStepEndStillGivesOneToken) {
   Script script;
   script.body = {{1, 2, 0, 9}, {0, 0, 0, 9}};
-  TokenSampler sampler({true, 1.0f, 0}, 1);
+  OwnedTokenSampler sampler(greedy(), 1, kCount);
   const TokenSequences s =
-      sample_token_sequences([&](const auto& t) { return script(t); }, 6, &sampler);
+      sample_token_sequences([&](const auto& t) { return script(t); }, 6, sampler.get());
   EXPECT_EQ(s.body, (std::vector<std::int64_t>{1}));
   EXPECT_TRUE(s.ended);
 }
@@ -67,8 +74,8 @@ TEST(TokenSequence, SeededCategoricalRunsRepeat) {
   script.body = {{1, 1, 1, 0.2f}};
   script.hand = {{1, 1, 1, 1}};
   auto run = [&](std::uint64_t seed) {
-    TokenSampler sampler({false, 1.0f, 0}, seed);
-    return sample_token_sequences([&](const auto& t) { return script(t); }, 30, &sampler);
+    OwnedTokenSampler sampler(gpt::SamplingOptions{}, seed, kCount);
+    return sample_token_sequences([&](const auto& t) { return script(t); }, 30, sampler.get());
   };
   const TokenSequences a = run(3), b = run(3);
   EXPECT_EQ(a.body, b.body);

@@ -85,9 +85,8 @@ TEST(IsaCap, ForcedRunUsesTheForcedLevel) {
   if (std::strcmp(forced, "reference") == 0) {
     EXPECT_EQ(level, "reference");
     EXPECT_EQ(quantize_rows_kernel(), &reference::quantize_rows);
-    for (Int8Backend b :
-         {Int8Backend::kAvx2, Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
-          Int8Backend::kNeon}) {
+    for (Int8Backend b : {Int8Backend::kAvx2, Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
+                          Int8Backend::kNeon}) {
       EXPECT_EQ(int8_gemm_kernel(b), nullptr) << int8_backend_name(b);
     }
   } else if (std::strcmp(forced, "avx2") == 0) {

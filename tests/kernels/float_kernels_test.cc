@@ -111,8 +111,10 @@ TEST(FloatKernelsParity, AttentionStepAndCausalRowsGiveTheReferenceBits) {
   const FloatKernels& ref = reference_float_kernels();
   for (int head_dim : {1, 7, 16, 37, 64}) {
     const int heads = 3, max_len = 13;
-    const std::vector<float> q = random_values(static_cast<std::size_t>(heads) * head_dim, 2.0f, rng);
-    const std::vector<float> k = random_values(static_cast<std::size_t>(heads) * max_len * head_dim, 1.0f, rng);
+    const std::vector<float> q =
+        random_values(static_cast<std::size_t>(heads) * head_dim, 2.0f, rng);
+    const std::vector<float> k =
+        random_values(static_cast<std::size_t>(heads) * max_len * head_dim, 1.0f, rng);
     const std::vector<float> v = random_values(k.size(), 1.0f, rng);
     for (const FloatKernels* t : tables_under_test()) {
       for (int length : {1, 5, 13}) {
@@ -120,8 +122,9 @@ TEST(FloatKernelsParity, AttentionStepAndCausalRowsGiveTheReferenceBits) {
         std::vector<float> a(q.size()), b(q.size()), scores(max_len);
         ref.attention_step(shape, q.data(), k.data(), v.data(), scores.data(), a.data());
         t->attention_step(shape, q.data(), k.data(), v.data(), scores.data(), b.data());
-        expect_same_bits(a, b, std::string(t->isa) + " attention_step hd=" +
-                                   std::to_string(head_dim) + " length=" + std::to_string(length));
+        expect_same_bits(a, b,
+                         std::string(t->isa) + " attention_step hd=" + std::to_string(head_dim) +
+                             " length=" + std::to_string(length));
       }
       // The whole sequence at once: rows [max_len][heads * head_dim].
       const std::size_t width = static_cast<std::size_t>(heads) * head_dim;
@@ -139,8 +142,8 @@ TEST(FloatKernelsParity, AttentionStepAndCausalRowsGiveTheReferenceBits) {
 TEST(FloatKernelsParity, FloatLinearGivesTheReferenceBits) {
   std::mt19937 rng(4);
   const FloatKernels& ref = reference_float_kernels();
-  for (auto [in, out, rows] : {std::tuple{1, 1, 1}, std::tuple{17, 9, 2}, std::tuple{64, 33, 3},
-                               std::tuple{130, 7, 1}}) {
+  for (auto [in, out, rows] :
+       {std::tuple{1, 1, 1}, std::tuple{17, 9, 2}, std::tuple{64, 33, 3}, std::tuple{130, 7, 1}}) {
     const std::vector<float> x = random_values(static_cast<std::size_t>(rows) * in, 1.0f, rng);
     const std::vector<float> w = random_values(static_cast<std::size_t>(out) * in, 0.2f, rng);
     const std::vector<float> bias = random_values(out, 0.5f, rng);

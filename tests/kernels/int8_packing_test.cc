@@ -53,8 +53,8 @@ TEST(Int8WeightPacking, PackThenUnpackGivesTheWeightsBackAndPadsWithZeros) {
   std::mt19937 rng(5);
   for (PackedWeightShape shape : {PackedWeightShape{1, 1, 1}, PackedWeightShape{17, 1, 5},
                                   PackedWeightShape{33, 3, 37}, PackedWeightShape{16, 1, 64}}) {
-    const std::size_t n = static_cast<std::size_t>(shape.out_channels) * shape.taps *
-                          shape.in_channels;
+    const std::size_t n =
+        static_cast<std::size_t>(shape.out_channels) * shape.taps * shape.in_channels;
     const std::vector<std::int8_t> weights = random_int8(n, -127, rng);
     const PackedCopy packed(weights, shape);
     EXPECT_EQ(shape.bytes() % 64, 0u);
@@ -131,37 +131,22 @@ TEST_P(PackedWeightsParity, PackedLinearComputesWhatRowMajorComputes) {
   }
 }
 
-TEST_P(PackedWeightsParity, PackedConvComputesWhatRowMajorComputes) {
-  std::mt19937 rng(7);
-  const int in = 11, out = 19, kernel = 3, dilation = 2, time = 9;
-  const std::vector<std::int8_t> weights =
-      random_int8(static_cast<std::size_t>(out) * kernel * in, -127, rng);
-  const PackedCopy packed(weights, {out, kernel, in});
-  std::vector<float> scales(out, 0.004f);
+TEST_P(PackedWeightsParity, PackedConvWeightsWithSeveralTapsAreRefused) {
+  // Files pack a conv per tap (FileWeightLayout): each tap runs as a LinearInt8.
+  std::vector<std::int8_t> weights(64 * 3 * 64, 1);
+  std::vector<float> scales(64, 0.01f);
   Conv1dInt8Spec spec;
-  spec.in_channels = in;
-  spec.out_channels = out;
-  spec.kernel_size = kernel;
-  spec.dilation = dilation;
-  spec.padding = dilation;
+  spec.in_channels = 64;
+  spec.out_channels = 64;
+  spec.kernel_size = 3;
+  spec.padding = 1;
   spec.weights = weights.data();
+  spec.weights_packed = true;
   spec.weight_scales = scales.data();
   spec.input_scale = 0.02f;
-  spec.input_zero_point = 3;
   spec.output = OutputType::kInt8;
   spec.output_scale = 0.04f;
-  Conv1dInt8Spec packed_spec = spec;
-  packed_spec.weights = packed.data();
-  packed_spec.weights_packed = true;
-  auto row_major = Conv1dInt8::create(spec, GetParam());
-  auto in_place = Conv1dInt8::create(packed_spec, GetParam());
-  ASSERT_TRUE(row_major.ok() && in_place.ok());
-  const std::vector<std::int8_t> x = random_int8(static_cast<std::size_t>(time) * in + 16, -128, rng);
-  std::vector<std::int8_t> a(static_cast<std::size_t>(row_major->output_length(time)) * out),
-      b(a.size());
-  ASSERT_TRUE(row_major->run(x.data(), time, a.data(), nullptr).is_ok());
-  ASSERT_TRUE(in_place->run(x.data(), time, b.data(), nullptr).is_ok());
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(Conv1dInt8::create(spec, GetParam()).status().code(), StatusCode::kInvalidArgument);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, PackedWeightsParity,

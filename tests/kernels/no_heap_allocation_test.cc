@@ -17,9 +17,9 @@
 namespace t2mx::kernels {
 namespace {
 
-constexpr Int8Backend kBackends[] = {Int8Backend::kReference, Int8Backend::kAvx2,
+constexpr Int8Backend kBackends[] = {Int8Backend::kReference,  Int8Backend::kAvx2,
                                      Int8Backend::kAvx512Vnni, Int8Backend::kNeonDotprod,
-                                     Int8Backend::kNeon,      Int8Backend::kXnnpack};
+                                     Int8Backend::kNeon,       Int8Backend::kXnnpack};
 
 TEST(NoHeapAllocation, LinearRunAllocatesNothingOnAnyBackend) {
   const int in = 67, out = 45, rows = 3;

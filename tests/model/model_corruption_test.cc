@@ -131,7 +131,8 @@ const Corruption kCorruptions[] = {
      [](fb::ModelT& m) {
        m.text_encoder->ln_final->weight->layout = static_cast<fb::TensorLayout>(7);
      },
-     nullptr, StatusCode::kInvalidFile, "text_encoder.ln_final.weight.layout: unknown TensorLayout value 7"},
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.ln_final.weight.layout: unknown TensorLayout value 7"},
     {"PackedPaddingNotZero",
      [](fb::ModelT& m) {
        // Head [33, 32]: output 33 is in the third block, whose lanes 1..15 are padding.
@@ -139,22 +140,25 @@ const Corruption kCorruptions[] = {
        w.data[2 * 8 * 64 + 5 * 4] = 3;
      },
      nullptr, StatusCode::kInvalidFile,
-     "gpt.branches[2].head.weight.data: padding byte 1044 (output 37, input 0) is 3, expected 0"},
+     "gpt.branches[2].head.weight.data: padding byte 1044 (tap 0, output 37, input 0) is 3, "
+     "expected 0"},
     {"Int8WeightOfMinus128",
      [](fb::ModelT& m) { m.text_encoder->blocks[0]->attn->value->weight->data[70] = 0x80; },
      nullptr, StatusCode::kInvalidFile,
      "text_encoder.blocks[0].attn.value.weight.data: byte 70 is -128"},
-    {"QuantAxisOnAFloatTensor",
-     [](fb::ModelT& m) { m.modalities[0]->codebook->quant_axis = 1; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[0].codebook.quant_axis: 1 on a fp32 tensor, expected 0"},
+    {"QuantAxisOnAFloatTensor", [](fb::ModelT& m) { m.modalities[0]->codebook->quant_axis = 1; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].codebook.quant_axis: 1 on a fp32 tensor, expected 0"},
     {"HumanMl3dLayoutOnAHand",
      [](fb::ModelT& m) { m.modalities[1]->feature_layout = fb::FeatureLayout::HUMANML3D_263; },
      nullptr, StatusCode::kInvalidFile,
      "modalities[1].feature_layout: HUMANML3D_263, but only BODY has that layout"},
-    {"BodyOf263WithTheT2mxLayout", [](fb::ModelT& m) { m.modalities[0]->feature_dim = 263; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[0].feature_dim: 263, expected 260 for BODY with the T2MX layout"},
+    {"BodyOf263WithTheT2mxLayout", [](fb::ModelT& m) { m.modalities[0]->feature_dim = 263; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].feature_dim: 263, expected 260 for BODY with the T2MX layout"},
     {"UnknownLayoutVersion", [](fb::ModelT& m) { m.modalities[2]->layout_version = 2; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[2].layout_version: 2, this reader knows version 1 of T2MX"},
+     StatusCode::kInvalidFile,
+     "modalities[2].layout_version: 2, this reader knows version 1 of T2MX"},
     {"MergesEditedAfterHashing",
      [](fb::ModelT& m) {
        std::swap(m.text_encoder->tokenizer->merges[3], m.text_encoder->tokenizer->merges[4]);

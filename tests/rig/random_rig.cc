@@ -5,8 +5,8 @@
 #include <cstring>
 #include <random>
 
+#include "runtime/core/half.h"
 #include "runtime/motion/skeleton.h"
-#include "runtime/rig/half.h"
 #include "runtime/rig/smplx_layout.h"
 
 namespace t2mx::rig::testing {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/rig/half.h"
+#include "runtime/core/half.h"
 #include "runtime/rig/rig.h"
 #include "runtime/rig/rig_builder.h"
 #include "schemas/t2mx_rig_generated.h"

@@ -9,8 +9,11 @@
 //     forwards to glibc's __libc_malloc & co. (heap_interposer_glibc.cc);
 //   - ASan / TSan builds, whose runtime already owns malloc: the sanitizer's allocator hooks
 //     (heap_hooks_sanitizer.cc).
-// Counts are per thread, so other threads' allocations never show. A counter must be read on
-// the thread that made it. Counters nest: each sees everything since its own construction.
+// By default counts are per thread, so other threads' allocations never show, and a counter
+// must be read on the thread that made it. CountScope::kAllThreads counts every thread of the
+// process instead (worker threads of a pool included), for code that runs on several threads;
+// such a counter sees whatever any other thread allocates meanwhile, so the test must keep the
+// process quiet. Counters nest: each sees everything since its own construction.
 // Linking t2mx_test_support changes nothing for a test binary that never makes a counter.
 #pragma once
 
@@ -27,10 +30,12 @@ struct HeapCount {
   std::size_t deallocations = 0;  // frees of non-null pointers
 };
 
+enum class CountScope { kThisThread, kAllThreads };
+
 class AllocationCounter {
  public:
-  // Starts counting this thread's allocations now.
-  AllocationCounter();
+  // Starts counting this thread's (or every thread's) allocations now.
+  explicit AllocationCounter(CountScope scope = CountScope::kThisThread);
   AllocationCounter(const AllocationCounter&) = delete;
   AllocationCounter& operator=(const AllocationCounter&) = delete;
 
@@ -41,6 +46,7 @@ class AllocationCounter {
   std::size_t deallocations() const { return count().deallocations; }
 
  private:
+  CountScope scope_;
   HeapCount start_;
 };
 
@@ -50,13 +56,19 @@ class AllocationCounter {
 // Runs the statement(s) and fails the test (non-fatally) if they made any heap allocation on
 // this thread, saying how many and how many bytes. The statements run in their own block:
 // assign results to variables declared before the macro to check them afterwards.
-#define EXPECT_NO_HEAP_ALLOCATION(...) T2MX_NO_HEAP_ALLOCATION_IMPL_(EXPECT_EQ, __VA_ARGS__)
+#define EXPECT_NO_HEAP_ALLOCATION(...) \
+  T2MX_NO_HEAP_ALLOCATION_IMPL_(EXPECT_EQ, kThisThread, __VA_ARGS__)
 // As EXPECT_NO_HEAP_ALLOCATION, but returns from the test on failure.
-#define ASSERT_NO_HEAP_ALLOCATION(...) T2MX_NO_HEAP_ALLOCATION_IMPL_(ASSERT_EQ, __VA_ARGS__)
+#define ASSERT_NO_HEAP_ALLOCATION(...) \
+  T2MX_NO_HEAP_ALLOCATION_IMPL_(ASSERT_EQ, kThisThread, __VA_ARGS__)
+// As EXPECT_NO_HEAP_ALLOCATION, counting every thread of the process (a thread pool's workers).
+#define EXPECT_NO_HEAP_ALLOCATION_ON_ANY_THREAD(...) \
+  T2MX_NO_HEAP_ALLOCATION_IMPL_(EXPECT_EQ, kAllThreads, __VA_ARGS__)
 
-#define T2MX_NO_HEAP_ALLOCATION_IMPL_(check, ...)                                                  \
+#define T2MX_NO_HEAP_ALLOCATION_IMPL_(check, scope, ...)                                           \
   do {                                                                                             \
-    const ::t2mx::test_support::AllocationCounter t2mx_heap_counter_;                              \
+    const ::t2mx::test_support::AllocationCounter t2mx_heap_counter_(                              \
+        ::t2mx::test_support::CountScope::scope);                                                  \
     __VA_ARGS__;                                                                                   \
     /* Read before gtest's own machinery can allocate. */                                          \
     const ::t2mx::test_support::HeapCount t2mx_heap_count_ = t2mx_heap_counter_.count();           \

@@ -168,6 +168,32 @@ TEST(AllocationCounter, OtherThreadsAllocationsAreNotCounted) {
   EXPECT_EQ(allocations, 0u);
 }
 
+TEST(AllocationCounter, AllThreadsScopeCountsAWorkersAllocations) {
+  std::atomic<int> stage{0};
+  std::thread worker([&stage] {
+    while (stage.load() != 1) {
+    }
+    for (int i = 0; i < 20; ++i) {
+      void* p = std::malloc(64);
+      escape(p);
+      std::free(p);
+    }
+    stage.store(2);
+  });
+  HeapCount seen;
+  {
+    AllocationCounter counter(CountScope::kAllThreads);
+    stage.store(1);
+    while (stage.load() != 2) {
+    }
+    seen = counter.count();
+  }
+  worker.join();
+  EXPECT_GE(seen.allocations, 20u);
+  EXPECT_GE(seen.bytes, 20u * 64);
+  EXPECT_GE(seen.deallocations, 20u);
+}
+
 TEST(AllocationCounter, NestedCountersEachSeeTheirOwnScope) {
   AllocationCounter outer;
   void* first = std::malloc(8);

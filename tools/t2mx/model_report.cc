@@ -56,18 +56,21 @@ struct Report {
   Totals all;
 
   explicit Report(const model::Model& m) {
-    model::for_each_tensor(m.file(), [&](const char* module, const char* path,
-                                         const fb::Tensor& t) {
-      TensorRow row{module,         path,
-                    model::dtype_name(t.dtype()), shape_text(t),
-                    t.data()->size(), t.layout() == fb::TensorLayout::INT8_GEMM_16X4};
-      if (per_module.find(row.module) == per_module.end()) module_order.push_back(row.module);
-      for (Totals* totals : {&per_module[row.module], &per_dtype[row.dtype], &all}) {
-        ++totals->tensors;
-        totals->bytes += row.bytes;
-      }
-      tensors.push_back(std::move(row));
-    });
+    model::for_each_tensor(
+        m.file(), [&](const char* module, const char* path, const fb::Tensor& t) {
+          TensorRow row{module,
+                        path,
+                        model::dtype_name(t.dtype()),
+                        shape_text(t),
+                        t.data()->size(),
+                        t.layout() == fb::TensorLayout::INT8_GEMM_16X4};
+          if (per_module.find(row.module) == per_module.end()) module_order.push_back(row.module);
+          for (Totals* totals : {&per_module[row.module], &per_dtype[row.dtype], &all}) {
+            ++totals->tensors;
+            totals->bytes += row.bytes;
+          }
+          tensors.push_back(std::move(row));
+        });
   }
 };
 

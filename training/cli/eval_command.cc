@@ -87,6 +87,9 @@ int run_eval(int argc, char** argv) {
        options.generation.sampling.temperature < 0.0f)) {
     return usage_error("--temperature must be a number >= 0");
   }
+  // The device's sampler decides what is valid (NaN, top-k overflow, ...).
+  const Status sampling = gpt::validate_sampling_options(options.generation.sampling);
+  if (!sampling.is_ok()) return usage_error(sampling.message());
   number = 0;
   if (!read_uint("--threads", &number)) return usage_error("--threads must be an integer");
   options.threads = static_cast<int>(number);

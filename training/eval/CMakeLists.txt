@@ -1,12 +1,13 @@
 # training/eval: the evaluator. t2mx_eval_core is torch-free (Guo et al.'s metrics on Eigen
-# matrices, the token sampler's rules, label windows and accuracy) so its tests build in seconds.
+# matrices, the token loop, label windows and accuracy) so its tests build in seconds. Tokens are
+# drawn by the runtime's own sampler (runtime/gpt/token_sampler.h): one rule set for the device
+# and the evaluator.
 add_library(t2mx_eval_core STATIC
   metrics.cc
-  token_sampler.cc
   label_windows.cc
   label_accuracy.cc
   token_sequence.cc)
-target_link_libraries(t2mx_eval_core PUBLIC t2mx_data Eigen3::Eigen)
+target_link_libraries(t2mx_eval_core PUBLIC t2mx_data t2mx_gpt Eigen3::Eigen)
 t2mx_warnings(t2mx_eval_core)
 
 # t2mx_eval: the LibTorch parts (the label classifier).

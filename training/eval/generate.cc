@@ -95,8 +95,9 @@ Result<GeneratedMotion> generate_motion(TrainedModels& models, text::ClipTokeniz
       }
       return l;
     };
-    TokenSampler sampler(options.sampling, options.seed);
-    const TokenSequences tokens = sample_token_sequences(step, max_tokens, &sampler);
+    OwnedTokenSampler sampler(options.sampling, options.seed,
+                              models.gpt->config().codebook_size + 1);
+    const TokenSequences tokens = sample_token_sequences(step, max_tokens, sampler.get());
     out.body_tokens = tokens.body;
     out.hand_tokens = tokens.hand;
     out.face_tokens = tokens.face;

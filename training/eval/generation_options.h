@@ -4,12 +4,12 @@
 
 #include <cstdint>
 
-#include "training/eval/token_sampler.h"
+#include "runtime/gpt/token_sampler.h"
 
 namespace t2mx::eval {
 
 struct GenerationOptions {
-  SamplingOptions sampling;
+  gpt::SamplingOptions sampling;  // the device's rules (min_tokens 1: no empty motion)
   std::uint64_t seed = 0;
   int max_tokens = 0;  // 0: block_size - 1
 };

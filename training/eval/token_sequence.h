@@ -1,8 +1,8 @@
 // The autoregressive token loop of the multi-indexing GPT, independent of how logits are made:
 // at each step the model gives the last position's logits of every branch for the body tokens
-// so far; the TokenSampler picks the step's tokens (length-consistency rule included); only
-// body tokens are fed back. Stops when the body picks END or after `max_tokens` tokens. A body
-// END at the very first step is replaced by its best code (a motion has at least one token).
+// so far; the runtime's TokenSampler (runtime/gpt/token_sampler.h, the device's rules) picks the
+// step's tokens, length-consistency rule and min_tokens included; only body tokens are fed
+// back. Stops when the body picks END or after `max_tokens` tokens.
 //
 // Torch-free, so the loop's rules are tested with scripted logits (tests/eval).
 #pragma once
@@ -11,7 +11,7 @@
 #include <functional>
 #include <vector>
 
-#include "training/eval/token_sampler.h"
+#include "runtime/gpt/token_sampler.h"
 
 namespace t2mx::eval {
 
@@ -32,6 +32,19 @@ struct TokenSequences {
 using StepLogitsFn = std::function<BranchLogits(const std::vector<std::int64_t>& body_tokens)>;
 
 TokenSequences sample_token_sequences(const StepLogitsFn& step_logits, int max_tokens,
-                                      TokenSampler* sampler);
+                                      gpt::TokenSampler* sampler);
+
+// A sampler with scratch of its own, for host code (the device keeps the scratch in an arena).
+class OwnedTokenSampler {
+ public:
+  OwnedTokenSampler(const gpt::SamplingOptions& options, std::uint64_t seed, int count)
+      : scratch_(gpt::TokenSampler::scratch_bytes(count) / sizeof(double) + 1),
+        sampler_(options, seed, count, scratch_.data()) {}
+  gpt::TokenSampler* get() { return &sampler_; }
+
+ private:
+  std::vector<double> scratch_;
+  gpt::TokenSampler sampler_;
+};
 
 }  // namespace t2mx::eval

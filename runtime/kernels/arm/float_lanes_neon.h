@@ -73,10 +73,12 @@ struct NeonLanes {
   }
   // a > b ? a : b exactly as ScalarLanes (vmaxq_f32 orders signed zeros differently).
   static NeonLanes max(const NeonLanes& a, const NeonLanes& b) {
-    return each(a, b, [](float32x4_t x, float32x4_t y) { return vbslq_f32(vcgtq_f32(x, y), x, y); });
+    return each(a, b,
+                [](float32x4_t x, float32x4_t y) { return vbslq_f32(vcgtq_f32(x, y), x, y); });
   }
   static NeonLanes min(const NeonLanes& a, const NeonLanes& b) {
-    return each(a, b, [](float32x4_t x, float32x4_t y) { return vbslq_f32(vcltq_f32(x, y), x, y); });
+    return each(a, b,
+                [](float32x4_t x, float32x4_t y) { return vbslq_f32(vcltq_f32(x, y), x, y); });
   }
   static NeonLanes round(const NeonLanes& a) {
     NeonLanes r;

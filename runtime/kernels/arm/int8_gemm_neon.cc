@@ -16,9 +16,8 @@ inline int32x4_t dot4x4(int32x4_t acc, int8x16_t w, int8x16_t x) {
 
 }  // namespace
 
-void int8_gemm_neon(const PackedInt8Gemm& gemm, const GemmRowSource& rows,
-                    const GemmOutput& output, int row_begin, int row_end, int block_begin,
-                    int block_end) {
+void int8_gemm_neon(const PackedInt8Gemm& gemm, const GemmRowSource& rows, const GemmOutput& output,
+                    int row_begin, int row_end, int block_begin, int block_end) {
   int8_gemm_neon_tiles(&dot4x4, gemm, rows, output, row_begin, row_end, block_begin, block_end);
 }
 

@@ -25,8 +25,8 @@ int8x16_t broadcast4(const std::int8_t* p) {
 }
 
 template <int NR, typename Dot>
-void compute_tile(Dot dot, const PackedInt8Gemm& g, const GemmRowSource& src, const GemmOutput& out, int r0,
-                  int b) {
+void compute_tile(Dot dot, const PackedInt8Gemm& g, const GemmRowSource& src, const GemmOutput& out,
+                  int r0, int b) {
   constexpr int kSplit = NR == 1 ? 4 : (NR == 2 ? 2 : 1);
   int32x4_t acc[NR][kSplit][4];
   for (int r = 0; r < NR; ++r)

@@ -21,20 +21,25 @@ std::int32_t linear_accumulator(const LinearInt8Spec& spec, const Conv1dInt8Spec
 
 }  // namespace
 
-void linear_int8_f32(const LinearInt8Spec& spec, const std::int8_t* x, const float* row_scales,
-                     int rows, float* y) {
+void linear_int8_f32_outputs(const LinearInt8Spec& spec, const std::int8_t* x,
+                             const float* row_scales, int rows, int o_begin, int o_end, float* y) {
   const Conv1dInt8Spec as_conv = conv1d_spec_of_linear(spec);
   for (int r = 0; r < rows; ++r) {
     const std::int8_t* x_row = x + static_cast<std::size_t>(r) * spec.in_features;
     const float x_scale =
         spec.input == InputQuantization::kDynamicPerRow ? row_scales[r] : spec.input_scale;
-    for (int o = 0; o < spec.out_features; ++o) {
+    for (int o = o_begin; o < o_end; ++o) {
       float v = static_cast<float>(linear_accumulator(spec, as_conv, x_row, o)) *
                 (spec.weight_scales[o] * x_scale);
       if (spec.bias != nullptr) v += spec.bias[o];
       y[static_cast<std::size_t>(r) * spec.out_features + o] = v;
     }
   }
+}
+
+void linear_int8_f32(const LinearInt8Spec& spec, const std::int8_t* x, const float* row_scales,
+                     int rows, float* y) {
+  linear_int8_f32_outputs(spec, x, row_scales, rows, 0, spec.out_features, y);
 }
 
 void linear_int8_i8(const LinearInt8Spec& spec, const std::int8_t* x, int rows, std::int8_t* y) {
@@ -44,8 +49,8 @@ void linear_int8_i8(const LinearInt8Spec& spec, const std::int8_t* x, int rows, 
     for (int o = 0; o < spec.out_features; ++o) {
       const float m =
           int8_output_multiplier(spec.input_scale, spec.weight_scales[o], spec.output_scale);
-      y[static_cast<std::size_t>(r) * spec.out_features + o] =
-          requantize_to_int8(linear_accumulator(spec, as_conv, x_row, o), m, spec.output_zero_point);
+      y[static_cast<std::size_t>(r) * spec.out_features + o] = requantize_to_int8(
+          linear_accumulator(spec, as_conv, x_row, o), m, spec.output_zero_point);
     }
   }
 }
@@ -58,8 +63,8 @@ std::int32_t conv1d_accumulator(const Conv1dInt8Spec& spec, const std::int8_t* x
     if (row < 0 || row >= in_time) continue;  // padding reads as the zero point: adds 0
     const std::int8_t* x_row = x + static_cast<std::size_t>(row) * spec.in_channels;
     for (int i = 0; i < spec.in_channels; ++i) {
-      acc += static_cast<std::int32_t>(weight_at(spec, o, j, i)) *
-             (x_row[i] - spec.input_zero_point);
+      acc +=
+          static_cast<std::int32_t>(weight_at(spec, o, j, i)) * (x_row[i] - spec.input_zero_point);
     }
   }
   if (spec.bias_q != nullptr) acc += spec.bias_q[o];

@@ -13,6 +13,9 @@ namespace t2mx::kernels::reference {
 // static input); y [rows][out_features].
 void linear_int8_f32(const LinearInt8Spec& spec, const std::int8_t* x, const float* row_scales,
                      int rows, float* y);
+// As linear_int8_f32 for output channels [o_begin, o_end) only (the rest of y is untouched).
+void linear_int8_f32_outputs(const LinearInt8Spec& spec, const std::int8_t* x,
+                             const float* row_scales, int rows, int o_begin, int o_end, float* y);
 // Static input with int8 output; y [rows][out_features].
 void linear_int8_i8(const LinearInt8Spec& spec, const std::int8_t* x, int rows, std::int8_t* y);
 

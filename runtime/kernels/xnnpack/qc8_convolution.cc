@@ -34,8 +34,9 @@ Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec
   AlignedBuffer unpacked;
   if (spec.weights_packed) {
     const PackedWeightShape shape{spec.out_channels, spec.kernel_size, spec.in_channels};
-    T2MX_ASSIGN_OR_RETURN(unpacked, AlignedBuffer::allocate(static_cast<std::size_t>(
-                                        spec.out_channels) * spec.kernel_size * spec.in_channels));
+    T2MX_ASSIGN_OR_RETURN(unpacked,
+                          AlignedBuffer::allocate(static_cast<std::size_t>(spec.out_channels) *
+                                                  spec.kernel_size * spec.in_channels));
     unpack_int8_weights(spec.weights, shape, static_cast<std::int8_t*>(unpacked.data()));
     weights = static_cast<const std::int8_t*>(unpacked.data());
   }
@@ -49,8 +50,8 @@ Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec
       static_cast<size_t>(spec.in_channels), static_cast<size_t>(spec.out_channels),
       /*input_channel_stride=*/static_cast<size_t>(spec.in_channels),
       /*output_channel_stride=*/static_cast<size_t>(spec.out_channels),
-      static_cast<int8_t>(spec.input_zero_point), spec.input_scale, spec.weight_scales,
-      weights, spec.bias_q, static_cast<int8_t>(spec.output_zero_point), spec.output_scale,
+      static_cast<int8_t>(spec.input_zero_point), spec.input_scale, spec.weight_scales, weights,
+      spec.bias_q, static_cast<int8_t>(spec.output_zero_point), spec.output_scale,
       /*output_min=*/-128, /*output_max=*/127, /*flags=*/0, &op);
   if (status != xnn_status_success) {
     return Status::error(
@@ -62,7 +63,12 @@ Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec
 }
 
 XnnpackQc8Convolution::~XnnpackQc8Convolution() {
+  release();
+}
+
+void XnnpackQc8Convolution::release() {
   if (op_ != nullptr) xnn_delete_operator(op_);
+  op_ = nullptr;
 }
 
 Status XnnpackQc8Convolution::run(const std::int8_t* x, int batch, int width, std::int8_t* y,

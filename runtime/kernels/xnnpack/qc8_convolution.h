@@ -28,7 +28,14 @@ class XnnpackQc8Convolution {
   XnnpackQc8Convolution(XnnpackQc8Convolution&& other) noexcept : op_(other.op_) {
     other.op_ = nullptr;
   }
-  XnnpackQc8Convolution& operator=(XnnpackQc8Convolution&&) = delete;
+  XnnpackQc8Convolution& operator=(XnnpackQc8Convolution&& other) noexcept {
+    if (this != &other) {
+      release();
+      op_ = other.op_;
+      other.op_ = nullptr;
+    }
+    return *this;
+  }
   XnnpackQc8Convolution(const XnnpackQc8Convolution&) = delete;
   ~XnnpackQc8Convolution();
 
@@ -40,6 +47,7 @@ class XnnpackQc8Convolution {
 
  private:
   explicit XnnpackQc8Convolution(xnn_operator* op) : op_(op) {}
+  void release();
   xnn_operator* op_ = nullptr;
 };
 

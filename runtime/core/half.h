@@ -1,12 +1,14 @@
-// IEEE 754 binary16 <-> binary32 conversion for fp16-stored rig data (pose correctives).
-// Written as plain integer and float arithmetic without branches so the compiler vectorises
-// loops that call it; exact for every finite half, infinities and NaNs included.
+// IEEE 754 binary16 <-> binary32 conversion, the one implementation for everything stored in
+// fp16 (rig correctives, model tables and weights kept fp16, the converter's writer). Written as
+// plain integer and float arithmetic without branches so the compiler vectorises loops that
+// call it; exact for every finite half, infinities and NaNs included (the same bits as F16C's
+// vcvtph2ps and NEON's fcvtl).
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 
-namespace t2mx::rig {
+namespace t2mx {
 
 inline float bits_to_float(std::uint32_t bits) {
   float f;
@@ -50,4 +52,4 @@ inline std::uint16_t float_to_half(float value) {
   return static_cast<std::uint16_t>(sign | (rebiased >> 13));
 }
 
-}  // namespace t2mx::rig
+}  // namespace t2mx

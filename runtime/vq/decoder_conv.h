@@ -1,0 +1,62 @@
+// DecoderConv: one Conv1d of a VQ decoder from the model file, as the decoders run it. The
+// input is quantized one frame at a time (dynamic per-row: every frame its own scale), so a
+// frame's contribution cannot stay in int32 across taps: each tap j runs as a linear product on
+// the frames it reads (int8 weights in place from the file, FileWeightLayout: tap after tap),
+// and the taps are summed in float in tap order:
+//   y[t] = ((y_0 + y_1) + ... + y_{k-1}) + bias,  y_j = x[t - left + j * dilation] W_j^T,
+// padding frames being exact zeros. fp32 / fp16 convs (kept float) follow the same order with
+// the float kernels (their weights are repacked once per model into [tap][out][in]). A
+// decoder's convolutions all have stride 1.
+//
+// Made once per model (allocates: per-tap operators, float repacks), then read-only: shared by
+// every session and thread. run() computes on the calling thread only and never allocates.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "runtime/core/result.h"
+#include "runtime/kernels/linear_int8.h"
+#include "schemas/t2mx_model_generated.h"
+
+namespace t2mx::vq {
+
+class DecoderConv {
+ public:
+  DecoderConv() = default;
+  // `conv` from a verified model. left / right: the zero frames before / after the sequence
+  // (symmetric: padding each; causal: look-ahead min(lookahead_frames, padding) on the right,
+  // the rest on the left).
+  static Result<DecoderConv> create(const fb::Conv1d& conv, int in, int out, int kernel,
+                                    int dilation, int left, int right);
+
+  int in() const { return in_; }
+  int out() const { return out_; }
+  int kernel() const { return kernel_; }
+  int dilation() const { return dilation_; }
+  int left() const { return left_; }
+  int right() const { return right_; }
+  // Frames of input one output reads: (kernel - 1) * dilation + 1 = left + right + 1.
+  int span() const { return (kernel_ - 1) * dilation_ + 1; }
+  bool int8() const { return !taps_.empty(); }
+
+  // Input frames as this conv takes them: int8 convs quantize each frame (q [in] + scale),
+  // float convs keep it. `frames` rows of fp32 x -> q (+ kInt8InputPaddingBytes readable past
+  // the last row) and scales; a scale of 0 marks a padding frame (q all 0).
+  // `reference`: the reference kernels (the specification) instead of the dispatched ones.
+  void quantize(const float* x, int frames, std::int8_t* q, float* scales,
+                bool reference = false) const;
+
+  // Outputs y[r] (r in [0, rows)) from input frames r .. r + span() - 1 of q/scales (int8) or
+  // xf (float), into y [rows][out]; `tap_scratch`: rows * out floats.
+  void run(const std::int8_t* q, const float* scales, const float* xf, int rows, float* y,
+           float* tap_scratch, bool reference = false) const;
+
+ private:
+  int in_ = 0, out_ = 0, kernel_ = 1, dilation_ = 1, left_ = 0, right_ = 0;
+  std::vector<kernels::LinearInt8> taps_;  // int8: one per tap, weights in place
+  std::vector<float> float_weights_;       // float: [tap][out][in]
+  const float* bias_ = nullptr;            // fp32 [out] or null
+};
+
+}  // namespace t2mx::vq
