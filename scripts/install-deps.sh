@@ -19,7 +19,7 @@ fi
 # libopenblas0-pthread: LibTorch calls the system BLAS (libblas.so.3 alternative); without it
 # that is the netlib reference BLAS, several times slower for training.
 HOST_PACKAGES=(
-  build-essential cmake ninja-build pkg-config git clang-format
+  build-essential cmake ninja-build pkg-config git clang-format clang-14
   libtorch-dev libxnnpack-dev libflatbuffers-dev flatbuffers-compiler
   libeigen3-dev libcamera-dev libpthreadpool-dev libcpuinfo-dev
   libgtest-dev libgmock-dev libbenchmark-dev

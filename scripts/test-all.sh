@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything, then builds and runs every test suite: host release, host debug
-# with ASan+UBSan (everything but LibTorch: T2MX_WITH_TORCH=OFF), and aarch64 under
-# qemu-aarch64; plus the format check.
+# with ASan+UBSan (everything but LibTorch: T2MX_WITH_TORCH=OFF), the synthetic benchmark suite
+# built with clang-14 (its golden hashes prove GCC and Clang write the same bytes), and aarch64
+# under qemu-aarch64; plus the format check.
 # Ends with one line "t2mx tests: N passed, N failed".
 set -uo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -67,7 +68,7 @@ else
   passed=$((passed + 1))
 fi
 
-for preset in ${T2MX_PRESETS:-host-release host-debug-asan aarch64-release}; do
+for preset in ${T2MX_PRESETS:-host-release host-debug-asan host-clang-synth aarch64-release}; do
   run_preset "$preset"
 done
 

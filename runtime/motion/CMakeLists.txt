@@ -13,3 +13,4 @@ add_library(t2mx_motion STATIC
   resample.cc)
 target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
 t2mx_runtime_library(t2mx_motion)
+t2mx_exact_float(t2mx_motion)

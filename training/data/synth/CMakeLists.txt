@@ -16,3 +16,4 @@ add_library(t2mx_synth STATIC
 find_package(Threads REQUIRED)
 target_link_libraries(t2mx_synth PUBLIC t2mx_data t2mx_motion t2mx_core PRIVATE Threads::Threads)
 t2mx_warnings(t2mx_synth)
+t2mx_exact_float(t2mx_synth)

@@ -60,8 +60,12 @@ int plan_body(int wanted, bool lower_quality, SynthRandom* r, std::vector<SynthL
   for (int placed = 0; placed < max_actions; ++placed) {
     const BodyAction action =
         posture == Posture::kSeated ? BodyAction::kStandUp : draw_standing_action(r);
-    SynthLabel l = make_label(Part::kBody, static_cast<int>(action), draw_side(action, r), 0, 0,
-                              r->uniform(0.5f, 1.0f), false, r);
+    // One draw per statement: the order of a call's arguments is unspecified (GCC and Clang
+    // differ), and this order keeps the benchmark GCC wrote before it was made explicit.
+    const float intensity = r->uniform(0.5f, 1.0f);
+    const Side side = draw_side(action, r);
+    SynthLabel l =
+        make_label(Part::kBody, static_cast<int>(action), side, 0, 0, intensity, false, r);
     const DurationRange range = action_duration_range(action, l.variation, l.intensity);
     const int min_frames = to_frames(range.min_seconds);
     if (t + min_frames > end) {

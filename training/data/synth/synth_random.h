@@ -2,6 +2,11 @@
 // from <random> so that a (seed, index) pair gives the same sequence with every standard library
 // and on every architecture, and so each sequence's generator is derived from (seed, index)
 // alone (the output does not depend on how many threads made it or in which order).
+//
+// Every draw is its own statement (or the only draw of its expression): C++ leaves the order of a
+// call's arguments and of +'s operands unspecified, so two draws in one expression give the
+// compilers a choice, and GCC and Clang chose differently (tests/synth/golden_hash_test.cc pins
+// the bytes, and the host-clang-synth preset runs it with Clang).
 #pragma once
 
 #include <cstdint>
@@ -43,7 +48,12 @@ class SynthRandom {
   // Approximately standard normal (sum of four uniforms, rescaled): cheap and bounded (|x| < 3.5),
   // which is what jitter wants.
   float normal() {
-    const float s = uniform() + uniform() + uniform() + uniform();
+    // One draw per statement: the operands of + are unsequenced, so a sum of four calls could
+    // take the draws in any order (and round differently).
+    float s = uniform();
+    s += uniform();
+    s += uniform();
+    s += uniform();
     return (s - 2.0f) * 1.7320508f;
   }
   // A new independent stream (for a sub-task whose draws must not shift the others).
