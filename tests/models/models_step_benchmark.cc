@@ -35,7 +35,9 @@ void vq_step(benchmark::State& state, ModelConfig config, Modality modality) {
   const VqConfig& vc = config.vq(modality);
   VqVae vq(vc);
   vq->train();
-  torch::optim::AdamW optimizer(vq->parameters(), torch::optim::AdamWOptions(2e-4));
+  torch::optim::AdamW optimizer(vq->parameters(),
+                                torch::optim::AdamWOptions(config.optim.vq.learning_rate)
+                                    .betas({config.optim.vq.beta1, config.optim.vq.beta2}));
   const int batch = batch_of(config);
   const torch::Tensor motion = torch::randn({batch, config.optim.window_frames, vc.input_dim});
   for (auto _ : state) {
@@ -60,8 +62,9 @@ void gpt_step(benchmark::State& state, ModelConfig config) {
   if (config.text.trainable) {
     for (const auto& p : text->parameters()) parameters.push_back(p);
   }
-  torch::optim::AdamW optimizer(
-      parameters, torch::optim::AdamWOptions(2e-4).betas({config.optim.beta1, config.optim.beta2}));
+  torch::optim::AdamW optimizer(parameters,
+                                torch::optim::AdamWOptions(config.optim.gpt.learning_rate)
+                                    .betas({config.optim.gpt.beta1, config.optim.gpt.beta2}));
   const int batch = batch_of(config);
   const int tokens = g.block_size - 1;
   const torch::Tensor ids = torch::randint(1, config.text.vocab_size - 1,

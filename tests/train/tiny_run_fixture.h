@@ -46,9 +46,11 @@ inline models::ModelConfig tiny_config() {
   c.consistency.hidden_dim = 8;
   c.consistency.feature_dim = 8;
   c.optim.batch_size = 6;
-  c.optim.learning_rate = 2e-3f;
-  c.optim.warmup_steps = 2;
-  c.optim.lr_step_every = 0;
+  for (models::StageOptimConfig* s : {&c.optim.vq, &c.optim.text, &c.optim.gpt}) {
+    s->learning_rate = 2e-3f;
+    s->warmup_steps = 2;
+    s->lr_step_every = 0;
+  }
   c.optim.window_frames = 32;
   return c;
 }

@@ -8,11 +8,12 @@ namespace t2mx::train_cli {
 const char* const kTrainOptionsHelp =
     "  --data PACKED        packed dataset (t2mx-train data import / data synth)\n"
     "  --config NAME|FILE   small (default), paper, humanml3d, or a key=value config file\n"
+    "                       (its name= or base= picks the base the keys override)\n"
     "  --out RUN_DIR        run folder: <stage>.ckpt, <stage>_log.csv, <stage>_loss.png,\n"
     "                       <stage>_config.txt\n"
     "  --seed S             seed of weights, batches and crops (default 1)\n"
-    "  --steps N            optimizer steps to reach (default: the config's optim.vq_steps,\n"
-    "                       text_steps or gpt_steps; small: 2000, 600, 3500)\n"
+    "  --steps N            optimizer steps to reach (default: the config's optim.vq.steps,\n"
+    "                       optim.text.steps or optim.gpt.steps; small: 2000, 600, 3500)\n"
     "  --device cpu|cuda    where to train (default cpu)\n"
     "  --resume             continue RUN_DIR's checkpoint (same seed, config, threads)\n"
     "  --threads N          LibTorch threads (default: LibTorch's choice); OpenBLAS gets 1\n"
@@ -22,6 +23,8 @@ const char* const kTrainOptionsHelp =
     "  --quiet              no progress line\n"
     "  -h, --help           this help\n"
     "\n"
+    "Each stage has its own optimiser (optim.vq.*, optim.text.*, optim.gpt.*). The config\n"
+    "and a batch that cannot fit in memory are refused before training starts.\n"
     "Progress goes to stderr (redrawn on a terminal, plain lines otherwise). SIGINT/SIGTERM\n"
     "writes a checkpoint and stops; --resume continues with identical losses.\n"
     "Exit status: 0 trained, 1 failure, 2 usage error.\n";

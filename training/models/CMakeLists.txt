@@ -2,7 +2,7 @@
 # multi-indexing GPT, consistency extractors) and their losses.
 # t2mx_model_config: the torch-free config structs, their key=value text form and the VQ
 # look-ahead computation (cheap to include anywhere).
-add_library(t2mx_model_config STATIC model_config.cc vq_lookahead.cc)
+add_library(t2mx_model_config STATIC model_config.cc memory_estimate.cc vq_lookahead.cc)
 target_link_libraries(t2mx_model_config PUBLIC t2mx_core)
 t2mx_warnings(t2mx_model_config)
 

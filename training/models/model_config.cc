@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace t2mx::models {
 namespace {
@@ -78,17 +79,40 @@ void visit_fields(ModelConfig& c, Visitor&& visit) {
   visit("consistency.one_hot", k.one_hot);
   OptimConfig& o = c.optim;
   visit("optim.batch_size", o.batch_size);
-  visit("optim.learning_rate", o.learning_rate);
-  visit("optim.beta1", o.beta1);
-  visit("optim.beta2", o.beta2);
-  visit("optim.weight_decay", o.weight_decay);
-  visit("optim.warmup_steps", o.warmup_steps);
-  visit("optim.lr_step_every", o.lr_step_every);
-  visit("optim.lr_step_gamma", o.lr_step_gamma);
   visit("optim.window_frames", o.window_frames);
-  visit("optim.vq_steps", o.vq_steps);
-  visit("optim.text_steps", o.text_steps);
-  visit("optim.gpt_steps", o.gpt_steps);
+  for (TrainingStageKind kind :
+       {TrainingStageKind::kVq, TrainingStageKind::kText, TrainingStageKind::kGpt}) {
+    const std::string p = std::string("optim.") + training_stage_kind_name(kind) + ".";
+    StageOptimConfig& s = o.stage(kind);
+    visit(p + "learning_rate", s.learning_rate);
+    visit(p + "beta1", s.beta1);
+    visit(p + "beta2", s.beta2);
+    visit(p + "weight_decay", s.weight_decay);
+    visit(p + "warmup_steps", s.warmup_steps);
+    visit(p + "lr_step_every", s.lr_step_every);
+    visit(p + "lr_step_gamma", s.lr_step_gamma);
+    visit(p + "steps", s.steps);
+  }
+}
+
+// Keys of earlier versions (one optimiser for every stage), read so that the config text of an
+// older checkpoint still loads and means what it trained with: "optim.<field>" sets that field
+// of every stage; "optim.<stage>_steps" is "optim.<stage>.steps".
+template <class Visitor>
+void visit_legacy_fields(ModelConfig& c, Visitor&& visit) {
+  const auto every_stage = [&](const std::string& field, auto member) {
+    visit("optim." + field, c.optim.vq.*member, c.optim.text.*member, c.optim.gpt.*member);
+  };
+  every_stage("learning_rate", &StageOptimConfig::learning_rate);
+  every_stage("beta1", &StageOptimConfig::beta1);
+  every_stage("beta2", &StageOptimConfig::beta2);
+  every_stage("weight_decay", &StageOptimConfig::weight_decay);
+  every_stage("warmup_steps", &StageOptimConfig::warmup_steps);
+  every_stage("lr_step_every", &StageOptimConfig::lr_step_every);
+  every_stage("lr_step_gamma", &StageOptimConfig::lr_step_gamma);
+  visit("optim.vq_steps", c.optim.vq.steps, c.optim.vq.steps, c.optim.vq.steps);
+  visit("optim.text_steps", c.optim.text.steps, c.optim.text.steps, c.optim.text.steps);
+  visit("optim.gpt_steps", c.optim.gpt.steps, c.optim.gpt.steps, c.optim.gpt.steps);
 }
 
 struct FieldWriter {
@@ -173,6 +197,22 @@ struct FieldReader {
       fail("expected predicted_argmax or ground_truth, got");
     }
   }
+  // A legacy key that sets one field of every stage (visit_legacy_fields).
+  template <class T>
+  void operator()(const std::string& k, T& a, T& b, T& c) {
+    T parsed = a;
+    (*this)(k, parsed);
+    if (k == key && status.is_ok()) a = b = c = parsed;
+  }
+};
+
+// Collects every key a visitor is shown (for "does this text set every key?").
+struct KeyLister {
+  std::vector<std::string>* keys;
+  template <class T>
+  void operator()(const std::string& k, T&) {
+    keys->push_back(k);
+  }
 };
 
 std::string_view trim(std::string_view s) {
@@ -220,14 +260,44 @@ VqConfig& ModelConfig::vq(Modality modality) {
   return modality == Modality::kBody ? body : modality == Modality::kHand ? hand : face;
 }
 
+const char* training_stage_kind_name(TrainingStageKind stage) {
+  switch (stage) {
+    case TrainingStageKind::kVq:
+      return "vq";
+    case TrainingStageKind::kText:
+      return "text";
+    case TrainingStageKind::kGpt:
+      return "gpt";
+  }
+  return "unknown";
+}
+
+const StageOptimConfig& OptimConfig::stage(TrainingStageKind kind) const {
+  return kind == TrainingStageKind::kVq ? vq : kind == TrainingStageKind::kText ? text : gpt;
+}
+StageOptimConfig& OptimConfig::stage(TrainingStageKind kind) {
+  return kind == TrainingStageKind::kVq ? vq : kind == TrainingStageKind::kText ? text : gpt;
+}
+
 ModelConfig paper_config() {
   ModelConfig c;
   c.name = "paper";
   c.body = expert(260, 0.5f);
   c.hand = expert(180, 0.0f);
   c.face = expert(56, 0.0f);
-  // Defaults of GptConfig, TextEncoderConfig, ConsistencyConfig and OptimConfig are the paper's:
-  // 128 tokens + END as targets, so condition + 128 inputs = 129 positions.
+  // Defaults of GptConfig, TextEncoderConfig and ConsistencyConfig are the paper's: 128 tokens +
+  // END as targets, so condition + 128 inputs = 129 positions.
+  // The experts (§5.1): AdamW at lr 1e-4 with T2M-GPT's VQ settings otherwise (betas 0.9/0.99,
+  // 1000 warm-up steps, x0.05 at step 200k of 300k).
+  c.optim.vq.learning_rate = 1e-4f;
+  c.optim.vq.beta1 = 0.9f;
+  c.optim.vq.beta2 = 0.99f;
+  c.optim.vq.lr_step_every = 200000;
+  // A trainable text encoder (not the paper's: it freezes CLIP) is contrastive pre-training,
+  // where the usual AdamW momentum (0.9) serves, not the GPT's 0.5.
+  c.optim.text.beta1 = 0.9f;
+  c.optim.text.steps = 5000;
+  // The GPT: AdamW (0.5, 0.99) and T2M-GPT's step schedule, the defaults of StageOptimConfig.
   return c;
 }
 
@@ -252,7 +322,10 @@ ModelConfig small_config() {
   c.gpt.heads = 4;
   c.gpt.base_layers = 2;
   c.gpt.branch_layers = 1;
-  c.gpt.block_size = 65;  // 64 tokens = 256 frames = 8.5 s at 30 fps
+  // The longest synthetic motion (10 s = 300 frames) has 300 / 4 = 75 tokens: 75 codes + END as
+  // targets, so every training window starts at the motion's first token and ends at its END,
+  // and generation may run as long as the longest training motion (training/train/README.md).
+  c.gpt.block_size = 76;
   c.consistency.hidden_dim = 64;
   c.consistency.feature_dim = 64;
   // One direction: the GRUs are most of the step time on a CPU (models_step_benchmark:
@@ -260,14 +333,18 @@ ModelConfig small_config() {
   // branch has produced up to t, which is what streaming can check.
   c.consistency.bidirectional = false;
   c.optim.batch_size = 32;
-  c.optim.learning_rate = 5e-4f;
-  c.optim.warmup_steps = 200;
-  c.optim.lr_step_every = 3000;
-  c.optim.lr_step_gamma = 0.1f;
-  // The ~30-minute budget on 2 cores (see training/train/README.md for the measured run).
-  c.optim.vq_steps = 2000;
-  c.optim.text_steps = 600;
-  c.optim.gpt_steps = 3500;
+  // The ~30-minute budget on 2 cores (see the top README for the measured run): a higher lr and
+  // a short schedule for every stage; each stage keeps its own betas (VQ and text 0.9/0.99 as
+  // T2M-GPT's VQ-VAE, GPT 0.5/0.99 as the paper's GPT).
+  for (StageOptimConfig* s : {&c.optim.vq, &c.optim.text, &c.optim.gpt}) {
+    s->learning_rate = 5e-4f;
+    s->warmup_steps = 200;
+    s->lr_step_every = 3000;
+    s->lr_step_gamma = 0.1f;
+  }
+  c.optim.vq.steps = 2000;
+  c.optim.text.steps = 600;
+  c.optim.gpt.steps = 3500;
   return c;
 }
 
@@ -288,8 +365,9 @@ ModelConfig humanml3d_config() {
   c.gpt.face_branch = false;
   c.consistency.enabled = false;  // one modality: no pair to be consistent with
   c.optim.batch_size = 128;
-  c.optim.beta1 = 0.5f;
-  c.optim.beta2 = 0.9f;  // T2M-GPT's GPT optimiser
+  c.optim.vq.learning_rate = 2e-4f;  // T2M-GPT's VQ-VAE: AdamW (0.9, 0.99) at 2e-4
+  c.optim.gpt.beta1 = 0.5f;
+  c.optim.gpt.beta2 = 0.9f;  // T2M-GPT's GPT optimiser
   return c;
 }
 
@@ -309,8 +387,53 @@ std::string config_to_text(const ModelConfig& config) {
   return out;
 }
 
+namespace {
+
+struct ConfigLine {
+  int number = 0;
+  std::string key;
+  std::string value;
+};
+
+bool is_named_base(std::string_view name) {
+  return name == "paper" || name == "small" || name == "humanml3d";
+}
+
+// Every key config_to_text writes.
+std::vector<std::string> written_keys() {
+  ModelConfig config;
+  std::vector<std::string> keys;
+  visit_fields(config, KeyLister{&keys});
+  return keys;
+}
+
+bool has_key(const std::vector<ConfigLine>& lines, const std::string& key) {
+  for (const ConfigLine& line : lines) {
+    if (line.key == key) return true;
+  }
+  return false;
+}
+
+// Whether `lines` set `key`, directly or through a legacy key (visit_legacy_fields):
+// optim.<stage>.<field> is also set by optim.<field>, and optim.<stage>.steps by
+// optim.<stage>_steps.
+bool sets_key(const std::vector<ConfigLine>& lines, const std::string& key) {
+  if (has_key(lines, key)) return true;
+  const std::string prefix = "optim.";
+  if (key.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::size_t dot = key.find('.', prefix.size());
+  if (dot == std::string::npos) return false;
+  const std::string stage = key.substr(prefix.size(), dot - prefix.size());
+  const std::string field = key.substr(dot + 1);
+  if (field == "steps") return has_key(lines, prefix + stage + "_steps");
+  return has_key(lines, prefix + field);
+}
+
+}  // namespace
+
 Result<ModelConfig> config_from_text(std::string_view text) {
-  ModelConfig config = paper_config();
+  // Pass 1: lines, syntax, repeated keys; pass 2 applies them to the base they choose.
+  std::vector<ConfigLine> lines;
   int line_number = 0;
   while (!text.empty()) {
     const size_t newline = text.find('\n');
@@ -323,20 +446,108 @@ Result<ModelConfig> config_from_text(std::string_view text) {
       return Status::error(StatusCode::kInvalidArgument, "config line %d: no '=' in '%.*s'",
                            line_number, static_cast<int>(line.size()), line.data());
     }
-    FieldReader reader;
-    reader.key = trim(line.substr(0, equals));
-    reader.value = std::string(trim(line.substr(equals + 1)));
-    visit_fields(config, reader);
-    if (!reader.matched) {
-      return Status::error(StatusCode::kInvalidArgument, "config line %d: unknown key '%.*s'",
-                           line_number, static_cast<int>(reader.key.size()), reader.key.data());
+    ConfigLine entry{line_number, std::string(trim(line.substr(0, equals))),
+                     std::string(trim(line.substr(equals + 1)))};
+    for (const ConfigLine& earlier : lines) {
+      if (earlier.key == entry.key) {
+        return Status::error(StatusCode::kInvalidArgument,
+                             "config line %d: key '%s' is given twice (first on line %d)",
+                             line_number, entry.key.c_str(), earlier.number);
+      }
     }
-    T2MX_RETURN_IF_ERROR(reader.status);
+    lines.push_back(std::move(entry));
+  }
+  const ConfigLine* base_line = nullptr;
+  const ConfigLine* name_line = nullptr;
+  for (const ConfigLine& line : lines) {
+    if (line.key == "base") base_line = &line;
+    if (line.key == "name") name_line = &line;
+  }
+  ModelConfig config = paper_config();
+  if (base_line != nullptr) {
+    if (!is_named_base(base_line->value)) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "config line %d: key 'base' is '%s', not paper, small or humanml3d",
+                           base_line->number, base_line->value.c_str());
+    }
+    config = named_config(base_line->value).value();
+  } else if (name_line != nullptr && is_named_base(name_line->value)) {
+    config = named_config(name_line->value).value();
+  } else if (name_line != nullptr) {
+    // A name of its own says nothing about the sizes: the text must say which base, or set
+    // every key itself.
+    std::vector<std::string> missing;
+    for (const std::string& key : written_keys()) {
+      if (!sets_key(lines, key)) missing.push_back(key);
+    }
+    if (!missing.empty()) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "config line %d: key 'name' '%s' is no base: add "
+                           "base=paper|small|humanml3d (or set all %zu unset keys, e.g. '%s')",
+                           name_line->number, name_line->value.c_str(), missing.size(),
+                           missing.front().c_str());
+    }
+  }
+  if (base_line != nullptr && name_line == nullptr) config.name = base_line->value;
+  for (const ConfigLine& line : lines) {
+    if (&line == base_line) continue;
+    FieldReader reader;
+    reader.key = line.key;
+    reader.value = line.value;
+    visit_fields(config, reader);
+    if (!reader.matched) visit_legacy_fields(config, reader);
+    if (!reader.matched) {
+      return Status::error(StatusCode::kInvalidArgument, "config line %d: unknown key '%s'",
+                           line.number, line.key.c_str());
+    }
+    if (!reader.status.is_ok()) return reader.status.with_context("config line %d", line.number);
   }
   return config;
 }
 
+namespace {
+
+Status check_non_negative(const std::string& key, int value) {
+  if (value >= 0) return Status::success();
+  return Status::error(StatusCode::kInvalidArgument, "config key '%s' must be >= 0, is %d",
+                       key.c_str(), value);
+}
+
+// lo <= value < hi (or <= hi when `hi_included`).
+Status check_range(const std::string& key, float value, float lo, float hi, bool hi_included) {
+  if (value >= lo && (value < hi || (hi_included && value == hi))) return Status::success();
+  return Status::error(StatusCode::kInvalidArgument, "config key '%s' is %g, outside [%g, %g%c",
+                       key.c_str(), static_cast<double>(value), static_cast<double>(lo),
+                       static_cast<double>(hi), hi_included ? ']' : ')');
+}
+
+Status check_float_positive(const std::string& key, float value) {
+  if (value > 0.0f) return Status::success();
+  return Status::error(StatusCode::kInvalidArgument, "config key '%s' must be > 0, is %g",
+                       key.c_str(), static_cast<double>(value));
+}
+
+Status check_float_non_negative(const std::string& key, float value) {
+  if (value >= 0.0f) return Status::success();
+  return Status::error(StatusCode::kInvalidArgument, "config key '%s' must be >= 0, is %g",
+                       key.c_str(), static_cast<double>(value));
+}
+
+Status validate_stage_optim(const std::string& p, const StageOptimConfig& s) {
+  T2MX_RETURN_IF_ERROR(check_float_positive(p + "learning_rate", s.learning_rate));
+  T2MX_RETURN_IF_ERROR(check_range(p + "beta1", s.beta1, 0.0f, 1.0f, false));
+  T2MX_RETURN_IF_ERROR(check_range(p + "beta2", s.beta2, 0.0f, 1.0f, false));
+  T2MX_RETURN_IF_ERROR(check_float_non_negative(p + "weight_decay", s.weight_decay));
+  T2MX_RETURN_IF_ERROR(check_non_negative(p + "warmup_steps", s.warmup_steps));
+  T2MX_RETURN_IF_ERROR(check_non_negative(p + "lr_step_every", s.lr_step_every));
+  T2MX_RETURN_IF_ERROR(check_float_positive(p + "lr_step_gamma", s.lr_step_gamma));
+  return check_positive((p + "steps").c_str(), s.steps);
+}
+
+}  // namespace
+
 Status validate_config(const ModelConfig& c) {
+  T2MX_RETURN_IF_ERROR(check_float_positive("fps", c.fps));
   const char* names[3] = {"body", "hand", "face"};
   const VqConfig* vqs[3] = {&c.body, &c.hand, &c.face};
   for (int i = 0; i < 3; ++i) {
@@ -348,59 +559,87 @@ Status validate_config(const ModelConfig& c) {
     T2MX_RETURN_IF_ERROR(check_positive((p + ".codebook_size").c_str(), v.codebook_size));
     T2MX_RETURN_IF_ERROR(check_positive((p + ".depth").c_str(), v.depth));
     T2MX_RETURN_IF_ERROR(check_positive((p + ".dilation_growth").c_str(), v.dilation_growth));
-    if (v.down_t < 0 || v.causal_right_pad < 0) {
-      return Status::error(StatusCode::kInvalidArgument, "config key '%s.%s' must be >= 0",
-                           names[i], v.down_t < 0 ? "down_t" : "causal_right_pad");
+    T2MX_RETURN_IF_ERROR(check_non_negative(p + ".down_t", v.down_t));
+    T2MX_RETURN_IF_ERROR(check_non_negative(p + ".causal_right_pad", v.causal_right_pad));
+    if (v.down_t > 8) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "config key '%s.down_t' is %d: at most 8 (2^8 frames per token)",
+                           names[i], v.down_t);
     }
+    T2MX_RETURN_IF_ERROR(check_range(p + ".ema_decay", v.ema_decay, 0.0f, 1.0f, false));
+    T2MX_RETURN_IF_ERROR(check_float_non_negative(p + ".commit_beta", v.commit_beta));
+    T2MX_RETURN_IF_ERROR(check_float_non_negative(p + ".velocity_alpha", v.velocity_alpha));
     if (v.velocity_begin < 0 || v.velocity_end < v.velocity_begin || v.velocity_end > v.input_dim) {
       return Status::error(StatusCode::kInvalidArgument,
                            "config key '%s.velocity_begin/end' [%d, %d) outside [0, %d)", names[i],
                            v.velocity_begin, v.velocity_end, v.input_dim);
     }
   }
+  T2MX_RETURN_IF_ERROR(check_positive("text.vocab_size", c.text.vocab_size));
+  T2MX_RETURN_IF_ERROR(check_positive("text.context_length", c.text.context_length));
   T2MX_RETURN_IF_ERROR(check_positive("text.width", c.text.width));
   T2MX_RETURN_IF_ERROR(check_positive("text.heads", c.text.heads));
   T2MX_RETURN_IF_ERROR(check_positive("text.layers", c.text.layers));
+  T2MX_RETURN_IF_ERROR(check_positive("text.output_dim", c.text.output_dim));
   if (c.text.width % c.text.heads != 0) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'text.heads' (%d) must divide text.width (%d)", c.text.heads,
                          c.text.width);
   }
-  T2MX_RETURN_IF_ERROR(check_positive("gpt.embed_dim", c.gpt.embed_dim));
-  T2MX_RETURN_IF_ERROR(check_positive("gpt.heads", c.gpt.heads));
-  T2MX_RETURN_IF_ERROR(check_positive("gpt.block_size", c.gpt.block_size));
-  T2MX_RETURN_IF_ERROR(check_positive("optim.vq_steps", c.optim.vq_steps));
-  T2MX_RETURN_IF_ERROR(check_positive("optim.text_steps", c.optim.text_steps));
-  T2MX_RETURN_IF_ERROR(check_positive("optim.gpt_steps", c.optim.gpt_steps));
-  if (c.gpt.embed_dim % c.gpt.heads != 0 || c.gpt.embed_dim % 2 != 0) {
+  const GptConfig& g = c.gpt;
+  T2MX_RETURN_IF_ERROR(check_positive("gpt.embed_dim", g.embed_dim));
+  T2MX_RETURN_IF_ERROR(check_positive("gpt.heads", g.heads));
+  T2MX_RETURN_IF_ERROR(check_positive("gpt.base_layers", g.base_layers));
+  T2MX_RETURN_IF_ERROR(check_positive("gpt.branch_layers", g.branch_layers));
+  T2MX_RETURN_IF_ERROR(check_positive("gpt.ff_multiplier", g.ff_multiplier));
+  if (g.block_size < 2) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "config key 'gpt.block_size' is %d: at least 2 (the condition and one "
+                         "token)",
+                         g.block_size);
+  }
+  if (g.embed_dim % g.heads != 0 || g.embed_dim % 2 != 0) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'gpt.heads' (%d) must divide gpt.embed_dim (%d, even)",
-                         c.gpt.heads, c.gpt.embed_dim);
+                         g.heads, g.embed_dim);
   }
-  if (c.gpt.codebook_size != c.body.codebook_size || c.gpt.code_dim != c.body.code_dim) {
+  if (g.codebook_size != c.body.codebook_size || g.code_dim != c.body.code_dim) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'gpt.codebook_size/code_dim' (%d x %d) must equal the body "
                          "codebook (%d x %d)",
-                         c.gpt.codebook_size, c.gpt.code_dim, c.body.codebook_size,
-                         c.body.code_dim);
+                         g.codebook_size, g.code_dim, c.body.codebook_size, c.body.code_dim);
   }
-  if (c.hand.codebook_size != c.gpt.codebook_size || c.face.codebook_size != c.gpt.codebook_size) {
+  if (c.hand.codebook_size != g.codebook_size || c.face.codebook_size != g.codebook_size) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'hand/face.codebook_size' must equal gpt.codebook_size (%d): "
                          "every branch predicts K + 1 classes",
-                         c.gpt.codebook_size);
+                         g.codebook_size);
   }
-  if (c.gpt.condition_dim != c.text.output_dim) {
+  if (g.condition_dim != c.text.output_dim) {
     return Status::error(StatusCode::kInvalidArgument,
                          "config key 'gpt.condition_dim' (%d) must equal text.output_dim (%d)",
-                         c.gpt.condition_dim, c.text.output_dim);
+                         g.condition_dim, c.text.output_dim);
   }
-  if (c.gpt.pkeep < 0.0f || c.gpt.pkeep > 1.0f) {
-    return Status::error(StatusCode::kInvalidArgument, "config key 'gpt.pkeep' outside [0, 1]");
-  }
-  if (c.consistency.temperature <= 0.0f) {
-    return Status::error(StatusCode::kInvalidArgument,
-                         "config key 'consistency.temperature' must be > 0");
+  T2MX_RETURN_IF_ERROR(check_range("gpt.dropout", g.dropout, 0.0f, 1.0f, false));
+  T2MX_RETURN_IF_ERROR(check_range("gpt.pkeep", g.pkeep, 0.0f, 1.0f, true));
+  T2MX_RETURN_IF_ERROR(check_float_non_negative("gpt.eta_hand", g.eta_hand));
+  T2MX_RETURN_IF_ERROR(check_float_non_negative("gpt.eta_face", g.eta_face));
+  const ConsistencyConfig& k = c.consistency;
+  T2MX_RETURN_IF_ERROR(check_positive("consistency.hidden_dim", k.hidden_dim));
+  T2MX_RETURN_IF_ERROR(check_positive("consistency.feature_dim", k.feature_dim));
+  T2MX_RETURN_IF_ERROR(check_float_positive("consistency.temperature", k.temperature));
+  T2MX_RETURN_IF_ERROR(
+      check_float_non_negative("consistency.lambda_body_hand", k.lambda_body_hand));
+  T2MX_RETURN_IF_ERROR(
+      check_float_non_negative("consistency.lambda_body_face", k.lambda_body_face));
+  T2MX_RETURN_IF_ERROR(
+      check_float_non_negative("consistency.lambda_hand_face", k.lambda_hand_face));
+  T2MX_RETURN_IF_ERROR(check_positive("optim.batch_size", c.optim.batch_size));
+  T2MX_RETURN_IF_ERROR(check_positive("optim.window_frames", c.optim.window_frames));
+  for (TrainingStageKind kind :
+       {TrainingStageKind::kVq, TrainingStageKind::kText, TrainingStageKind::kGpt}) {
+    T2MX_RETURN_IF_ERROR(validate_stage_optim(
+        std::string("optim.") + training_stage_kind_name(kind) + ".", c.optim.stage(kind)));
   }
   return Status::success();
 }

@@ -93,21 +93,35 @@ struct ConsistencyConfig {
   ConsistencyOneHot one_hot = ConsistencyOneHot::kPredictedArgmax;
 };
 
-struct OptimConfig {
-  int batch_size = 256;
+// The optimiser of one training stage: AdamW, a linear warm-up over `warmup_steps`, then a step
+// schedule (lr *= lr_step_gamma every lr_step_every steps; 0 = no decay), for `steps` optimizer
+// steps when --steps is not given. Each stage has its own (paper §5.1: the experts use AdamW at
+// lr 1e-4; T2M-GPT's VQ-VAE uses betas 0.9/0.99, its GPT its own), so one stage's settings never
+// leak into another's.
+struct StageOptimConfig {
   float learning_rate = 2e-4f;
   float beta1 = 0.5f;
   float beta2 = 0.99f;
   float weight_decay = 0.0f;
   int warmup_steps = 1000;
-  int lr_step_every = 100000;  // step schedule: lr *= lr_step_gamma every this many steps
+  int lr_step_every = 100000;
   float lr_step_gamma = 0.05f;
-  int window_frames = 64;  // VQ training crop length (frames)
-  // Optimizer steps of each stage when --steps is not given (T2M-GPT trains its VQ-VAE and GPT
-  // for 300k iterations; the paper does not say).
-  int vq_steps = 300000;  // each expert
-  int text_steps = 5000;  // trainable text encoders only
-  int gpt_steps = 300000;
+  int steps = 300000;
+};
+
+// The training stages that have an optimiser (and a config section optim.<name>.*).
+enum class TrainingStageKind { kVq = 0, kText = 1, kGpt = 2 };
+const char* training_stage_kind_name(TrainingStageKind stage);  // "vq", "text", "gpt"
+
+struct OptimConfig {
+  int batch_size = 256;    // every stage
+  int window_frames = 64;  // VQ and text training crop length (frames)
+  StageOptimConfig vq;     // each VQ-VAE expert
+  StageOptimConfig text;   // trainable text encoders only
+  StageOptimConfig gpt;    // the multi-indexing GPT (+ consistency extractors)
+
+  const StageOptimConfig& stage(TrainingStageKind kind) const;
+  StageOptimConfig& stage(TrainingStageKind kind);
 };
 
 struct ModelConfig {
@@ -125,8 +139,9 @@ struct ModelConfig {
   VqConfig& vq(Modality modality);
 };
 
-// The paper's configuration (§4): codebook 512x512, downsampling 4, GPT 9 + 9 per branch,
-// hidden 512, 16 heads, at most 128 tokens, batch 256, AdamW (0.5, 0.99), step schedule.
+// The paper's configuration (§4, §5.1): codebook 512x512, downsampling 4, GPT 9 + 9 per branch,
+// hidden 512, 16 heads, at most 128 tokens, batch 256; experts AdamW lr 1e-4 with T2M-GPT's VQ
+// betas (0.9, 0.99) and schedule (x0.05 at 200k of 300k); GPT AdamW (0.5, 0.99), step schedule.
 ModelConfig paper_config();
 // The bundled demo model: trainable end to end on 2 CPU cores in about 30 minutes on the
 // synthetic benchmark (sizes chosen by measuring a step: tests/models/models_step_benchmark.cc).
@@ -138,11 +153,20 @@ ModelConfig humanml3d_config();
 Result<ModelConfig> named_config(std::string_view name);
 
 // Key=value text, one "section.field=value" a line (e.g. "gpt.embed_dim=512"), every field
-// written. Reading starts from `paper_config()` defaults, skips blank and '#' lines, and rejects
-// an unknown key or a malformed value with a message naming the key.
+// written. Reading skips blank and '#' lines and starts from a named base configuration: the
+// one `base=` names, else the one `name=` names (paper, small or humanml3d), else paper when
+// the text names neither; the keys then override it. A text with a name of its own
+// ("name=my_run") needs `base=` unless it sets every key (as config_to_text writes it).
+// Rejected with a message naming the key (and its line): an unknown key, a key given twice, a
+// malformed value, an unknown base. Keys of earlier versions are still read, so the config text
+// of an older checkpoint means what it trained with: optim.learning_rate, beta1, beta2,
+// weight_decay, warmup_steps, lr_step_every and lr_step_gamma set every stage's value, and
+// optim.vq_steps / text_steps / gpt_steps are optim.vq.steps / text.steps / gpt.steps.
 std::string config_to_text(const ModelConfig& config);
 Result<ModelConfig> config_from_text(std::string_view text);
-// Checks sizes that the modules need (positive, heads dividing widths, ranges inside the input).
+// Checks every value before anything is built: sizes positive, heads dividing widths, ranges
+// inside the input, probabilities and decays in range, optimiser values (learning rates > 0,
+// betas in [0, 1), weight decay >= 0, ...). The message names the key.
 Status validate_config(const ModelConfig& config);
 
 }  // namespace t2mx::models

@@ -13,6 +13,8 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
+#include "training/train/torch_errors.h"
+
 namespace t2mx::train {
 namespace {
 
@@ -137,7 +139,7 @@ Result<torch::serialize::InputArchive> open_archive(const std::string& path) {
     archive.load_from(path, torch::Device(torch::kCPU));
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kInvalidFile, "%s is not a LibTorch archive: %.120s",
-                         path.c_str(), e.what());
+                         path.c_str(), torch_error_message(e).c_str());
   }
   return archive;
 }
@@ -154,7 +156,7 @@ Status restore_parts(torch::serialize::InputArchive& archive, const CheckpointPa
       module->load(nested);
     } catch (const std::exception& e) {
       return Status::error(StatusCode::kInvalidFile, "'%s' does not fit the module: %.120s",
-                           key.c_str(), e.what());
+                           key.c_str(), torch_error_message(e).c_str());
     }
     // Module::load replaces each tensor with the stored one whatever its shape: check shapes.
     const auto loaded = tensor_shapes(*module);
@@ -175,7 +177,7 @@ Status restore_parts(torch::serialize::InputArchive& archive, const CheckpointPa
       optimizer->load(nested);
     } catch (const std::exception& e) {
       return Status::error(StatusCode::kInvalidFile, "'%s' does not fit the optimizer: %.120s",
-                           key.c_str(), e.what());
+                           key.c_str(), torch_error_message(e).c_str());
     }
   }
   for (const auto& [name, generator] : parts.generators) {
@@ -200,7 +202,7 @@ Status restore_parts(torch::serialize::InputArchive& archive, const CheckpointPa
       return Status::error(StatusCode::kInvalidFile,
                            "'rng_torch_cpu' is not a generator "
                            "state: %.120s",
-                           e.what());
+                           torch_error_message(e).c_str());
     }
   }
   return Status::success();
@@ -263,7 +265,7 @@ Status save_checkpoint(const std::string& path, const CheckpointMeta& meta,
     });
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kInternal, "serialising checkpoint %s: %.120s", path.c_str(),
-                         e.what());
+                         torch_error_message(e).c_str());
   }
   const std::string temp = path + ".tmp";
   T2MX_RETURN_IF_ERROR(write_file_synced(temp, bytes));

@@ -7,31 +7,36 @@
 
 #include <torch/torch.h>
 
+#include "platform/memory_info.h"
 #include "training/data/packed/packed_dataset.h"
+#include "training/models/memory_estimate.h"
 #include "training/train/cpu_threads.h"
 #include "training/train/gpt_stage.h"
 #include "training/train/stage_data.h"
 #include "training/train/text_stage.h"
+#include "training/train/torch_errors.h"
 #include "training/train/trainer.h"
 #include "training/train/vq_stage.h"
 
 namespace t2mx::train {
 namespace {
 
+// The stage's own optimiser settings (optim.vq / optim.text / optim.gpt).
 TrainerOptions trainer_options(const StageRunOptions& run, const models::ModelConfig& config,
-                               const std::string& stage) {
+                               models::TrainingStageKind kind) {
+  const models::StageOptimConfig& optim = config.optim.stage(kind);
   TrainerOptions options;
   options.out_dir = run.out;
-  options.steps = run.steps > 0 ? run.steps : default_steps(config, stage);
+  options.steps = run.steps > 0 ? run.steps : optim.steps;
   options.seed = run.seed;
   options.config_text = models::config_to_text(config);
-  options.learning_rate = config.optim.learning_rate;
-  options.beta1 = config.optim.beta1;
-  options.beta2 = config.optim.beta2;
-  options.weight_decay = config.optim.weight_decay;
-  options.warmup_steps = config.optim.warmup_steps;
-  options.lr_step_every = config.optim.lr_step_every;
-  options.lr_step_gamma = config.optim.lr_step_gamma;
+  options.learning_rate = optim.learning_rate;
+  options.beta1 = optim.beta1;
+  options.beta2 = optim.beta2;
+  options.weight_decay = optim.weight_decay;
+  options.warmup_steps = optim.warmup_steps;
+  options.lr_step_every = optim.lr_step_every;
+  options.lr_step_gamma = optim.lr_step_gamma;
   const std::int64_t tenth = std::max<std::int64_t>(1, options.steps / 10);
   options.validate_every = run.validate_every > 0 ? run.validate_every : tenth;
   options.checkpoint_every = run.checkpoint_every > 0 ? run.checkpoint_every : tenth;
@@ -60,14 +65,27 @@ Status report(const Result<TrainingOutcome>& outcome, const std::string& stage,
   return Status::success();
 }
 
-// Stage creation builds LibTorch modules, which report errors by exception: keep them a Status.
+// Stage creation builds LibTorch modules, which report errors by exception: keep them a Status
+// (the message without LibTorch's C++ stack).
 template <typename Make>
 auto create_stage(Make make) -> decltype(make()) {
   try {
     return make();
   } catch (const std::exception& e) {
-    return Status::error(StatusCode::kInternal, "building the stage: %.200s", e.what());
+    return Status::error(StatusCode::kInternal, "building the stage: %.200s",
+                         torch_error_message(e).c_str());
   }
+}
+
+// Refuses, before anything is built, a step that cannot fit in this machine's memory (CPU runs:
+// a CUDA run's batch lives in device memory, which this does not measure).
+Status check_memory(const StageRunOptions& run, const models::ModelConfig& config,
+                    models::TrainingStageKind stage) {
+  if (run.device != "cpu") return Status::success();
+  const Status fits =
+      models::check_step_fits_memory(config, stage, platform::available_memory_bytes());
+  if (fits.is_ok()) return fits;
+  return fits.with_context("--config %s", run.config.c_str());
 }
 
 struct Prepared {
@@ -76,10 +94,11 @@ struct Prepared {
   torch::Device device = torch::kCPU;
 };
 
-Result<Prepared> prepare(const StageRunOptions& run) {
+Result<Prepared> prepare(const StageRunOptions& run, models::TrainingStageKind stage) {
   T2MX_RETURN_IF_ERROR(check_device(run.device));
   Prepared prepared;
   T2MX_ASSIGN_OR_RETURN(prepared.config, resolve_config(run.config));
+  T2MX_RETURN_IF_ERROR(check_memory(run, prepared.config, stage));
   Result<data::PackedDataset> dataset = data::PackedDataset::open(run.data);
   if (!dataset.ok()) return dataset.status().with_context("--data %s", run.data.c_str());
   prepared.dataset = std::make_unique<data::PackedDataset>(std::move(dataset).value());
@@ -92,7 +111,9 @@ Result<Prepared> prepare(const StageRunOptions& run) {
 
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
   if (name_or_path == "paper" || name_or_path == "small" || name_or_path == "humanml3d") {
-    return models::named_config(name_or_path);
+    T2MX_ASSIGN_OR_RETURN(models::ModelConfig config, models::named_config(name_or_path));
+    T2MX_RETURN_IF_ERROR(models::validate_config(config));
+    return config;
   }
   std::ifstream in(name_or_path);
   if (!in) {
@@ -121,14 +142,8 @@ Status check_device(const std::string& device) {
                        device.c_str());
 }
 
-std::int64_t default_steps(const models::ModelConfig& config, const std::string& stage) {
-  if (stage == "gpt") return config.optim.gpt_steps;
-  if (stage == "text") return config.optim.text_steps;
-  return config.optim.vq_steps;  // each VQ expert
-}
-
 Status run_vq(const StageRunOptions& run, models::Modality modality) {
-  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
   VqStageOptions options;
   options.modality = modality;
   options.dataset = prepared.dataset.get();
@@ -137,12 +152,13 @@ Status run_vq(const StageRunOptions& run, models::Modality modality) {
   options.device = prepared.device;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
                         create_stage([&] { return VqStage::create(options); }));
-  return report(run_training(*stage, trainer_options(run, prepared.config, stage->name())),
-                stage->name(), run);
+  return report(
+      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kVq)),
+      stage->name(), run);
 }
 
 Status run_text(const StageRunOptions& run) {
-  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kText));
   TextStageOptions options;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;
@@ -151,11 +167,13 @@ Status run_text(const StageRunOptions& run) {
   options.device = prepared.device;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<TextStage> stage,
                         create_stage([&] { return TextStage::create(options); }));
-  return report(run_training(*stage, trainer_options(run, prepared.config, "text")), "text", run);
+  return report(
+      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kText)),
+      "text", run);
 }
 
 Status run_gpt(const StageRunOptions& run) {
-  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kGpt));
   GptStageOptions options;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;
@@ -165,11 +183,26 @@ Status run_gpt(const StageRunOptions& run) {
   options.device = prepared.device;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<GptStage> stage,
                         create_stage([&] { return GptStage::create(options); }));
-  return report(run_training(*stage, trainer_options(run, prepared.config, "gpt")), "gpt", run);
+  if (stage->long_train_motions() > 0) {
+    std::fprintf(stderr,
+                 "gpt: %zu of %zu train motions have more than gpt.block_size - 1 = %d tokens: "
+                 "they train on their first %d tokens, without END\n",
+                 stage->long_train_motions(), stage->train_motions(),
+                 prepared.config.gpt.block_size - 1, prepared.config.gpt.block_size - 1);
+  }
+  return report(
+      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kGpt)),
+      "gpt", run);
 }
 
 Status run_all(const StageRunOptions& run) {
-  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run));
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
+  // Every stage's batch is checked before the first one trains for half an hour.
+  for (models::TrainingStageKind stage :
+       {models::TrainingStageKind::kText, models::TrainingStageKind::kGpt}) {
+    if (stage == models::TrainingStageKind::kText && !prepared.config.text.trainable) continue;
+    T2MX_RETURN_IF_ERROR(check_memory(run, prepared.config, stage));
+  }
   for (models::Modality modality :
        {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
     const bool wanted = modality == models::Modality::kBody ||

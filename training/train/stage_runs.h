@@ -3,6 +3,10 @@
 // key=value file as written by models::config_to_text), check the device, seed torch, build the
 // stage and run the one training loop (trainer.h) into RUN_DIR.
 //
+// Before a stage builds anything, its batch is checked against the machine's available memory
+// (models::check_step_fits_memory; `all` checks every stage first). Each stage trains with its
+// own optimiser settings (config optim.vq / optim.text / optim.gpt).
+//
 // `all` runs vq body, vq hand, vq face, text, gpt in order; a stage whose checkpoint already
 // reached --steps is skipped when resuming, and a modality the dataset lacks is skipped with a
 // message (the GPT then trains without that branch's data).
@@ -22,7 +26,7 @@ struct StageRunOptions {
   std::string config = "small";  // --config: paper | small | humanml3d | path to a key=value file
   std::string out;               // --out: RUN_DIR
   std::uint64_t seed = 1;        // --seed
-  std::int64_t steps = 0;        // --steps (0: the stage's default, default_steps())
+  std::int64_t steps = 0;        // --steps (0: the config's optim.<stage>.steps)
   std::string device = "cpu";    // --device cpu | cuda
   bool resume = false;           // --resume
   int threads = 0;               // --threads (0: LibTorch's default)
@@ -32,14 +36,12 @@ struct StageRunOptions {
   TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
 };
 
-// The config by name or file. Errors name --config.
+// The config by name or file (a file's name= or base= picks the base its keys override), checked
+// by models::validate_config. Errors name --config and the key.
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path);
 
 // cpu, or cuda when LibTorch has it; a clear kInvalidArgument otherwise.
 Status check_device(const std::string& device);
-
-// Steps a stage runs when --steps is not given.
-std::int64_t default_steps(const models::ModelConfig& config, const std::string& stage);
 
 Status run_vq(const StageRunOptions& options, models::Modality modality);
 Status run_text(const StageRunOptions& options);
