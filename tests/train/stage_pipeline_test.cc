@@ -1,6 +1,8 @@
 // End-to-end tests of the whole pipeline in-process on a small synthetic packed dataset:
 // `all` (vq body/hand/face, text, gpt) writes every checkpoint and lowers the GPT's validation
-// loss; the GPT stage resumes to the same losses; the text/gpt stages name a missing expert.
+// loss; the GPT stage resumes to the same losses; its windows start at each motion's first
+// token; the text/gpt stages name a missing expert; a bad config or a batch that cannot fit is
+// refused before anything trains, naming the key.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +11,7 @@
 
 #include "tests/train/tiny_run_fixture.h"
 #include "training/train/checkpoint.h"
+#include "training/train/gpt_stage.h"
 #include "training/train/stage_runs.h"
 #include "training/train/trainer.h"
 
@@ -56,6 +59,77 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
   ASSERT_EQ(a.size(), 6u);
   ASSERT_EQ(b.size(), 6u);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(a[i])) << i;
+}
+
+// Generation starts from the condition alone, so training must too: position 0 predicts a
+// motion's first token, never a token from its middle; a motion longer than the block keeps
+// its first block_size targets (no END), a shorter one ends in END, then PAD.
+TEST_F(StagePipelineTest, GptWindowsStartAtEachMotionsFirstToken) {
+  const std::string out = run_dir("windows");
+  for (models::Modality m :
+       {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+    ASSERT_TRUE(run_vq(run_options(out, 2), m).is_ok());
+  }
+  Result<data::PackedDataset> dataset = data::PackedDataset::open(data_path());
+  ASSERT_TRUE(dataset.ok());
+  GptStageOptions options;
+  options.dataset = &dataset.value();
+  options.config = tiny_config();
+  options.run_dir = out;
+  Result<std::unique_ptr<GptStage>> stage = GptStage::create(options);
+  ASSERT_TRUE(stage.ok()) << stage.status().message();
+  const int block = options.config.gpt.block_size;
+  const std::int64_t end = options.config.gpt.codebook_size, pad = end + 1;
+  // Synthetic motions are 60-300 frames = 15-75 tokens: some fit the tiny block, some do not.
+  EXPECT_GT((*stage)->long_train_motions(), 0u);
+  EXPECT_LT((*stage)->long_train_motions(), (*stage)->train_motions());
+  const std::vector<std::size_t>& samples = (*stage)->validation_samples();
+  ASSERT_GE(samples.size(), 2u);
+  const models::GptTargets targets = (*stage)->batch_targets(samples);
+  ASSERT_LE(targets.body.size(1), block);
+  int long_ones = 0, short_ones = 0;
+  for (std::size_t b = 0; b < samples.size(); ++b) {
+    const std::vector<std::int64_t>& tokens = (*stage)->body_tokens(samples[b]);
+    const torch::Tensor row = targets.body[static_cast<std::int64_t>(b)];
+    for (std::int64_t i = 0; i < row.size(0); ++i) {
+      const std::size_t at = static_cast<std::size_t>(i);
+      const std::int64_t expected = at < tokens.size()    ? tokens[at]
+                                    : at == tokens.size() ? end
+                                                          : pad;
+      ASSERT_EQ(row[i].item<std::int64_t>(), expected) << "sample " << samples[b] << " at " << i;
+    }
+    (tokens.size() >= static_cast<std::size_t>(block) ? long_ones : short_ones) += 1;
+  }
+  EXPECT_GT(long_ones + short_ones, 0);
+}
+
+TEST_F(StagePipelineTest, BadConfigOrBatchTooLargeForMemoryIsRefusedNamingTheKey) {
+  const std::string folder = test_support::scratch_folder("bad_configs");
+  const struct {
+    const char* text;
+    const char* key;
+  } cases[] = {
+      {"name=small\noptim.vq.learning_rate=-1e-4\n", "optim.vq.learning_rate"},
+      {"name=small\ngpt.heads=3\n", "gpt.heads"},
+      {"name=small\nbody.widht=64\n", "body.widht"},
+      {"name=my_run\ngpt.heads=2\n", "base="},
+      // A batch no machine has memory for (about 10^5 GiB for the small GPT).
+      {"name=small\noptim.batch_size=400000000\n", "optim.batch_size"},
+  };
+  int index = 0;
+  for (const auto& c : cases) {
+    const std::string path = folder + "/config" + std::to_string(index++) + ".txt";
+    std::ofstream(path) << c.text;
+    StageRunOptions options = run_options(run_dir("refused"), 2);
+    options.config = path;
+    for (const Status& status : {run_vq(options, models::Modality::kBody), run_all(options)}) {
+      ASSERT_FALSE(status.is_ok()) << c.text;
+      const std::string message = status.message();
+      EXPECT_NE(message.find(c.key), std::string::npos) << message;
+      EXPECT_EQ(message.find("frame #"), std::string::npos) << message;  // no C++ stack
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(checkpoint_path(run_dir("refused"), "vq_body")));
 }
 
 TEST_F(StagePipelineTest, LaterStagesNameTheMissingExpert) {

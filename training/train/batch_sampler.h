@@ -60,6 +60,7 @@ class BatchSampler {
   // Union of the modalities in the pool: what every batch covers.
   ModalityBits pool_modalities() const { return pool_modalities_; }
   int batch_size() const { return batch_size_; }
+  std::size_t pool_size() const { return pool_.size(); }
   const SamplerState& state() const { return state_; }
   // Continues from `state` (as saved by state()); position must be inside the pool.
   Status restore(const SamplerState& state);

@@ -58,6 +58,10 @@ std::vector<std::int64_t> encode_sample(FrozenExpert& expert, const data::Packed
 
 }  // namespace
 
+std::size_t window_targets(std::size_t codes, int block_size) {
+  return std::min<std::size_t>(codes + 1, static_cast<std::size_t>(block_size));
+}
+
 Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& options) {
   const models::ModelConfig& config = options.config;
   const data::PackedDataset& dataset = *options.dataset;
@@ -134,6 +138,9 @@ Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& option
   std::vector<ModalityBits> bits;
   for (std::size_t index : train) {
     const Tokens& tokens = stage->tokens_[index];
+    if (window_targets(tokens.body.size(), config.gpt.block_size) <= tokens.body.size()) {
+      ++stage->long_train_motions_;
+    }
     bits.push_back(static_cast<ModalityBits>(kBodyBit | (tokens.hand.empty() ? 0 : kHandBit) |
                                              (tokens.face.empty() ? 0 : kFaceBit)));
   }
@@ -163,6 +170,11 @@ std::vector<std::string> GptStage::loss_names() const {
   return {"loss", "body", "hand", "face", "consistency"};
 }
 
+// Cross-entropies (eq. 4) and InfoNCE (eq. 6): natural-log losses.
+std::vector<std::string> GptStage::loss_units() const {
+  return {"nats", "nats", "nats", "nats", "nats"};
+}
+
 std::vector<torch::Tensor> GptStage::parameters() {
   std::vector<torch::Tensor> parameters;
   for (const torch::Tensor& p : gpt_->parameters()) {
@@ -183,22 +195,17 @@ void GptStage::set_training(bool training) {
   if (extractors_) extractors_->train(training);
 }
 
-LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
+models::GptTargets GptStage::batch_targets(const std::vector<std::size_t>& samples) const {
   const models::GptConfig& g = options_.config.gpt;
   const std::int64_t end = g.codebook_size, pad = g.codebook_size + 1;
   const std::size_t batch = samples.size();
-  // Per sample: the target window start and length (of "codes, END").
-  std::vector<std::size_t> starts(batch), widths(batch);
-  std::vector<text::ClipContext> contexts;
+  // Per sample: "codes, END" from the motion's first token (as generation starts from the
+  // condition alone), at most block_size targets.
+  std::vector<std::size_t> widths(batch);
   std::size_t longest = 1;
   for (std::size_t b = 0; b < batch; ++b) {
-    const Tokens& tokens = tokens_.at(samples[b]);
-    const std::size_t sequence = tokens.body.size() + 1;
-    widths[b] = std::min<std::size_t>(sequence, static_cast<std::size_t>(g.block_size));
-    starts[b] = train ? uniform_below(crop_, sequence - widths[b] + 1) : 0;
+    widths[b] = window_targets(tokens_.at(samples[b]).body.size(), g.block_size);
     longest = std::max(longest, widths[b]);
-    const std::vector<text::ClipContext>& captions = captions_.of(samples[b]);
-    contexts.push_back(captions[train ? uniform_below(crop_, captions.size()) : 0]);
   }
   const auto targets_of = [&](std::vector<std::int64_t> Tokens::*member, torch::Tensor* mask) {
     torch::Tensor targets = torch::full(
@@ -210,8 +217,7 @@ LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool t
       if (codes.empty()) continue;
       present[b] = 1;
       for (std::size_t i = 0; i < widths[b]; ++i) {
-        const std::size_t at = starts[b] + i;
-        t[b][i] = at < codes.size() ? codes[at] : (at == codes.size() ? end : pad);
+        t[b][i] = i < codes.size() ? codes[i] : (i == codes.size() ? end : pad);
       }
     }
     if (mask != nullptr) {
@@ -225,7 +231,22 @@ LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool t
   targets.body = targets_of(&Tokens::body, nullptr);
   targets.hand = targets_of(&Tokens::hand, &targets.hand_mask);
   targets.face = targets_of(&Tokens::face, &targets.face_mask);
-  torch::Tensor inputs = targets.body.slice(1, 0, static_cast<std::int64_t>(longest) - 1);
+  return targets;
+}
+
+const std::vector<std::int64_t>& GptStage::body_tokens(std::size_t sample) const {
+  return tokens_.at(sample).body;
+}
+
+LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
+  const models::GptConfig& g = options_.config.gpt;
+  std::vector<text::ClipContext> contexts;
+  for (std::size_t index : samples) {
+    const std::vector<text::ClipContext>& captions = captions_.of(index);
+    contexts.push_back(captions[train ? uniform_below(crop_, captions.size()) : 0]);
+  }
+  const models::GptTargets targets = batch_targets(samples);
+  torch::Tensor inputs = targets.body.slice(1, 0, targets.body.size(1) - 1);
   if (train) inputs = models::corrupt_input_tokens(inputs, g.pkeep, g.codebook_size);
 
   const models::ClipBatch text = models::clip_batch(contexts);

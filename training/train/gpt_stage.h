@@ -7,12 +7,17 @@
 // it trains jointly when config.text.trainable.
 //
 // A batch (the every-modality sampler: body, hand and face samples in each batch) takes, per
-// sample, a random window of at most block_size targets of "codes, END" (all of it when short),
-// inputs are the targets shifted right and corrupted (T2M-GPT's pkeep), and the loss is eq. (7):
-// models::final_loss over the body, hand and face branches plus consistency.
+// sample, the targets "codes, END" from the motion's first token, at most block_size of them
+// (window_targets): position 0, the condition, always predicts the first token, as it does when
+// generation starts from the text alone. A motion longer than block_size - 1 tokens is trained
+// on its first block_size targets without its END (T2M-GPT and the paper cap tokens the same
+// way); long_train_motions() counts them, so a config whose block is too short for its data is
+// visible. Inputs are the targets shifted right and corrupted (T2M-GPT's pkeep), and the loss is
+// eq. (7): models::final_loss over the body, hand and face branches plus consistency.
 //
-// Checkpoint (stage "gpt"): modules "gpt", "text", "consistency" (when enabled); generators
-// "crop"; note "sampler". Ownership: borrows the dataset; owns the models and token lists.
+// Checkpoint (stage "gpt"): modules "gpt", "text", "consistency" (when enabled); generator
+// "crop" (caption choices; the name is kept from when it also drew crops); note "sampler".
+// Ownership: borrows the dataset; owns the models and token lists.
 #pragma once
 
 #include <memory>
@@ -28,6 +33,9 @@
 #include "training/train/training_stage.h"
 
 namespace t2mx::train {
+
+// How many targets a motion of `codes` tokens trains on: its codes and END, cut at block_size.
+std::size_t window_targets(std::size_t codes, int block_size);
 
 struct GptStageOptions {
   const data::PackedDataset* dataset = nullptr;
@@ -46,6 +54,7 @@ class GptStage : public TrainingStage {
 
   std::string name() const override { return "gpt"; }
   std::vector<std::string> loss_names() const override;
+  std::vector<std::string> loss_units() const override;
   std::vector<torch::Tensor> parameters() override;
   void set_training(bool training) override;
   LossTerms train_losses() override;
@@ -53,6 +62,16 @@ class GptStage : public TrainingStage {
   void add_checkpoint_parts(CheckpointParts* parts) override;
   void save_notes(std::map<std::string, std::string>* notes) const override;
   Status restore_notes(const std::map<std::string, std::string>& notes) override;
+
+  // The targets of a batch of `samples` (dataset indices of tokenised samples): per sample
+  // window_targets(...) targets from its first token, then PAD; hand/face masks.
+  models::GptTargets batch_targets(const std::vector<std::size_t>& samples) const;
+  // The frozen body expert's tokens of a tokenised sample (train or val split).
+  const std::vector<std::int64_t>& body_tokens(std::size_t sample) const;
+  const std::vector<std::size_t>& validation_samples() const { return validation_; }
+  // Train motions with more than block_size - 1 tokens (trained on a prefix, without END).
+  std::size_t long_train_motions() const { return long_train_motions_; }
+  std::size_t train_motions() const { return sampler_->pool_size(); }
 
  private:
   struct Tokens {
@@ -69,7 +88,8 @@ class GptStage : public TrainingStage {
   std::map<std::size_t, Tokens> tokens_;
   std::unique_ptr<BatchSampler> sampler_;
   std::vector<std::size_t> validation_;
-  std::mt19937_64 crop_;
+  std::mt19937_64 crop_;  // caption choice (the checkpoint's generator "crop")
+  std::size_t long_train_motions_ = 0;
 };
 
 }  // namespace t2mx::train
