@@ -1,5 +1,6 @@
 // Consistency learning (§3.3): the joint-space gradient reaches the GPT branches, is exactly zero
-// for samples lacking a modality of a pair, the InfoNCE matches a hand computation, the switch
+// for samples lacking a modality of a pair, the InfoNCE matches a hand computation and averages
+// per sample as eq. (7), a sample's feature does not depend on the rest of its batch, the switch
 // turns it off, and a few steps lower it.
 #include <gtest/gtest.h>
 
@@ -82,6 +83,84 @@ TEST(Consistency, InfoNceMatchesAHandComputation) {
   // With sample 1 invalid, sample 0 has no negatives: the loss is 0.
   const torch::Tensor only_first = torch::tensor({{true}, {false}});
   EXPECT_NEAR(symmetric_info_nce(e1, e2, only_first, 0.5f).item<float>(), 0.0, 1e-6);
+}
+
+// Eq. (7) is one motion's loss, 1/(T+1) sum_t: a batch averages each sample's positions first,
+// so a long motion weighs as much as a short one (not as much as its number of positions).
+TEST(Consistency, InfoNceIsTheMeanOverSamplesOfEachSamplesPositionMean) {
+  torch::manual_seed(11);
+  const auto unit = [](const torch::Tensor& t) {
+    return torch::nn::functional::normalize(t,
+                                            torch::nn::functional::NormalizeFuncOptions().dim(-1));
+  };
+  const torch::Tensor e1 = unit(torch::randn({3, 4, 5})), e2 = unit(torch::randn({3, 4, 5}));
+  // Sample 0 is valid at one position, samples 1 and 2 at all four.
+  const torch::Tensor valid =
+      torch::tensor({1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1}, torch::kBool).view({3, 4});
+  const float temperature = 0.3f;
+  // The row loss of anchor `i` at position `t` of one direction, by hand.
+  const auto row = [&](const torch::Tensor& a, const torch::Tensor& b, int i, int t) {
+    double denominator = 0.0, own = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      if (!valid[j][t].item<bool>()) continue;
+      const double score = (a[i][t] * b[j][t]).sum().item<double>() / temperature;
+      denominator += std::exp(score);
+      if (j == i) own = score;
+    }
+    return std::log(denominator) - own;
+  };
+  double per_sample[2] = {0.0, 0.0}, per_pair[2] = {0.0, 0.0};
+  int pairs = 0;
+  for (int direction = 0; direction < 2; ++direction) {
+    const torch::Tensor& a = direction == 0 ? e1 : e2;
+    const torch::Tensor& b = direction == 0 ? e2 : e1;
+    for (int i = 0; i < 3; ++i) {
+      double sum = 0.0;
+      int count = 0;
+      for (int t = 0; t < 4; ++t) {
+        if (!valid[i][t].item<bool>()) continue;
+        const double r = row(a, b, i, t);
+        sum += r;
+        per_pair[direction] += r;
+        ++count;
+        if (direction == 0) ++pairs;
+      }
+      per_sample[direction] += sum / count / 3.0;
+    }
+  }
+  const double expected = 0.5 * (per_sample[0] + per_sample[1]);
+  const double pair_mean = 0.5 * (per_pair[0] + per_pair[1]) / pairs;
+  ASSERT_GT(std::abs(expected - pair_mean), 1e-3);  // the two averages really differ here
+  EXPECT_NEAR(symmetric_info_nce(e1, e2, valid, temperature).item<double>(), expected, 1e-5);
+}
+
+// The bidirectional extractor reads packed sequences: a sample's feature is the same alone and
+// beside a longer sample (whose length makes the batch pad it); so is a forward extractor's.
+TEST(Consistency, SampleFeatureDoesNotChangeWhenALongerSampleJoinsTheBatch) {
+  for (const bool bidirectional : {true, false}) {
+    SCOPED_TRACE(bidirectional ? "bidirectional" : "forward");
+    torch::manual_seed(9);
+    ConsistencyConfig c = tiny_consistency();
+    c.bidirectional = bidirectional;
+    TokenFeatureExtractor extractor(7, c);
+    const torch::Tensor short_sample = torch::rand({1, 3, 14});
+    const torch::Tensor alone = extractor(short_sample, torch::tensor({3}, torch::kLong));
+    // In a batch of length 8 the short sample is padded (with zeros, as extractor_input pads).
+    torch::Tensor batch = torch::zeros({2, 8, 14});
+    batch[0].slice(0, 0, 3).copy_(short_sample[0]);
+    batch[1] = torch::rand({8, 14});
+    const torch::Tensor together = extractor(batch, torch::tensor({3, 8}, torch::kLong));
+    EXPECT_LT((together[0].slice(0, 0, 3) - alone[0]).abs().max().item<float>(), 1e-6f);
+    // The longer sample's own feature is the same as when it is alone, too.
+    const torch::Tensor long_alone =
+        extractor(batch.slice(0, 1, 2), torch::tensor({8}, torch::kLong));
+    EXPECT_LT((together[1] - long_alone[0]).abs().max().item<float>(), 1e-6f);
+    if (bidirectional) {
+      // Read unpacked, the padded tail does reach the short sample (what packing prevents).
+      const torch::Tensor unpacked = extractor(batch);
+      EXPECT_GT((unpacked[0].slice(0, 0, 3) - alone[0]).abs().max().item<float>(), 1e-4f);
+    }
+  }
 }
 
 TEST(Consistency, ExtractorInputIsOneHotOfArgmaxThenProbabilities) {

@@ -22,8 +22,24 @@ TokenFeatureExtractorImpl::TokenFeatureExtractorImpl(int classes, const Consiste
   output = register_module("output", torch::nn::Linear(directions * c.hidden_dim, c.feature_dim));
 }
 
-torch::Tensor TokenFeatureExtractorImpl::forward(const torch::Tensor& inputs) {
-  const torch::Tensor hidden = std::get<0>(gru(input_emb(inputs)));
+torch::Tensor TokenFeatureExtractorImpl::forward(const torch::Tensor& inputs,
+                                                 const torch::Tensor& lengths) {
+  const torch::Tensor embedded = input_emb(inputs);
+  torch::Tensor hidden;
+  if (lengths.defined() && gru->options.bidirectional()) {
+    // Packed: the backward direction of each sample starts at its own last position.
+    namespace rnn = torch::nn::utils::rnn;
+    const torch::Tensor cpu_lengths = lengths.to(torch::kCPU, torch::kLong).clamp_min(1);
+    const rnn::PackedSequence packed =
+        rnn::pack_padded_sequence(embedded, cpu_lengths, /*batch_first=*/true,
+                                  /*enforce_sorted=*/false);
+    hidden =
+        std::get<0>(rnn::pad_packed_sequence(std::get<0>(gru->forward_with_packed_input(packed)),
+                                             /*batch_first=*/true, /*padding_value=*/0.0,
+                                             /*total_length=*/inputs.size(1)));
+  } else {
+    hidden = std::get<0>(gru(embedded));
+  }
   return F::normalize(output(hidden), F::NormalizeFuncOptions().dim(-1));
 }
 
@@ -59,13 +75,21 @@ torch::Tensor symmetric_info_nce(const torch::Tensor& e1, const torch::Tensor& e
   if (rows.numel() == 0) return (e1.sum() + e2.sum()) * 0.0;
   const torch::Tensor targets =
       torch::arange(batch, rows.options()).repeat({length}).index_select(0, rows);
+  // Eq. (7) per sample: row (t, i) weighs 1 / (valid positions of sample i), and the samples
+  // with any valid position count once each.
+  const torch::Tensor positions_per_sample = valid.sum(1).to(e1.dtype());  // (B)
+  const torch::Tensor row_weight =
+      positions_per_sample.clamp_min(1.0).reciprocal().index_select(0, targets);
+  const torch::Tensor samples = (positions_per_sample > 0).sum().to(e1.dtype());
   const auto direction = [&](const torch::Tensor& s) {
     // Invalid columns are filled (zero gradient) before rows are picked; a valid row always has
     // its own (valid) diagonal, so no row is all -inf.
     const torch::Tensor picked = s.masked_fill(column_valid.logical_not(), -INFINITY)
                                      .reshape({length * batch, batch})
                                      .index_select(0, rows);
-    return F::cross_entropy(picked, targets);
+    const torch::Tensor row_loss =
+        F::cross_entropy(picked, targets, F::CrossEntropyFuncOptions().reduction(torch::kNone));
+    return (row_loss * row_weight).sum() / samples;
   };
   return 0.5 * (direction(scores) + direction(scores.transpose(1, 2)));
 }
@@ -75,26 +99,33 @@ ConsistencyLoss consistency_loss(const ConsistencyConfig& config, ConsistencyExt
   const int64_t batch = targets.body.size(0);
   const torch::Device device = targets.body.device();
   const torch::Tensor positions = targets.body != pad;  // (B, L)
+  // Every branch's targets share the body's window (a prefix of L), so the body's length is
+  // each sample's length for all three extractors (a sample without hand reads zeros there and
+  // is masked out of its pairs).
+  const torch::Tensor lengths = positions.sum(1);
   const torch::Tensor zero = torch::zeros({}, logits.body.options());
   ConsistencyLoss loss{zero, zero, zero, zero};
 
   const torch::Tensor e_body =
-      extractors->body_extractor(extractor_input(config, logits.body, targets.body, pad));
+      extractors->body_extractor(extractor_input(config, logits.body, targets.body, pad), lengths);
   torch::Tensor e_hand, e_face;
   const bool has_hand = logits.hand.defined() && targets.hand.defined();
   const bool has_face = logits.face.defined() && targets.face.defined();
   if (has_hand) {
-    e_hand = extractors->hand_extractor(extractor_input(config, logits.hand, targets.hand, pad));
+    e_hand = extractors->hand_extractor(extractor_input(config, logits.hand, targets.hand, pad),
+                                        lengths);
   }
   if (has_face) {
-    e_face = extractors->face_extractor(extractor_input(config, logits.face, targets.face, pad));
+    e_face = extractors->face_extractor(extractor_input(config, logits.face, targets.face, pad),
+                                        lengths);
   }
   const torch::Tensor hand_mask = all_samples(targets.hand_mask, batch, device);
   const torch::Tensor face_mask = all_samples(targets.face_mask, batch, device);
   const auto pair_valid = [&](const torch::Tensor& samples) {
     return positions.logical_and(samples.unsqueeze(1));
   };
-  // Eq. (6): L^t = l1 Lcl(e1, e2) + l2 Lcl(e1, e3) + l3 Lcl(e2, e3); eq. (7) averages over t.
+  // Eq. (6): L^t = l1 Lcl(e1, e2) + l2 Lcl(e1, e3) + l3 Lcl(e2, e3); eq. (7) averages over a
+  // sample's t, then over the samples (symmetric_info_nce).
   if (has_hand) {
     loss.body_hand = symmetric_info_nce(e_body, e_hand, pair_valid(hand_mask), config.temperature);
   }

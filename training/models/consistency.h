@@ -10,6 +10,13 @@
 // extractor shape ([9]): input Linear, GRU, output Linear. The GRU reads both directions
 // (default) or forward only (config.bidirectional = false: e_t then depends on tokens <= t;
 // the small config uses it because the GRUs dominate a CPU training step).
+//
+// Eq. (7) is the loss of one motion of T tokens: the mean of L^t over its own T + 1 positions.
+// A batch therefore averages per sample (each sample's positions, then the samples), as eq. (4)
+// does (gpt_loss), so a long motion weighs as much as a short one. A sample's feature e_t
+// depends on that sample alone: the bidirectional GRU reads packed sequences (each sample's
+// backward pass starts at its own last target, not at the batch's padded end); a forward GRU's
+// e_t never sees later positions, so padding cannot reach it.
 #pragma once
 
 #include <torch/torch.h>
@@ -22,8 +29,11 @@ namespace t2mx::models {
 class TokenFeatureExtractorImpl : public torch::nn::Module {
  public:
   TokenFeatureExtractorImpl(int classes, const ConsistencyConfig& config);
-  // (B, L, 2 * classes) -> (B, L, feature_dim), each row L2-normalised.
-  torch::Tensor forward(const torch::Tensor& inputs);
+  // (B, L, 2 * classes) -> (B, L, feature_dim), each row L2-normalised. `lengths` (B) int64,
+  // optional: each sample's valid positions, a prefix of its L (>= 1); positions past a
+  // sample's length get an undefined feature that callers mask out, and the valid ones do not
+  // depend on what the batch pads them with.
+  torch::Tensor forward(const torch::Tensor& inputs, const torch::Tensor& lengths = {});
 
   torch::nn::Linear input_emb{nullptr};
   torch::nn::GRU gru{nullptr};
@@ -43,7 +53,7 @@ class ConsistencyExtractorsImpl : public torch::nn::Module {
 TORCH_MODULE(ConsistencyExtractors);
 
 struct ConsistencyLoss {
-  torch::Tensor total;  // lambda-weighted sum, eq. (6) averaged over positions as eq. (7)
+  torch::Tensor total;  // lambda-weighted sum, eq. (6) averaged per sample over positions (7)
   torch::Tensor body_hand;
   torch::Tensor body_face;
   torch::Tensor hand_face;
@@ -56,8 +66,9 @@ torch::Tensor extractor_input(const ConsistencyConfig& config, const torch::Tens
 
 // Symmetric InfoNCE at each position: e1, e2 (B, L, F) normalised; valid (B, L) bool. At
 // position t, each valid sample's e1 is scored against the e2 of every sample valid at t (the
-// others are negatives), and the other way round. Mean over valid (sample, position) pairs; 0
-// when none. Invalid samples get exactly zero gradient.
+// others are negatives), and the other way round. Averaged per sample (eq. 7): the mean over a
+// sample's valid positions, then over the samples that have any; 0 when none. Invalid samples
+// get exactly zero gradient.
 torch::Tensor symmetric_info_nce(const torch::Tensor& e1, const torch::Tensor& e2,
                                  const torch::Tensor& valid, float temperature);
 
