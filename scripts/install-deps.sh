@@ -18,13 +18,16 @@ fi
 
 # libopenblas0-pthread: LibTorch calls the system BLAS (libblas.so.3 alternative); without it
 # that is the netlib reference BLAS, several times slower for training.
+# libcairo2-dev + fonts-dejavu-core: tools/plot draws every image (loss curves, previews) with
+# Cairo, its text in DejaVu Sans. clang-14: the host-clang-synth preset (GCC and Clang must
+# build the same synthetic benchmark).
 HOST_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format clang-14
   libtorch-dev libxnnpack-dev libflatbuffers-dev flatbuffers-compiler
   libeigen3-dev libcamera-dev libpthreadpool-dev libcpuinfo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-torch zlib1g-dev libutf8proc-dev
-  libopenblas0-pthread
+  libopenblas0-pthread libcairo2-dev fonts-dejavu-core
   g++-aarch64-linux-gnu qemu-user
 )
 # Multiarch-safe arm64 packages for the cross build (installed after the host

@@ -1,8 +1,9 @@
-# Tests of training/train: the torch-free support (sampler, PNG, progress) in one quick suite,
+# Tests of training/train: the torch-free support (sampler, loss curves, progress) in one quick
+# suite,
 # checkpoints and the loop (LibTorch) in another.
 t2mx_add_test(train_support_test HOST_ONLY WRITES_FILES
-  SOURCES batch_sampler_test.cc loss_curve_png_test.cc training_progress_test.cc
-  LIBS t2mx_train_support ZLIB::ZLIB)
+  SOURCES batch_sampler_test.cc loss_curve_plot_test.cc training_progress_test.cc
+  LIBS t2mx_train_support)
 
 t2mx_add_test(train_test HOST_ONLY TORCH WRITES_FILES
   SOURCES checkpoint_test.cc trainer_test.cc

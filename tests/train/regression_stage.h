@@ -53,6 +53,8 @@ class RegressionStage : public TrainingStage {
 
   std::string name() const override { return "regression"; }
   std::vector<std::string> loss_names() const override { return {"loss", "abs_error"}; }
+  // Mean squared and mean absolute error of a unitless target.
+  std::vector<std::string> loss_units() const override { return {"squared error", "abs error"}; }
   std::vector<torch::Tensor> parameters() override { return net_->parameters(); }
   void set_training(bool training) override { net_->train(training); }
 

@@ -1,11 +1,11 @@
 # training/train: the training loop of t2mx-train, its checkpoints, batch sampler, progress
-# line, CSV log and loss-curve image, and the stages (one per trained model).
+# line, CSV log and loss-curve image (tools/plot), and the stages (one per trained model).
 # t2mx_train_support: the torch-free parts (fast to compile, testable without LibTorch).
 add_library(t2mx_train_support STATIC
   batch_sampler.cc
-  loss_curve_png.cc
+  loss_curve_plot.cc
   training_progress.cc)
-target_link_libraries(t2mx_train_support PUBLIC t2mx_core t2mx_platform PRIVATE ZLIB::ZLIB)
+target_link_libraries(t2mx_train_support PUBLIC t2mx_core t2mx_platform t2mx_plot)
 t2mx_warnings(t2mx_train_support)
 
 # t2mx_train: checkpoints and the loop (LibTorch).

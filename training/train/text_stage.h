@@ -38,6 +38,7 @@ class TextStage : public TrainingStage {
 
   std::string name() const override { return "text"; }
   std::vector<std::string> loss_names() const override { return {"loss"}; }
+  std::vector<std::string> loss_units() const override { return {"nats"}; }  // InfoNCE
   std::vector<torch::Tensor> parameters() override;
   void set_training(bool training) override;
   LossTerms train_losses() override;

@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "platform/clock.h"
-#include "training/train/loss_curve_png.h"
+#include "training/models/model_config.h"
+#include "training/train/loss_curve_plot.h"
+#include "training/train/torch_errors.h"
 
 namespace t2mx::train {
 namespace {
@@ -102,10 +104,16 @@ Status write_text_file(const std::string& path, const std::string& text) {
 }
 
 std::vector<LossSeries> curves(const std::vector<std::string>& names,
+                               const std::vector<std::string>& units,
                                const std::vector<LogRow>& rows) {
   std::vector<LossSeries> series(names.size() + 1);
-  for (std::size_t i = 0; i < names.size(); ++i) series[i].name = "train " + names[i];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    series[i].name = "train " + names[i];
+    series[i].unit = units[i];
+  }
   series.back().name = "val " + names.front();
+  series.back().unit = units.front();
+  series.back().validation = true;
   for (const LogRow& row : rows) {
     if (row.phase == "train") {
       for (std::size_t i = 0; i < names.size(); ++i) {
@@ -118,6 +126,22 @@ std::vector<LossSeries> curves(const std::vector<std::string>& names,
     }
   }
   return series;
+}
+
+// Same-named bookkeeping (loss_names() / loss_units()) would otherwise fail deep in drawing.
+Status check_units(const std::string& stage, const std::vector<std::string>& names,
+                   const std::vector<std::string>& units) {
+  if (units.size() == names.size()) return Status::success();
+  return Status::error(StatusCode::kInternal, "stage %s has %zu loss names but %zu units",
+                       stage.c_str(), names.size(), units.size());
+}
+
+// Whether two config texts mean the same config: a checkpoint written before the config's keys
+// changed (models::config_from_text still reads them) resumes with the config it trained with.
+bool same_config(const std::string& saved, const std::string& wanted) {
+  if (saved == wanted) return true;
+  const Result<models::ModelConfig> parsed = models::config_from_text(saved);
+  return parsed.ok() && models::config_to_text(parsed.value()) == wanted;
 }
 
 }  // namespace
@@ -160,7 +184,10 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
   const std::string log = log_path(options.out_dir, name);
   const std::string curve = loss_curve_path(options.out_dir, name);
   const std::vector<std::string> names = stage.loss_names();
+  const std::vector<std::string> units = stage.loss_units();
+  T2MX_RETURN_IF_ERROR(check_units(name, names, units));
   const std::string header = csv_header(names);
+  const std::string curve_title = name + " losses (" + options.out_dir + ")";
 
   try {
     torch::optim::AdamW optimizer(stage.parameters(),
@@ -182,7 +209,7 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
     if (have_checkpoint) {
       T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(checkpoint, parts, name));
       T2MX_RETURN_IF_ERROR(stage.restore_notes(meta.notes));
-      if (meta.seed != options.seed || meta.config_text != options.config_text) {
+      if (meta.seed != options.seed || !same_config(meta.config_text, options.config_text)) {
         return Status::error(StatusCode::kInvalidArgument,
                              "%s was trained with another seed or config; resume with the same "
                              "--seed and --config",
@@ -231,7 +258,7 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
       meta.notes["elapsed_seconds"] = number;
       meta.notes["threads"] = std::to_string(torch::get_num_threads());
       T2MX_RETURN_IF_ERROR(save_checkpoint(checkpoint, meta, parts));
-      return write_loss_curve_png(curve, curves(names, outcome.rows));
+      return write_loss_curve_png(curve, curve_title, curves(names, units, outcome.rows));
     };
 
     StopSignals signals;
@@ -318,12 +345,14 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
     progress.finish();
     if (outcome.first_step >= options.steps) {
       // Nothing to do (already trained that far); keep the image in step with the log.
-      T2MX_RETURN_IF_ERROR(write_loss_curve_png(curve, curves(names, outcome.rows)));
+      T2MX_RETURN_IF_ERROR(
+          write_loss_curve_png(curve, curve_title, curves(names, units, outcome.rows)));
     }
     outcome.final_step = step;
     return outcome;
   } catch (const std::exception& e) {
-    return Status::error(StatusCode::kInternal, "training %s: %.180s", name.c_str(), e.what());
+    return Status::error(StatusCode::kInternal, "training %s: %.180s", name.c_str(),
+                         torch_error_message(e).c_str());
   }
 }
 

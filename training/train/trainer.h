@@ -5,8 +5,9 @@
 // end, and on SIGINT/SIGTERM) write the checkpoint atomically and redraw the loss-curve PNG.
 //
 // Files in `out_dir` for stage S: S.ckpt (checkpoint.h), S_log.csv
-// ("step,phase,<loss names>,lr,seconds"; phase "train" or "val"), S_loss.png (loss_curve_png.h:
-// train total, then the other train terms, then validation total), S_config.txt (the config).
+// ("step,phase,<loss names>,lr,seconds"; phase "train" or "val"), S_loss.png (loss_curve_plot.h:
+// one panel per loss unit, the train terms and the validation total, named in a legend),
+// S_config.txt (the config).
 //
 // Resuming (`resume`): when S.ckpt exists the loop restores modules, optimizer, the torch CPU
 // generator, the stage's generators and notes, and the step, drops CSV rows after that step

@@ -28,6 +28,9 @@ class TrainingStage {
   virtual std::string name() const = 0;
   // Names of the terms every train_losses() / validation_losses() returns (first = total).
   virtual std::vector<std::string> loss_names() const = 0;
+  // The unit of each term, in loss_names() order ("nats", "codes", ...): the loss-curve image
+  // puts terms of one unit in one panel and writes the unit on its axis.
+  virtual std::vector<std::string> loss_units() const = 0;
   // What the optimizer updates (frozen parts excluded).
   virtual std::vector<torch::Tensor> parameters() = 0;
   // Train / eval mode of every module (dropout, quantizer EMA updates).

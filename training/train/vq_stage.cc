@@ -65,6 +65,13 @@ std::vector<std::string> VqStage::loss_names() const {
   return {"loss", "reconstruction", "commitment", "velocity", "perplexity"};
 }
 
+// Smooth L1 / MSE terms on features standardised by the train statistics (and latents); the
+// perplexity counts codes in use.
+std::vector<std::string> VqStage::loss_units() const {
+  return {"normalised feature units", "normalised feature units", "normalised feature units",
+          "normalised feature units", "codes"};
+}
+
 std::vector<torch::Tensor> VqStage::parameters() {
   return model_->parameters();
 }

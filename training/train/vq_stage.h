@@ -39,6 +39,7 @@ class VqStage : public TrainingStage {
 
   std::string name() const override;
   std::vector<std::string> loss_names() const override;
+  std::vector<std::string> loss_units() const override;
   std::vector<torch::Tensor> parameters() override;
   void set_training(bool training) override;
   LossTerms train_losses() override;
