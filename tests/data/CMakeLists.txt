@@ -21,3 +21,16 @@ if(TARGET data_cli_test)
   add_dependencies(data_cli_test t2mx-train)
   target_compile_definitions(data_cli_test PRIVATE T2MX_TRAIN_EXE="$<TARGET_FILE:t2mx-train>")
 endif()
+
+# `data export` in-process (torch-free: runs under the sanitizers too).
+t2mx_add_test(data_export_test WRITES_FILES
+  SOURCES data_export_test.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/data_export_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/arguments.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/canonical_skeleton.cc
+  LIBS t2mx_synth t2mx_data t2mx_export_rig t2mx_motion_preview t2mx_rig
+  HOST_ONLY)
+if(TARGET data_export_test)
+  target_compile_definitions(data_export_test PRIVATE
+    T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+endif()

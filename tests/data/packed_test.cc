@@ -1,6 +1,7 @@
 // The packed dataset: written from samples, it reads back equal to its source (features from
 // runtime/motion, texts, masks, labels, flags, statistics); a corrupt file is refused with the
-// field named; writing is atomic and leaves no temp files.
+// field named; writing is atomic and leaves no temp files. A sample turns back into the SMPL-X
+// motion its features describe (data export), is found by caption, and describes itself as JSON.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "tests/data/data_fixtures.h"
 #include "tests/motion/motion_fixtures.h"
 #include "training/data/packed/packed_dataset.h"
+#include "training/data/packed/packed_sample_motion.h"
 #include "training/data/packed/packed_writer.h"
 #include "training/data/preprocess/normalization_stats.h"
 
@@ -326,6 +328,106 @@ TEST(PackedDatasetWriter, InvalidSampleIsRefusedWithItsId) {
   EXPECT_NE(std::string(st.message()).find("whole_0"), std::string::npos) << st.message();
   EXPECT_NE(std::string(st.message()).find("fps"), std::string::npos) << st.message();
   EXPECT_EQ(writer.value()->num_samples(), 0u);
+}
+
+// The motion a sample's features describe, encoded again, gives those features back: what
+// `data export` writes is what the model trains on.
+TEST(PackedSampleMotion, ExportedMotionEncodesBackToThePackedFeatures) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::string path = dir.file("export.t2mxdata");
+  ASSERT_TRUE(write_packed(path, source_samples(skeleton), skeleton, 5).is_ok());
+  Result<PackedDataset> d = PackedDataset::open(path);
+  ASSERT_TRUE(d.ok());
+  for (std::size_t index : {std::size_t{0}, std::size_t{3}}) {  // whole body; body + hands
+    SCOPED_TRACE(index);
+    const PackedSampleView v = d->sample(index);
+    Result<motion::SmplxSequence> motion = sample_motion(d.value(), index, skeleton);
+    ASSERT_TRUE(motion.ok()) << motion.status().message();
+    ASSERT_EQ(static_cast<int>(motion->frames.size()), v.num_frames);
+    const int rows = motion::feature_frame_count(v.num_frames);
+    std::vector<float> body(static_cast<std::size_t>(rows) * 260), hand(rows * 180),
+        face(rows * 56);
+    motion::FeatureEncoderOptions options;
+    options.floor = motion::FloorMode::kWorldZero;  // the decoded motion stands on y = 0
+    ASSERT_TRUE(motion::encode_features(motion->view(), skeleton, options, body.data(), hand.data(),
+                                        face.data())
+                    .is_ok());
+    float worst = 0.0f;
+    for (int r = 0; r < rows; ++r) {
+      // Positions and rotations of the body (velocities and contacts are their differences).
+      for (int c = 4; c < 67; ++c) {
+        worst = std::max(worst, std::abs(body[r * 260 + c] - v.body[r * 260 + c]));
+      }
+      for (int c = 130; c < 256; ++c) {
+        worst = std::max(worst, std::abs(body[r * 260 + c] - v.body[r * 260 + c]));
+      }
+      if (v.hand != nullptr) {
+        for (int c = 0; c < 180; ++c) {
+          worst = std::max(worst, std::abs(hand[r * 180 + c] - v.hand[r * 180 + c]));
+        }
+      }
+      if (v.face != nullptr) {
+        for (int c = 0; c < 56; ++c) {
+          worst = std::max(worst, std::abs(face[r * 56 + c] - v.face[r * 56 + c]));
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-3f);
+  }
+}
+
+TEST(PackedSampleMotion, FaceOnlySampleStandsStillInTheRestPoseWithItsFace) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::string path = dir.file("face.t2mxdata");
+  ASSERT_TRUE(write_packed(path, source_samples(skeleton), skeleton, 5).is_ok());
+  Result<PackedDataset> d = PackedDataset::open(path);
+  ASSERT_TRUE(d.ok());
+  const std::size_t face_index = 6;  // "baum/s01"
+  const PackedSampleView v = d->sample(face_index);
+  ASSERT_EQ(v.body, nullptr);
+  Result<motion::SmplxSequence> motion = sample_motion(d.value(), face_index, skeleton);
+  ASSERT_TRUE(motion.ok()) << motion.status().message();
+  ASSERT_EQ(static_cast<int>(motion->frames.size()), v.num_frames);
+  for (int f = 0; f < v.num_frames; ++f) {
+    const motion::SmplxFrame& frame = motion->frames[f];
+    for (int j = 0; j < motion::kBodyPoseJoints; ++j) {
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(frame.body_pose[j][k], 0.0f, 1e-4f);
+    }
+    EXPECT_NEAR(frame.translation[0], motion->frames[0].translation[0], 1e-5f);
+    // The expression is the face rows' (after the jaw's 6D).
+    for (int k = 0; k < 50; ++k) EXPECT_NEAR(frame.expression[k], v.face[f * 56 + 6 + k], 1e-6f);
+  }
+}
+
+TEST(PackedSampleMotion, SampleIsFoundByCaptionAndDescribedAsJson) {
+  ScratchFolder dir;
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  const std::string path = dir.file("find.t2mxdata");
+  ASSERT_TRUE(write_packed(path, source_samples(skeleton), skeleton, 5).is_ok());
+  Result<PackedDataset> d = PackedDataset::open(path);
+  ASSERT_TRUE(d.ok());
+  Result<std::size_t> man = find_sample_by_text(d.value(), "A MAN walks");
+  ASSERT_TRUE(man.ok());
+  EXPECT_EQ(d->sample(man.value()).id, "000001");
+  Result<std::size_t> second = find_sample_by_text(d.value(), "second description");
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second.value(), 0u);  // the first sample that has it
+  Result<std::size_t> zebra = find_sample_by_text(d.value(), "zebra");
+  ASSERT_EQ(zebra.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(std::string(zebra.status().message()).find("zebra"), std::string::npos);
+
+  const std::string json = sample_json(d.value(), 1);
+  for (const char* expected :
+       {"\"index\": 1", "\"id\": \"whole_1\"", "\"modalities\": [\"body\", \"face\"]",
+        "\"texts\": [\"text 1\", \"a second description\"]",
+        "{\"track\": \"body_action\", \"label\": \"walk\", \"begin_frame\": 0, \"end_frame\": 5",
+        "\"intensity\": 0.3750", "\"quality\": \"lower\""}) {
+    EXPECT_NE(json.find(expected), std::string::npos) << expected << " in " << json;
+  }
+  EXPECT_EQ(sample_motion(d.value(), 99, skeleton).status().code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(json_string("say \"hi\"\n"), "\"say \\\"hi\\\"\\u000a\"");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ add_executable(t2mx-train
   data_stats_command.cc
   data_jitter_command.cc
   data_synth_command.cc
+  data_export_command.cc
   arguments.cc
   progress_bar.cc
   canonical_skeleton.cc
@@ -19,7 +20,8 @@ add_executable(t2mx-train
   train_all_command.cc
   eval_command.cc
   import_t2mgpt_command.cc)
-target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_train_stages t2mx_synth)
+target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_train_stages t2mx_synth
+                                         t2mx_export_rig t2mx_motion_preview)
 target_link_libraries(t2mx-train PRIVATE t2mx_import_t2mgpt)  # import-t2mgpt
 target_compile_definitions(t2mx-train PRIVATE
   T2MX_DEFAULT_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")

@@ -11,6 +11,7 @@ int run_data_import(int argc, char** argv);
 int run_data_stats(int argc, char** argv);
 int run_data_jitter(int argc, char** argv);
 int run_data_synth(int argc, char** argv);
+int run_data_export(int argc, char** argv);
 
 namespace {
 
@@ -21,13 +22,15 @@ const cli::Subcommand kDataSubcommands[] = {
     {"jitter", "measure jitter before/after the low-pass filter; sweep its cutoff",
      run_data_jitter},
     {"synth", "generate the synthetic partially annotated benchmark", run_data_synth},
+    {"export", "write one sample as a motion file (.glb .bvh .npz .npy) or a preview (.png)",
+     run_data_export},
 };
 
 }  // namespace
 
 int run_data(int argc, char** argv) {
-  return cli::run_subcommands("t2mx-train data", "prepare training data", kDataSubcommands,
-                              std::size(kDataSubcommands), argc, argv);
+  return cli::run_subcommands("t2mx-train data", "prepare and look at training data",
+                              kDataSubcommands, std::size(kDataSubcommands), argc, argv);
 }
 
 }  // namespace t2mx::train_cli

@@ -18,7 +18,9 @@ int run_import_t2mgpt(int argc, char** argv);
 namespace {
 
 const t2mx::cli::Subcommand kSubcommands[] = {
-    {"data", "import, inspect and generate training data (import, stats, jitter, synth)",
+    {"data",
+     "import, inspect, generate and export training data (import, stats, jitter, synth, "
+     "export)",
      t2mx::train_cli::run_data},
     {"vq", "train one VQ-VAE expert (--modality body|hand|face)", t2mx::train_cli::run_train_vq},
     {"text", "train the small text encoder against motion features",

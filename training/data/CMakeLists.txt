@@ -19,6 +19,7 @@ add_library(t2mx_data STATIC
   preprocess/normalization_stats.cc
   packed/packed_dataset.cc
   packed/packed_writer.cc
+  packed/packed_sample_motion.cc
   import/source_format.cc
   import/dataset_import.cc
   report/dataset_report.cc
