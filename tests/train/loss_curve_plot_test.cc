@@ -78,6 +78,23 @@ TEST(LossCurvePlot, OnePanelPerUnitWithTitledAxesAndNamedSeries) {
   EXPECT_TRUE(losses.lines().back().markers);
 }
 
+// A hand expert's velocity term is 0 throughout (alpha = 0): the other terms still get the log
+// axis their decades need, and the zero term is named as such instead of drawn.
+TEST(LossCurvePlot, TermThatIsZeroThroughoutDoesNotForceALinearAxis) {
+  std::vector<LossSeries> series = vq_like_series();
+  for (double& v : series[3].values) v = 0.0;  // "train velocity"
+  const plot::Figure figure = loss_curve_figure("vq_hand", series);
+  const plot::Panel& losses = figure.panel(0);
+  EXPECT_EQ(losses.y.scale, plot::AxisScale::kLog10);
+  bool listed = false;
+  for (const plot::LineSeries& line : losses.lines()) {
+    if (line.name == "train velocity (0 throughout)") listed = line.x.empty();
+    EXPECT_NE(line.name, "train velocity");
+  }
+  EXPECT_TRUE(listed);
+  EXPECT_TRUE(figure.render().ok());
+}
+
 TEST(LossCurvePlot, TheSolidCurveIsDrawnWhereItsValuesSay) {
   const plot::Figure figure = loss_curve_figure("run", vq_like_series());
   Result<plot::RgbImage> image = figure.render();

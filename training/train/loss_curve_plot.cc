@@ -54,12 +54,37 @@ plot::Figure loss_curve_figure(const std::string& title, const std::vector<LossS
     panel.x.min = 0.0;
     panel.y.label = units[r] == "codes" ? "perplexity" : "loss";
     panel.y.unit = units[r];
+    // A term that is 0 throughout (e.g. the velocity term of an expert with alpha = 0) says
+    // nothing about the scale: it does not keep the others off a log axis, and on one it is
+    // listed as such rather than drawn.
+    const auto all_zero = [](const LossSeries& s) {
+      bool any = false;
+      for (double v : s.values) {
+        if (!std::isfinite(v)) continue;
+        if (v != 0.0) return false;
+        any = true;
+      }
+      return any;
+    };
     std::vector<double> values;
+    for (const LossSeries& s : series) {
+      if (s.unit == units[r] && !all_zero(s)) {
+        values.insert(values.end(), s.values.begin(), s.values.end());
+      }
+    }
+    const bool log_scale = wants_log_scale(values);
+    if (log_scale) panel.y.scale = plot::AxisScale::kLog10;
     int colour = 0;
     for (const LossSeries& s : series) {
       if (s.unit != units[r]) continue;
-      values.insert(values.end(), s.values.begin(), s.values.end());
       const plot::Color c = plot::palette_color(colour++);
+      if (log_scale && all_zero(s)) {
+        plot::LineSeries listed;
+        listed.name = s.name + " (0 throughout)";
+        listed.color = c;
+        panel.add(listed);
+        continue;
+      }
       if (s.validation) {
         plot::LineSeries line;
         line.name = s.name;
@@ -91,7 +116,6 @@ plot::Figure loss_curve_figure(const std::string& title, const std::vector<LossS
       for (double step : s.steps) last_step = std::max(last_step, step);
     }
     panel.x.max = std::max(1.0, last_step);
-    if (wants_log_scale(values)) panel.y.scale = plot::AxisScale::kLog10;
     panel.title = units[r] == "codes" ? "codebook perplexity (codes in use)"
                                       : "losses (light: every step; solid: running mean)";
   }

@@ -1,7 +1,9 @@
 // The loss-curve image of a training run, drawn with the plotting library (tools/plot): one panel
 // per unit (a VQ expert's losses in normalised feature units beside its codebook perplexity in
 // codes; the GPT's cross-entropies in nats), optimizer step on x, the loss with its unit on y
-// (log-10 when the panel's values span 20x or more), a legend naming every series. A train
+// (log-10 when the panel's values span 20x or more; a term that is 0 throughout, like an
+// expert's unused velocity term, is left out of that choice and, on a log axis, listed in the
+// legend as "(0 throughout)" instead of drawn), a legend naming every series. A train
 // series is drawn twice: every step as a light line and its running mean as the solid line the
 // legend names; validation is dashed with a dot at every measurement. Torch-free.
 #pragma once
