@@ -19,6 +19,7 @@ add_library(t2mx_data STATIC
   preprocess/normalization_stats.cc
   packed/packed_dataset.cc
   packed/packed_writer.cc
+  packed/packed_sample_motion.cc
   import/source_format.cc
   import/dataset_import.cc
   report/dataset_report.cc
@@ -30,3 +31,4 @@ t2mx_warnings(t2mx_data)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
   add_subdirectory(synth)
 endif()
+t2mx_exact_float(t2mx_data)
