@@ -4,6 +4,7 @@ add_library(t2mx_platform STATIC
   clock.cc
   file_mapping.cc
   log.cc
+  regular_file.cc
   thread_pool.cc)
 target_link_libraries(t2mx_platform PUBLIC t2mx_core t2mx::xnnpack Threads::Threads)
 t2mx_runtime_library(t2mx_platform)

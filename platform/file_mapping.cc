@@ -1,7 +1,6 @@
 // POSIX mmap behind MappedFile.
 #include "platform/file_mapping.h"
 
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,36 +8,32 @@
 #include <cerrno>
 #include <cstring>
 
+#include "platform/regular_file.h"
+
 namespace t2mx::platform {
 
 Result<MappedFile> MappedFile::open(const char* path) {
-  if (path == nullptr) return Status::error(StatusCode::kInvalidArgument, "path is null");
-  int fd = ::open(path, O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    int err = errno;
-    return Status::error(err == ENOENT ? StatusCode::kNotFound : StatusCode::kIoError,
-                         "cannot open '%s': %s", path, std::strerror(err));
-  }
+  // Opened without blocking and checked to be a regular file first: a FIFO given as a model,
+  // rig or motion would otherwise hang the reader in open().
+  T2MX_ASSIGN_OR_RETURN(RegularFile file, RegularFile::open(path));
+  // The descriptor closes with `file`; the mapping keeps its own reference to the file.
+  return map_descriptor(file.descriptor(), path);
+}
+
+Result<MappedFile> MappedFile::map_descriptor(int fd, const char* what) {
   struct stat st;
   if (::fstat(fd, &st) != 0) {
-    int err = errno;
-    ::close(fd);
-    return Status::error(StatusCode::kIoError, "cannot stat '%s': %s", path, std::strerror(err));
+    return Status::error(StatusCode::kIoError, "cannot stat '%s': %s", what, std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return Status::error(StatusCode::kInvalidFile, "'%s' is not a regular file", path);
+    return Status::error(StatusCode::kInvalidFile, "'%s' is not a regular file", what);
   }
-  if (st.st_size == 0) {
-    ::close(fd);
-    return Status::error(StatusCode::kInvalidFile, "'%s' is empty", path);
-  }
-  std::size_t size = static_cast<std::size_t>(st.st_size);
+  if (st.st_size == 0) return Status::error(StatusCode::kInvalidFile, "'%s' is empty", what);
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
   void* addr = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-  int err = errno;
-  ::close(fd);  // the mapping keeps its own reference to the file
+  const int err = errno;
   if (addr == MAP_FAILED) {
-    return Status::error(StatusCode::kIoError, "cannot map '%s': %s", path, std::strerror(err));
+    return Status::error(StatusCode::kIoError, "cannot map '%s': %s", what, std::strerror(err));
   }
   return MappedFile(static_cast<const std::uint8_t*>(addr), size);
 }

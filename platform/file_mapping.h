@@ -21,8 +21,12 @@ namespace t2mx::platform {
 class MappedFile {
  public:
   // Maps `path`. Errors: kNotFound, kIoError (named with the path and errno text),
-  // kInvalidFile for an empty file or a directory.
+  // kInvalidFile for an empty file or anything but a regular file (a folder, a FIFO: opened
+  // with O_NONBLOCK and refused without blocking; platform/regular_file.h).
   static Result<MappedFile> open(const char* path);
+  // Maps the whole file open on `fd` (which the caller keeps and closes; the mapping does not
+  // need it afterwards). `what` names it in messages. Errors as open().
+  static Result<MappedFile> map_descriptor(int fd, const char* what);
 
   MappedFile(MappedFile&& other) noexcept;
   MappedFile& operator=(MappedFile&& other) noexcept;

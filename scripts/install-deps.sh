@@ -18,6 +18,9 @@ fi
 
 # libopenblas0-pthread: LibTorch calls the system BLAS (libblas.so.3 alternative); without it
 # that is the netlib reference BLAS, several times slower for training.
+# clang-14 + libclang-rt-14-dev: the `fuzz` preset (libFuzzer, scripts/fuzz.sh).
+# nlohmann-json3-dev: the JSON parser the tests check every --json output with; libzip-dev and
+# libcli11-dev: what the parser decisions were measured against (docs/untrusted-input.md).
 HOST_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format
   libtorch-dev libxnnpack-dev libflatbuffers-dev flatbuffers-compiler
@@ -26,6 +29,8 @@ HOST_PACKAGES=(
   python3-numpy python3-torch zlib1g-dev libutf8proc-dev
   libopenblas0-pthread
   g++-aarch64-linux-gnu qemu-user
+  clang-14 libclang-rt-14-dev
+  nlohmann-json3-dev libzip-dev libcli11-dev
 )
 # Multiarch-safe arm64 packages for the cross build (installed after the host
 # set: they move the host libc6 to the same Debian revision).

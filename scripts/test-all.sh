@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything, then builds and runs every test suite: host release, host debug
 # with ASan+UBSan (everything but LibTorch: T2MX_WITH_TORCH=OFF), and aarch64 under
-# qemu-aarch64; plus the format check.
+# qemu-aarch64; plus the format check and the fuzz targets (scripts/fuzz.sh ci).
 # Ends with one line "t2mx tests: N passed, N failed".
 set -uo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -70,6 +70,20 @@ fi
 for preset in ${T2MX_PRESETS:-host-release host-debug-asan aarch64-release}; do
   run_preset "$preset"
 done
+
+# The libFuzzer targets (tests/fuzz): build the `fuzz` preset, replay the seed corpus and the
+# committed crash inputs, then fuzz each target 5 s, two at a time. T2MX_FUZZ=0 skips it.
+if [ "${T2MX_FUZZ:-1}" != 0 ]; then
+  fuzz_start=$SECONDS
+  echo "== fuzz: scripts/fuzz.sh ci" >&2
+  if bash scripts/fuzz.sh ci >&2; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1)); status=1
+  fi
+  timings+=("fuzz $((SECONDS - fuzz_start)) s")
+  echo "== fuzz: $((SECONDS - fuzz_start)) s" >&2
+fi
 
 echo "== wall time: $(IFS=','; echo "${timings[*]:-no presets}"); whole run $SECONDS s" >&2
 echo "t2mx tests: $passed passed, $failed failed"

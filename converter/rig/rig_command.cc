@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "converter/rig/smplx_npz_import.h"
+#include "runtime/export/json_text.h"
 #include "runtime/export/npz.h"
 #include "runtime/rig/rig.h"
 
@@ -104,7 +105,9 @@ int run_rig(int argc, char** argv) {
     std::fprintf(stderr, "t2mx-convert rig: MODEL.npz and -o FILE are required (see --help)\n");
     return 2;
   }
-  Result<exporter::NpzArchive> archive = exporter::read_npz_file(input.c_str());
+  exporter::NpzReadOptions read_options;
+  read_options.keys = smplx_model_keys();
+  Result<exporter::NpzArchive> archive = exporter::read_npz_file(input.c_str(), read_options);
   if (!archive.ok()) {
     std::fprintf(stderr, "t2mx-convert rig: %s\n", archive.status().message());
     return 1;
@@ -129,11 +132,13 @@ int run_rig(int argc, char** argv) {
     corrective_vertices += joint.vertices.size();
   }
   if (json) {
+    // The path through json_string: quotes, control bytes and invalid UTF-8 in a file name
+    // stay valid JSON.
     std::printf(
-        "{\"output\": \"%s\", \"vertices\": %u, \"faces\": %zu, \"betas\": %u, "
+        "{\"output\": %s, \"vertices\": %u, \"faces\": %zu, \"betas\": %u, "
         "\"expression\": %u, \"corrective_joints\": %zu, \"corrective_vertex_blocks\": %zu, "
         "\"posedirs\": \"%s\"}\n",
-        output.c_str(), source->num_vertices, source->faces.size() / 3,
+        exporter::json_string(output).c_str(), source->num_vertices, source->faces.size() / 3,
         source->shape.num_components, source->expression.num_components, source->correctives.size(),
         corrective_vertices, options.posedirs_fp16 ? "fp16" : "fp32");
   } else {

@@ -66,11 +66,13 @@ Result<std::vector<float>> floats_of(const exporter::NpyArray& array, const char
 
 }  // namespace
 
+std::vector<std::string> smplx_model_keys() {
+  return {"v_template", "shapedirs", "posedirs", "J_regressor", "weights", "kintree_table", "f"};
+}
+
 Result<rig::RigSource> import_smplx_npz(const exporter::NpzArchive& archive,
                                         const SmplxImportOptions& options,
                                         std::vector<std::string>* notes) {
-  static const char* const kUsedKeys[] = {"v_template", "shapedirs",     "posedirs", "J_regressor",
-                                          "weights",    "kintree_table", "f"};
   T2MX_ASSIGN_OR_RETURN(const exporter::NpyArray* v_template, require(archive, "v_template"));
   T2MX_ASSIGN_OR_RETURN(const exporter::NpyArray* shapedirs, require(archive, "shapedirs"));
   T2MX_ASSIGN_OR_RETURN(const exporter::NpyArray* posedirs, require(archive, "posedirs"));
@@ -169,11 +171,14 @@ Result<rig::RigSource> import_smplx_npz(const exporter::NpzArchive& archive,
   }
 
   if (notes != nullptr) {
-    const std::set<std::string> used(std::begin(kUsedKeys), std::end(kUsedKeys));
+    const std::vector<std::string> keys = smplx_model_keys();
+    const std::set<std::string> used(keys.begin(), keys.end());
     for (const exporter::NpzEntry& entry : archive.entries) {
       if (used.count(entry.name) == 0)
         notes->push_back(entry.name + ": not used by the rig; skipped");
     }
+    for (const std::string& key : archive.not_read)
+      notes->push_back(key + ": not used by the rig; skipped");
     for (const std::string& line : archive.skipped) notes->push_back(line);
   }
   return Result<rig::RigSource>(std::move(source));

@@ -30,6 +30,10 @@ struct SmplxImportOptions {
   std::string source_name = "SMPLX_NEUTRAL.npz";
 };
 
+// The keys import_smplx_npz reads: pass them as NpzReadOptions::keys so that no other member
+// is inflated.
+std::vector<std::string> smplx_model_keys();
+
 // Converts an SMPL-X archive. `notes` (may be null) receives one line per skipped key.
 // Errors: kInvalidFile naming the key ("key 'posedirs' is missing", "key 'weights' has shape
 // (10475, 54), expected (10475, 55)", non-finite values, a kinematic tree that is not SMPL-X's).

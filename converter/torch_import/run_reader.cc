@@ -1,9 +1,12 @@
 // A trained run folder -> FloatModel (see run_reader.h). One LibTorch translation unit.
 #include "converter/torch_import/run_reader.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -12,6 +15,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include "platform/regular_file.h"
 #include "runtime/core/sha256.h"
 #include "runtime/export/npy.h"
 #include "runtime/rig/rig.h"
@@ -129,10 +133,10 @@ Result<FloatBlock> take_clip_block(const TensorTable& t, const std::string& pref
                                    std::int64_t w) {
   FloatBlock b;
   T2MX_ASSIGN_OR_RETURN(b.ln1, take_layer_norm(t, prefix + ".ln_1", w));
-  T2MX_ASSIGN_OR_RETURN(const std::vector<float> in_w, t.take(prefix + ".attn.in_proj_weight",
-                                                               {3 * w, w}));
-  T2MX_ASSIGN_OR_RETURN(const std::vector<float> in_b, t.take(prefix + ".attn.in_proj_bias",
-                                                               {3 * w}));
+  T2MX_ASSIGN_OR_RETURN(const std::vector<float> in_w,
+                        t.take(prefix + ".attn.in_proj_weight", {3 * w, w}));
+  T2MX_ASSIGN_OR_RETURN(const std::vector<float> in_b,
+                        t.take(prefix + ".attn.in_proj_bias", {3 * w}));
   FloatLinear* parts[3] = {&b.query, &b.key, &b.value};
   const std::size_t rows = static_cast<std::size_t>(w);
   for (std::size_t p = 0; p < 3; ++p) {
@@ -243,8 +247,9 @@ Result<FloatModality> RunReader::expert(Modality modality, const models::ModelCo
   const std::string name = models::modality_name(modality);
   const std::string stage = "vq_" + name;
   progress("reading " + stage + ".ckpt");
-  T2MX_ASSIGN_OR_RETURN(const std::string file,
-                        require_file(stage + ".ckpt", ("t2mx-train vq --modality " + name).c_str()));
+  T2MX_ASSIGN_OR_RETURN(
+      const std::string file,
+      require_file(stage + ".ckpt", ("t2mx-train vq --modality " + name).c_str()));
   T2MX_ASSIGN_OR_RETURN(const models::ModelConfig config, config_of(file));
   const models::VqConfig& v = config.vq(modality);
   if (expert_architecture(v) != expert_architecture(gpt_config.vq(modality))) {
@@ -359,7 +364,8 @@ Status RunReader::gpt(const models::ModelConfig& config, const std::string& gpt_
   // The runtime computes the sinusoidal table itself: what was trained must be that formula.
   T2MX_ASSIGN_OR_RETURN(const torch::Tensor stored,
                         t.get("trans_base.pos_embed.embed", {g.block_size, 1, e}));
-  const torch::Tensor formula = models::SinusoidalPosition(g.block_size, static_cast<int>(e))->embed;
+  const torch::Tensor formula =
+      models::SinusoidalPosition(g.block_size, static_cast<int>(e))->embed;
   const double deviation = (stored - formula).abs().max().item<double>();
   if (!(deviation <= 1e-6)) {
     return Status::error(StatusCode::kInvalidFile,
@@ -385,8 +391,10 @@ Status RunReader::gpt(const models::ModelConfig& config, const std::string& gpt_
     }
     T2MX_ASSIGN_OR_RETURN(const std::vector<float> proj_w,
                           t.take("trans_base.code_proj.weight", {e, g.code_dim}));
-    T2MX_ASSIGN_OR_RETURN(const std::vector<float> proj_b, t.take("trans_base.code_proj.bias", {e}));
-    T2MX_ASSIGN_OR_RETURN(const std::vector<float> special, t.take("trans_base.special_emb", {2, e}));
+    T2MX_ASSIGN_OR_RETURN(const std::vector<float> proj_b,
+                          t.take("trans_base.code_proj.bias", {e}));
+    T2MX_ASSIGN_OR_RETURN(const std::vector<float> special,
+                          t.take("trans_base.special_emb", {2, e}));
     const torch::Tensor cb = gpt_codebook.to(torch::kFloat).contiguous();
     const float* codes = cb.data_ptr<float>();
     const std::size_t d = static_cast<std::size_t>(g.code_dim), E = static_cast<std::size_t>(e);
@@ -418,9 +426,9 @@ Status RunReader::gpt(const models::ModelConfig& config, const std::string& gpt_
     b.name = name;
     b.modality = kind;
     for (int i = 0; i < g.branch_layers; ++i) {
-      T2MX_ASSIGN_OR_RETURN(FloatBlock block, take_gpt_block(t, std::string(prefix) + ".blocks." +
-                                                                    std::to_string(i),
-                                                             e, ff));
+      T2MX_ASSIGN_OR_RETURN(
+          FloatBlock block,
+          take_gpt_block(t, std::string(prefix) + ".blocks." + std::to_string(i), e, ff));
       b.blocks.push_back(std::move(block));
     }
     T2MX_ASSIGN_OR_RETURN(b.ln_f, take_layer_norm(t, std::string(prefix) + ".ln_f", e));
@@ -497,8 +505,10 @@ Status RunReader::text_from_clip(const models::ModelConfig& config) {
   auto dim = [&](const char* name, int axis) -> Result<std::int64_t> {
     auto it = source.find(name);
     if (it == source.end() || it->second.dim() <= axis) {
-      return Status::error(StatusCode::kInvalidFile, "%s: tensor '%s' is missing (not CLIP's text "
-                           "tower?)", o_.clip_path.c_str(), name);
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: tensor '%s' is missing (not CLIP's text "
+                           "tower?)",
+                           o_.clip_path.c_str(), name);
     }
     return it->second.size(axis);
   };
@@ -517,8 +527,10 @@ Status RunReader::text_from_clip(const models::ModelConfig& config) {
   c.heads = width % 64 == 0 ? static_cast<int>(width / 64) : config.text.heads;
   if (config.text.width == c.width) c.heads = config.text.heads;
   if (layers == 0 || c.heads <= 0 || c.width % c.heads != 0) {
-    return Status::error(StatusCode::kInvalidFile, "%s: no transformer.resblocks, or width %d "
-                         "not divisible into heads", o_.clip_path.c_str(), c.width);
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: no transformer.resblocks, or width %d "
+                         "not divisible into heads",
+                         o_.clip_path.c_str(), c.width);
   }
   if (c.output_dim != config.gpt.condition_dim) {
     return Status::error(StatusCode::kInvalidArgument,
@@ -597,15 +609,20 @@ Result<FloatModel> RunReader::read() {
 }  // namespace
 
 Result<std::string> sha256_of_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(StatusCode::kIoError, "cannot read '%s'", path.c_str());
+  // Opened without blocking and checked to be a regular file (a FIFO would hang the read).
+  T2MX_ASSIGN_OR_RETURN(platform::RegularFile file, platform::RegularFile::open(path.c_str()));
   Sha256 hash;
   std::vector<char> buffer(1 << 20);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    hash.update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t n = ::read(file.descriptor(), buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      return Status::error(StatusCode::kIoError, "cannot read '%s': %s", path.c_str(),
+                           std::strerror(errno));
+    }
+    if (n == 0) break;
+    hash.update(buffer.data(), static_cast<std::size_t>(n));
   }
-  if (in.bad()) return Status::error(StatusCode::kIoError, "cannot read '%s'", path.c_str());
   char hex[65];
   hash.finish_hex(hex);
   return std::string(hex);

@@ -40,7 +40,8 @@ class [[nodiscard]] Status {
   // Named success(), not ok(): a static ok() would let `status.ok()` compile as an always-true
   // check. Instances are tested with is_ok().
   static Status success() { return Status(); }
-  // printf-style message, truncated to kMessageCapacity - 1 bytes.
+  // printf-style message of at most kMessageCapacity - 1 bytes: a longer one keeps its start
+  // and its last 140 bytes (the reason) with "..." between them.
   static Status error(StatusCode code, const char* format, ...)
       __attribute__((format(printf, 2, 3)));
 
@@ -51,7 +52,7 @@ class [[nodiscard]] Status {
   const char* message() const { return message_; }
 
   // Returns a copy whose message is "<prefix>: <old message>", for adding context
-  // (the file name, the module) on the way up.
+  // (the file name, the module) on the way up; shortened in the middle as error() does.
   Status with_context(const char* format, ...) const __attribute__((format(printf, 2, 3)));
 
  private:

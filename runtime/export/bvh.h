@@ -66,18 +66,41 @@ struct BvhMotion {
   int find_joint(const std::string& name) const;
 };
 
+// What a BVH may hold (refused past these, with the line at fault): the file's bytes, the
+// joints (SMPL-X has 55, Mixamo about 65) and each joint's name; Frames at most
+// motion::kMaxFrames (runtime/motion/motion_limits.h). Parsing keeps no copy of the text: its
+// memory is the joints plus one double per value, at most 4 times the file's size (a value
+// takes at least 2 bytes of text).
+constexpr std::size_t kMaxBvhBytes = std::size_t{1} << 30;
+constexpr std::size_t kMaxBvhJoints = 1024;
+constexpr std::size_t kMaxBvhJointNameBytes = 256;
+
 // Parses BVH text. `what` names the file in messages. Errors (kInvalidFile) give the line
 // and the token at fault: missing HIERARCHY/ROOT/OFFSET/CHANNELS/MOTION/Frames/Frame Time,
 // unknown channel names, a channel count that disagrees with the names, unbalanced
-// braces, more than one ROOT, bad numbers, and a value count that is not
-// frames x channels.
+// braces, more than one ROOT, bad numbers, a value count that is not frames x channels,
+// and anything past the limits above.
 Result<BvhMotion> parse_bvh(const char* text, std::size_t size, const char* what);
 Result<BvhMotion> read_bvh_file(const char* path);
 
+// Where each joint's channels start within a frame's values, computed once (O(joints)) so that
+// evaluating J joints over F frames costs F x J, not F x J x joints.
+struct BvhChannelLayout {
+  std::vector<int> first_channel;  // per joint
+  int channels_per_frame = 0;
+};
+BvhChannelLayout bvh_channel_layout(const BvhMotion& motion);
+
 // Local rotation (3x3 row-major) of `joint` at `frame`, composed from its rotation channels
-// (identity when it has none). Arguments must be in range (checked by the caller).
-void bvh_local_rotation(const BvhMotion& motion, int frame, int joint, float rotation[9]);
+// (identity when it has none). Arguments must be in range (checked by the caller); `layout`
+// is bvh_channel_layout(motion).
+void bvh_local_rotation(const BvhMotion& motion, const BvhChannelLayout& layout, int frame,
+                        int joint, float rotation[9]);
 // Local translation of `joint` at `frame` (OFFSET, with position channels replacing axes).
+void bvh_local_translation(const BvhMotion& motion, const BvhChannelLayout& layout, int frame,
+                           int joint, float translation[3]);
+// The same, computing the layout on each call (for one-off evaluations and tests).
+void bvh_local_rotation(const BvhMotion& motion, int frame, int joint, float rotation[9]);
 void bvh_local_translation(const BvhMotion& motion, int frame, int joint, float translation[3]);
 
 struct BvhWriteOptions {

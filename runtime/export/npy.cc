@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include "platform/atomic_file.h"
 #include "platform/file_mapping.h"
 
 namespace t2mx::exporter {
@@ -766,17 +767,9 @@ Result<NpyArray> read_npy_file(const char* path) {
 }
 
 Status write_binary_file(const char* path, const std::vector<std::uint8_t>& bytes) {
-  std::FILE* f = std::fopen(path, "wb");
-  if (f == nullptr) {
-    return Status::error(StatusCode::kIoError, "cannot create '%s': %s", path,
-                         std::strerror(errno));
-  }
-  std::size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
-  int close_result = std::fclose(f);
-  if (written != bytes.size() || close_result != 0) {
-    return Status::error(StatusCode::kIoError, "cannot write '%s': %s", path, std::strerror(errno));
-  }
-  return Status::success();
+  // Never in place: a failed or killed write leaves the old file, and a reader that has it
+  // mapped keeps its bytes (platform/atomic_file.h).
+  return platform::write_file_atomically(path != nullptr ? path : "", bytes.data(), bytes.size());
 }
 
 Status write_npy_file(const char* path, const NpyArray& array, NpyWriteOptions options) {

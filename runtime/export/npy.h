@@ -107,11 +107,13 @@ struct NpyWriteOptions {
 Result<std::vector<std::uint8_t>> serialize_npy(const NpyArray& array,
                                                 NpyWriteOptions options = {});
 
-// File helpers: read maps the file (platform::MappedFile); write replaces `path`.
+// File helpers: read maps the file (platform::MappedFile); write replaces `path` atomically.
 Result<NpyArray> read_npy_file(const char* path);
 Status write_npy_file(const char* path, const NpyArray& array, NpyWriteOptions options = {});
 
-// Writes `bytes` to `path` (created or truncated). kIoError names the path and errno.
+// Replaces `path` with `bytes` through platform/atomic_file.h (a per-process temporary beside
+// it, renamed on success): a failed write leaves an existing file as it was. kIoError names
+// `path` (never the temporary) and errno's text.
 Status write_binary_file(const char* path, const std::vector<std::uint8_t>& bytes);
 
 // ---- template definitions ----

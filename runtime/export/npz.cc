@@ -4,6 +4,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -29,6 +30,16 @@ const NpyArray* NpzArchive::find(const std::string& name) const {
   return nullptr;
 }
 
+const std::string* NpzArchive::skip_reason(const std::string& name) const {
+  for (const std::string& line : skipped) {
+    if (line.size() > name.size() + 2 && line.compare(0, name.size(), name) == 0 &&
+        line.compare(name.size(), 2, ": ") == 0) {
+      return &line;
+    }
+  }
+  return nullptr;
+}
+
 void NpzArchive::set(const std::string& name, NpyArray array) {
   for (NpzEntry& e : entries) {
     if (e.name == name) {
@@ -39,8 +50,9 @@ void NpzArchive::set(const std::string& name, NpyArray array) {
   entries.push_back(NpzEntry{name, std::move(array)});
 }
 
-Result<NpzArchive> parse_npz(const std::uint8_t* bytes, std::size_t size, const char* what) {
-  T2MX_ASSIGN_OR_RETURN(ZipArchive zip, ZipArchive::open(bytes, size, what));
+Result<NpzArchive> parse_npz(const std::uint8_t* bytes, std::size_t size, const char* what,
+                             const NpzReadOptions& options) {
+  T2MX_ASSIGN_OR_RETURN(ZipArchive zip, ZipArchive::open(bytes, size, what, options.limits));
   NpzArchive archive;
   std::vector<std::uint8_t> inflated;
   for (const ZipEntry& entry : zip.entries()) {
@@ -48,8 +60,13 @@ Result<NpzArchive> parse_npz(const std::uint8_t* bytes, std::size_t size, const 
       archive.skipped.push_back(entry.name + ": not a .npy member; skipped");
       continue;
     }
-    T2MX_ASSIGN_OR_RETURN(ZipBytes member, zip.read(entry, &inflated));
     std::string key = entry.name.substr(0, entry.name.size() - 4);
+    if (!options.keys.empty() &&
+        std::find(options.keys.begin(), options.keys.end(), key) == options.keys.end()) {
+      archive.not_read.push_back(key);  // not needed: never inflated
+      continue;
+    }
+    T2MX_ASSIGN_OR_RETURN(ZipBytes member, zip.read(entry, &inflated));
     if (npy_holds_python_objects(member.data, member.size)) {
       archive.skipped.push_back(key +
                                 ": dtype object (pickled Python objects); skipped, t2mx does "
@@ -160,9 +177,9 @@ Result<std::vector<std::uint8_t>> serialize_npz(const NpzArchive& archive,
   return out;
 }
 
-Result<NpzArchive> read_npz_file(const char* path) {
+Result<NpzArchive> read_npz_file(const char* path, const NpzReadOptions& options) {
   T2MX_ASSIGN_OR_RETURN(platform::MappedFile file, platform::MappedFile::open(path));
-  return parse_npz(file.data(), file.size(), path);
+  return parse_npz(file.data(), file.size(), path, options);
 }
 
 Status write_npz_file(const char* path, const NpzArchive& archive, NpzCompression compression) {

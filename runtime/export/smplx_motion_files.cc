@@ -6,6 +6,7 @@
 
 #include "runtime/export/bvh.h"
 #include "runtime/export/file_suffix.h"
+#include "runtime/motion/motion_limits.h"
 #include "runtime/motion/rotation.h"
 
 namespace t2mx::exporter {
@@ -25,13 +26,25 @@ std::string shape_text(const std::vector<std::int64_t>& shape) {
   return s + (shape.size() == 1 ? ",)" : ")");
 }
 
+// "key 'x' is missing", or why it is there but unread (Python objects).
+Status missing_key(const NpzArchive& archive, const char* key, const char* what) {
+  if (const std::string* reason = archive.skip_reason(key)) {
+    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' was not read: %s", what, key,
+                         reason->c_str());
+  }
+  return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is missing", what, key);
+}
+
+// In the archive, read or not (an object array is there, only unreadable).
+bool has_key(const NpzArchive& archive, const char* key) {
+  return archive.find(key) != nullptr || archive.skip_reason(key) != nullptr;
+}
+
 // A (rows, cols) numeric array as doubles; rows < 0 accepts any row count (reported back).
 Result<std::vector<double>> matrix(const NpzArchive& archive, const char* key, std::int64_t* rows,
                                    std::int64_t cols, const char* what) {
   const NpyArray* a = archive.find(key);
-  if (a == nullptr) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is missing", what, key);
-  }
+  if (a == nullptr) return missing_key(archive, key, what);
   bool ok = a->shape.size() == 2 && a->shape[1] == cols && (*rows < 0 || a->shape[0] == *rows);
   if (!ok) {
     return Status::error(StatusCode::kInvalidFile, "%s: key '%s' has shape %s, expected (%s, %lld)",
@@ -47,8 +60,7 @@ Result<std::vector<double>> matrix(const NpzArchive& archive, const char* key, s
 
 Result<double> scalar(const NpzArchive& archive, const char* key, const char* what) {
   const NpyArray* a = archive.find(key);
-  if (a == nullptr)
-    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is missing", what, key);
+  if (a == nullptr) return missing_key(archive, key, what);
   if (a->element_count() != 1) {
     return Status::error(StatusCode::kInvalidFile, "%s: key '%s' has shape %s, expected a scalar",
                          what, key, shape_text(a->shape).c_str());
@@ -89,6 +101,21 @@ std::vector<double> to_double(const std::vector<float>& v) {
 
 std::int64_t frames_of(const SmplxSequence& s) {
   return static_cast<std::int64_t>(s.frames.size());
+}
+
+// The frame rate in `key` within motion_limits.h's bounds, the message naming file and key.
+Status check_file_fps(double fps, const char* key, const char* what) {
+  const std::string field = std::string(what) + ": key '" + key + "'";
+  Status status = motion::check_fps(fps, field.c_str());
+  return status.is_ok() ? status : Status::error(StatusCode::kInvalidFile, "%s", status.message());
+}
+
+// At most kMaxFrames frames (`field` says where the count came from), checked before any frame
+// is allocated.
+Status check_file_frames(std::int64_t frames, const char* field_name, const char* what) {
+  const std::string field = std::string(what) + ": " + field_name;
+  Status status = motion::check_frame_count(static_cast<double>(frames), field.c_str());
+  return status.is_ok() ? status : Status::error(StatusCode::kInvalidFile, "%s", status.message());
 }
 
 Status check_sequence(const SmplxSequence& s, const char* what) {
@@ -183,6 +210,7 @@ Result<SmplxSequence> amass_from_npz(const NpzArchive& archive, const float pelv
                                      const char* what) {
   const NpyArray* poses_array = archive.find("poses");
   if (poses_array == nullptr) {
+    if (archive.skip_reason("poses") != nullptr) return missing_key(archive, "poses", what);
     return Status::error(StatusCode::kInvalidFile, "%s: key 'poses' is missing (not an AMASS file)",
                          what);
   }
@@ -194,6 +222,8 @@ Result<SmplxSequence> amass_from_npz(const NpzArchive& archive, const float pelv
                          what, shape_text(poses_array->shape).c_str());
   }
   std::int64_t frames = -1;
+  T2MX_RETURN_IF_ERROR(
+      check_file_frames(poses_array->shape[0], "the row count of key 'poses'", what));
   T2MX_ASSIGN_OR_RETURN(std::vector<double> poses, matrix(archive, "poses", &frames, width, what));
   T2MX_ASSIGN_OR_RETURN(std::vector<double> trans, matrix(archive, "trans", &frames, 3, what));
   const char* rate_key = archive.find("mocap_frame_rate") != nullptr  ? "mocap_frame_rate"
@@ -204,10 +234,7 @@ Result<SmplxSequence> amass_from_npz(const NpzArchive& archive, const float pelv
                          "%s: neither 'mocap_frame_rate' nor 'mocap_framerate' is present", what);
   }
   T2MX_ASSIGN_OR_RETURN(double fps, scalar(archive, rate_key, what));
-  if (!(fps > 0.0) || fps > 10000.0) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is %g, not a frame rate", what,
-                         rate_key, fps);
-  }
+  T2MX_RETURN_IF_ERROR(check_file_fps(fps, rate_key, what));
   SmplxSequence s;
   s.fps = static_cast<float>(fps);
   T2MX_RETURN_IF_ERROR(read_betas(archive, "betas", what, &s.betas));
@@ -279,6 +306,7 @@ Result<SmplxSequence> motionx_from_npy(const NpyArray& array, const char* what) 
                          "%s: array has shape %s, expected (frames, 322) (Motion-X)", what,
                          shape_text(array.shape).c_str());
   }
+  T2MX_RETURN_IF_ERROR(check_file_frames(frames, "the row count of the (frames, 322) array", what));
   Result<std::vector<float>> values = array.to_float32();
   if (!values.ok()) return values.status().with_context("%s", what);
   const std::vector<float>& v = values.value();
@@ -343,13 +371,25 @@ Result<SmplxSequence> t2mx_motion_from_npz(const NpzArchive& archive, const char
   }
   SmplxSequence s;
   T2MX_ASSIGN_OR_RETURN(double fps, scalar(archive, "fps", what));
-  if (!(fps > 0.0))
-    return Status::error(StatusCode::kInvalidFile, "%s: key 'fps' is %g, not positive", what, fps);
+  T2MX_RETURN_IF_ERROR(check_file_fps(fps, "fps", what));
   s.fps = static_cast<float>(fps);
   T2MX_RETURN_IF_ERROR(read_betas(archive, "betas", what, &s.betas));
   std::int64_t frames = -1;
   T2MX_ASSIGN_OR_RETURN(std::vector<double> global_orient,
                         matrix(archive, "global_orient", &frames, 3, what));
+  T2MX_RETURN_IF_ERROR(check_file_frames(frames, "the row count of key 'global_orient'", what));
+  // Every key must have as many rows before the frames (1 KiB each) are made: a long
+  // global_orient alone would otherwise cost 89 times its own size.
+  for (const char* key : {"transl", "body_pose", "jaw_pose", "leye_pose", "reye_pose",
+                          "left_hand_pose", "right_hand_pose", "expression"}) {
+    const NpyArray* a = archive.find(key);
+    if (a == nullptr) return missing_key(archive, key, what);
+    if (a->shape.size() != 2 || a->shape[0] != frames) {
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: key '%s' has shape %s, expected %lld rows as 'global_orient'", what,
+                           key, shape_text(a->shape).c_str(), static_cast<long long>(frames));
+    }
+  }
   s.frames.resize(static_cast<std::size_t>(frames));
   auto fill = [&](const char* key, int width, std::size_t offset_in_frame) -> Status {
     std::int64_t rows = frames;
@@ -403,26 +443,44 @@ Result<SmplxSequence> smplx_from_bvh(const BvhMotion& bvh, float units_per_metre
     return Status::error(StatusCode::kInvalidFile, "%s: the BVH root is '%s', not 'pelvis'", what,
                          bvh.joints[0].name.c_str());
   }
+  T2MX_RETURN_IF_ERROR(check_file_frames(bvh.num_frames, "Frames", what));
+  const double fps = 1.0 / bvh.frame_time;
+  if (!(fps >= motion::kMinFps && fps <= motion::kMaxFps)) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: Frame Time %g s is %g fps, expected a frame rate in [%g, %g]", what,
+                         bvh.frame_time, fps, motion::kMinFps, motion::kMaxFps);
+  }
   SmplxSequence s;
-  s.fps = static_cast<float>(1.0 / bvh.frame_time);
+  s.fps = static_cast<float>(fps);
   s.num_expression = 0;
   s.frames.resize(static_cast<std::size_t>(bvh.num_frames));
+  const BvhChannelLayout channel_layout = bvh_channel_layout(bvh);
   for (int f = 0; f < bvh.num_frames; ++f) {
     float full[kNumJoints][3];
     for (int j = 0; j < kNumJoints; ++j) {
       float r[9];
-      bvh_local_rotation(bvh, f, index[j], r);
+      bvh_local_rotation(bvh, channel_layout, f, index[j], r);
       motion::matrix_to_axis_angle(r, full[j]);
     }
     SmplxFrame& frame = s.frames[static_cast<std::size_t>(f)];
     motion::full_pose_to_frame(full, &frame);
     float position[3];
-    bvh_local_translation(bvh, f, 0, position);
+    bvh_local_translation(bvh, channel_layout, f, 0, position);
     for (int k = 0; k < 3; ++k)
       frame.translation[k] = (position[k] - bvh.joints[0].offset[k]) / units_per_metre;
   }
   T2MX_RETURN_IF_ERROR(check_sequence(s, what));
   return s;
+}
+
+std::vector<std::string> smplx_motion_keys() {
+  return {// t2mx
+          "format", "fps", "global_orient", "transl", "body_pose", "jaw_pose", "leye_pose",
+          "reye_pose", "left_hand_pose", "right_hand_pose",
+          // AMASS
+          "poses", "trans", "mocap_frame_rate", "mocap_framerate",
+          // both
+          "betas", "expression"};
 }
 
 Result<SmplxSequence> read_smplx_motion_file(const char* path, const float pelvis_rest[3],
@@ -444,17 +502,20 @@ Result<SmplxSequence> read_smplx_motion_file(const char* path, const float pelvi
         "'%s': unknown motion file type (expected .npz: AMASS or t2mx, .npy: Motion-X, .bvh)",
         p.c_str());
   }
-  T2MX_ASSIGN_OR_RETURN(NpzArchive archive, read_npz_file(path));
-  if (archive.find("format") != nullptr) {
+  NpzReadOptions options;
+  options.keys = smplx_motion_keys();
+  T2MX_ASSIGN_OR_RETURN(NpzArchive archive, read_npz_file(path, options));
+  if (has_key(archive, "format")) {
     if (layout != nullptr) *layout = SmplxFileLayout::kT2mx;
     return t2mx_motion_from_npz(archive, path);
   }
-  if (archive.find("poses") != nullptr) {
+  if (has_key(archive, "poses")) {
     if (layout != nullptr) *layout = SmplxFileLayout::kAmass;
     return amass_from_npz(archive, pelvis_rest, path);
   }
   std::string keys;
   for (const NpzEntry& e : archive.entries) keys += (keys.empty() ? "" : ", ") + e.name;
+  for (const std::string& name : archive.not_read) keys += (keys.empty() ? "" : ", ") + name;
   return Status::error(
       StatusCode::kInvalidFile,
       "%s: not a SMPL-X motion (no 'poses' for AMASS, no 'format' for t2mx); keys: %s", path,

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "runtime/core/result.h"
 #include "runtime/export/npz.h"
@@ -86,9 +87,13 @@ struct BvhMotion;
 Result<motion::SmplxSequence> smplx_from_bvh(const BvhMotion& bvh, float units_per_metre,
                                              const char* what);
 
+// The npz keys the t2mx and AMASS layouts use: reading an npz inflates only these members.
+std::vector<std::string> smplx_motion_keys();
+
 // Reads any of them: .bvh is a SMPL-X-named BVH in metres; .npy is Motion-X; an .npz with key
 // 'format' is ours, one with 'poses' is AMASS; anything else is kInvalidFile listing the keys
-// found. `layout` (optional) says which it was.
+// found. `layout` (optional) says which it was. Frame rates outside [1, 1000] fps and more than
+// motion::kMaxFrames frames are refused (runtime/motion/motion_limits.h).
 Result<motion::SmplxSequence> read_smplx_motion_file(const char* path, const float pelvis_rest[3],
                                                      SmplxFileLayout* layout = nullptr);
 

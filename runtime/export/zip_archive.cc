@@ -4,6 +4,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -165,12 +166,24 @@ bool ZipArchive::has_end_record(const std::uint8_t* bytes, std::size_t size) {
   return find_end_record(bytes, size) != size;
 }
 
-Result<ZipArchive> ZipArchive::open(const std::uint8_t* bytes, std::size_t size, const char* what) {
+Result<ZipArchive> ZipArchive::open(const std::uint8_t* bytes, std::size_t size, const char* what,
+                                    const ZipLimits& limits) {
   T2MX_ASSIGN_OR_RETURN(Directory dir, find_directory(bytes, size, what));
+  // Every central record takes 46 bytes, so a count the directory cannot hold is a lie; the
+  // limit keeps the entry list small whatever the directory says.
+  if (dir.entry_count > limits.max_entries || dir.entry_count > dir.size / kCentralHeaderSize) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: the central directory claims %llu members (%llu bytes hold at most "
+                         "%llu; at most %llu are read)",
+                         what, ull(dir.entry_count), ull(dir.size),
+                         ull(dir.size / kCentralHeaderSize), ull(limits.max_entries));
+  }
   ZipArchive archive;
   archive.bytes_ = bytes;
   archive.size_ = size;
   archive.what_ = what;
+  archive.limits_ = limits;
+  archive.entries_.reserve(static_cast<std::size_t>(dir.entry_count));
   std::size_t pos = static_cast<std::size_t>(dir.offset);
   const std::size_t end = static_cast<std::size_t>(dir.offset + dir.size);
   for (std::uint64_t i = 0; i < dir.entry_count; ++i) {
@@ -206,7 +219,41 @@ Result<ZipArchive> ZipArchive::open(const std::uint8_t* bytes, std::size_t size,
     archive.entries_.push_back(std::move(entry));
     pos += record;
   }
+  T2MX_RETURN_IF_ERROR(archive.check_unique_and_disjoint());
   return archive;
+}
+
+Status ZipArchive::check_unique_and_disjoint() const {
+  const char* what = what_.c_str();
+  std::vector<const ZipEntry*> order(entries_.size());
+  for (std::size_t i = 0; i < entries_.size(); ++i) order[i] = &entries_[i];
+  std::sort(order.begin(), order.end(),
+            [](const ZipEntry* a, const ZipEntry* b) { return a->name < b->name; });
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    if (order[i]->name == order[i - 1]->name) {
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: member name '%s' appears twice (which one counts is ambiguous: "
+                           "numpy reads the last, other readers the first)",
+                           what, order[i]->name.c_str());
+    }
+  }
+  // Each member owns [local header, end of data): two that share bytes are one stream under
+  // several names (inflated once per name: a 510 KB file reached 3.7 GB that way).
+  std::sort(order.begin(), order.end(), [](const ZipEntry* a, const ZipEntry* b) {
+    return a->local_header_offset < b->local_header_offset;
+  });
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const ZipEntry& before = *order[i - 1];
+    const std::uint64_t end = before.data_offset + before.compressed_size;
+    if (order[i]->local_header_offset < end) {
+      return Status::error(StatusCode::kInvalidFile,
+                           "%s: members '%s' and '%s' overlap (bytes %llu..%llu and from %llu)",
+                           what, before.name.c_str(), order[i]->name.c_str(),
+                           ull(before.local_header_offset), ull(end),
+                           ull(order[i]->local_header_offset));
+    }
+  }
+  return Status::success();
 }
 
 const ZipEntry* ZipArchive::find(const std::string& name) const {
@@ -276,6 +323,21 @@ Result<ZipBytes> ZipArchive::read(const ZipEntry& entry, std::vector<std::uint8_
                          "deflated bytes",
                          what, name, ull(entry.uncompressed_size), ull(entry.compressed_size));
   }
+  if (entry.uncompressed_size > limits_.max_inflated_member_bytes) {
+    return Status::error(StatusCode::kOutOfRange,
+                         "%s: entry '%s' inflates to %llu bytes, more than the %llu a member may",
+                         what, name, ull(entry.uncompressed_size),
+                         ull(limits_.max_inflated_member_bytes));
+  }
+  if (entry.uncompressed_size >
+      limits_.max_inflated_total_bytes - std::min(inflated_, limits_.max_inflated_total_bytes)) {
+    return Status::error(StatusCode::kOutOfRange,
+                         "%s: entry '%s' (%llu bytes) would take the bytes inflated from this "
+                         "archive past %llu",
+                         what, name, ull(entry.uncompressed_size),
+                         ull(limits_.max_inflated_total_bytes));
+  }
+  inflated_ += entry.uncompressed_size;
   std::vector<std::uint8_t>& out = *buffer;
   out.resize(static_cast<std::size_t>(entry.uncompressed_size));
   z_stream z;

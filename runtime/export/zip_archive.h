@@ -9,7 +9,14 @@
 // via zlib) into a caller's buffer; either way the CRC-32 is checked.
 //
 // Supported: stored (0) and deflate (8) members of a single-disk archive. Refused: encrypted
-// members, other compression methods (kUnsupportedVersion), multi-disk archives.
+// members, other compression methods (kUnsupportedVersion), multi-disk archives, two members
+// with one name (readers disagree on which counts: numpy takes the last, we took the first),
+// members whose bytes overlap (one deflate stream named by many entries, a zip bomb), and
+// anything past ZipLimits.
+//
+// Resource limits (ZipLimits): at most 65,536 members; a member inflates only when read (only
+// the members a reader asks for cost anything), to at most 1032 times its compressed size (the
+// most deflate can do) and 1 GiB; all reads of one archive inflate at most 2 GiB together.
 // Every error is a Status (kInvalidFile unless said otherwise) whose message starts with the
 // archive's name (`what`) and names the member, record or offset at fault.
 //
@@ -52,6 +59,12 @@ struct ZipBytes {
   std::size_t size = 0;
 };
 
+struct ZipLimits {
+  std::uint64_t max_entries = 65536;
+  std::uint64_t max_inflated_member_bytes = std::uint64_t{1} << 30;
+  std::uint64_t max_inflated_total_bytes = std::uint64_t{2} << 30;
+};
+
 class ZipArchive {
  public:
   // Parses the directory of the zip in `bytes`. `what` names the archive in messages.
@@ -59,8 +72,10 @@ class ZipArchive {
   // truncated, or not a zip), multi-disk, a zip64 record missing or out of bounds, the
   // central directory or a record of it out of bounds or with a bad signature, a zip64
   // extra field missing where a size says 0xFFFFFFFF, a local header out of bounds or with a
-  // bad signature, member data running past the end of the bytes.
-  static Result<ZipArchive> open(const std::uint8_t* bytes, std::size_t size, const char* what);
+  // bad signature, member data running past the end of the bytes, more than
+  // limits.max_entries members, a name used twice, members whose bytes overlap.
+  static Result<ZipArchive> open(const std::uint8_t* bytes, std::size_t size, const char* what,
+                                 const ZipLimits& limits = {});
 
   // True when `bytes` end with an end-of-central-directory record (the test open() makes
   // first), so that callers can tell "another format" apart from "a damaged zip".
@@ -68,7 +83,7 @@ class ZipArchive {
 
   // The members in central-directory order.
   const std::vector<ZipEntry>& entries() const { return entries_; }
-  // The first member called `name` (full name), or nullptr.
+  // The member called `name` (full name; names are unique, open() checks), or nullptr.
   const ZipEntry* find(const std::string& name) const;
 
   // A stored member's bytes in place, CRC-checked. kUnsupportedVersion for a deflated,
@@ -77,12 +92,19 @@ class ZipArchive {
   // Any supported member's bytes, CRC-checked: stored ones in place (`buffer` untouched),
   // deflated ones inflated into `*buffer` (resized to fit) with the view pointing there.
   // Errors: those of view() for other methods and encryption; corrupt deflate data, data
-  // that inflates to another size than recorded, a claimed size impossible for deflate.
+  // that inflates to another size than recorded, a claimed size impossible for deflate;
+  // kOutOfRange for a member past limits.max_inflated_member_bytes or a read that would take
+  // this archive's inflated bytes past limits.max_inflated_total_bytes (counted before any
+  // allocation).
   Result<ZipBytes> read(const ZipEntry& entry, std::vector<std::uint8_t>* buffer) const;
+
+  // Bytes inflated by read() so far.
+  std::uint64_t inflated_bytes() const { return inflated_; }
 
   const std::string& what() const { return what_; }
 
  private:
+  Status check_unique_and_disjoint() const;
   Status check_readable(const ZipEntry& entry) const;
   Status check_crc(const ZipEntry& entry, ZipBytes bytes) const;
 
@@ -90,6 +112,9 @@ class ZipArchive {
   std::size_t size_ = 0;
   std::string what_;
   std::vector<ZipEntry> entries_;
+  ZipLimits limits_;
+  // Accounting only (read() is logically const): the budget of limits_.max_inflated_total_bytes.
+  mutable std::uint64_t inflated_ = 0;
 };
 
 }  // namespace t2mx::exporter

@@ -30,10 +30,14 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(x86/float_kernels_avx2.cc
     PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mf16c")
-  # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*).
+  # GCC 12's own AVX-512 intrinsics trip -Wmaybe-uninitialized (_mm512_undefined_*); clang
+  # (the fuzz preset) has no such option and -Werror refuses an unknown one.
+  set(_avx512_options -mavx512f -mavx512bw -mavx512vl -mavx512vnni -Wno-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND _avx512_options -Wno-maybe-uninitialized)
+  endif()
   set_source_files_properties(x86/int8_gemm_avx512vnni.cc
-    PROPERTIES COMPILE_OPTIONS
-    "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-Wno-uninitialized;-Wno-maybe-uninitialized")
+    PROPERTIES COMPILE_OPTIONS "${_avx512_options}")
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
   target_sources(t2mx_kernels PRIVATE
     arm/float_kernels_neon.cc

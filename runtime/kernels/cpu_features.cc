@@ -6,6 +6,9 @@
 
 #include "platform/log.h"
 
+#if defined(__x86_64__)
+#include <cpuid.h>
+#endif
 #if defined(__aarch64__)
 #include <sys/auxv.h>
 #ifndef HWCAP_ASIMDDP
@@ -22,7 +25,14 @@ CpuFeatures measure() {
   // libgcc's detection also checks that the OS saves the AVX / AVX-512 state (XGETBV).
   __builtin_cpu_init();
   f.avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#if defined(__clang__) && __clang_major__ < 15
+  // clang 14 (the fuzz preset) knows no "f16c" here: CPUID leaf 1, ECX bit 29. With AVX2 the
+  // OS already saves the YMM state F16C needs.
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  f.f16c = f.avx2 && __get_cpuid(1, &eax, &ebx, &ecx, &edx) != 0 && (ecx & bit_F16C) != 0;
+#else
   f.f16c = f.avx2 && __builtin_cpu_supports("f16c");
+#endif
   f.avx512f = __builtin_cpu_supports("avx512f");
   f.avx512_vnni = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                   __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vnni");

@@ -3,6 +3,7 @@
 // and each branch (unique name, a modality the file has, blocks, ln_f, head [K + 1, E]).
 #include <cstring>
 
+#include "runtime/model/model_limits.h"
 #include "runtime/model/verify_context.h"
 
 namespace t2mx::model {
@@ -70,6 +71,10 @@ Status verify_gpt(VerifyContext& ctx, const fb::Model& model, const fb::Gpt& gpt
     auto f = ctx.path.field("block_size");
     return ctx.fail("%u, expected >= max_tokens + 1 = %llu", gpt.block_size(),
                     static_cast<unsigned long long>(model.max_tokens()) + 1);
+  }
+  if (gpt.block_size() > kMaxBlockSize) {
+    auto f = ctx.path.field("block_size");
+    return ctx.fail("%u, expected <= %u", gpt.block_size(), kMaxBlockSize);
   }
   if (gpt.positional_encoding() != fb::PositionalEncoding::SINUSOIDAL) {
     auto f = ctx.path.field("positional_encoding");

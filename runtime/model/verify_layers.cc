@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
 #include "runtime/kernels/int8_weight_packing.h"
+#include "runtime/model/model_limits.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/tensor_view.h"
 #include "runtime/model/verify_context.h"
@@ -78,6 +80,20 @@ template <typename Layer>
 Status check_weighted_layer(VerifyContext& ctx, const Layer* layer,
                             std::initializer_list<std::uint32_t> weight_shape, BiasRule bias) {
   if (layer == nullptr) return ctx.fail("missing");
+  // in_features x taps, from the configuration's shape: the int32 accumulators are exact only
+  // up to kMaxInt8ReductionLength (Linear and Conv1d alike; a conv reduces in_channels x
+  // kernel). Checked before the tensor, whose size follows from the same numbers.
+  std::uint64_t reduction = 1;
+  for (auto d = weight_shape.begin() + 1; d != weight_shape.end(); ++d) reduction *= *d;
+  if (layer->weight() != nullptr && layer->weight()->dtype() == fb::DType::INT8 &&
+      reduction > kMaxInt8ReductionLength) {
+    auto scope = ctx.path.field("weight");
+    return ctx.fail(
+        "reduction length %llu (inputs x taps), expected <= %llu so int32 "
+        "accumulators stay exact",
+        static_cast<unsigned long long>(reduction),
+        static_cast<unsigned long long>(kMaxInt8ReductionLength));
+  }
   {
     auto scope = ctx.path.field("weight");
     T2MX_RETURN_IF_ERROR(check_tensor(ctx, layer->weight(), kWeightDTypes, weight_shape, 0,
@@ -93,8 +109,27 @@ Status check_weighted_layer(VerifyContext& ctx, const Layer* layer,
   if (bias == BiasRule::kNone) return ctx.fail("present, but this layer has no bias");
   const bool int32_bias =
       int8_layer && kind_of(layer->input_quant()) == fb::ActivationQuantKind::STATIC_PER_TENSOR;
-  return check_tensor(ctx, layer->bias(), int32_bias ? dtypes({fb::DType::INT32}) : kFp32Only,
-                      {*weight_shape.begin()});
+  T2MX_RETURN_IF_ERROR(check_tensor(ctx, layer->bias(),
+                                    int32_bias ? dtypes({fb::DType::INT32}) : kFp32Only,
+                                    {*weight_shape.begin()}));
+  if (!int32_bias) return Status::success();
+  // acc + bias must fit int32: |acc| <= reduction * 127 * 255.
+  const std::int64_t room = std::int64_t{INT32_MAX} -
+                            static_cast<std::int64_t>(reduction) * kInt8AccumulatorBoundPerInput;
+  const TensorView b = view_of(layer->bias());
+  const std::int32_t* values = b.as<std::int32_t>();
+  for (std::size_t o = 0; o < b.elements(); ++o) {
+    const std::int64_t v = values[o];
+    if (v > room || v < -room) {
+      auto index = ctx.path.index(o);
+      return ctx.fail(
+          "%lld, expected |bias| <= %lld (2^31 - 1 - %llu inputs x 127 x 255: "
+          "acc + bias must fit int32)",
+          static_cast<long long>(v), static_cast<long long>(room),
+          static_cast<unsigned long long>(reduction));
+    }
+  }
+  return Status::success();
 }
 
 }  // namespace
@@ -163,11 +198,39 @@ Status check_int8_values(VerifyContext& ctx, const fb::Tensor& tensor) {
                 ((static_cast<std::size_t>(b) * p.taps + j) * p.groups() + g) * 64 + c * 4 + lane;
             if (data[at] != 0) {
               auto f = ctx.path.field("data");
-              return ctx.fail("padding byte %zu (output %d, input %d) is %d, expected 0", at, o,
-                              i, data[at]);
+              return ctx.fail("padding byte %zu (output %d, input %d) is %d, expected 0", at, o, i,
+                              data[at]);
             }
           }
         }
+      }
+    }
+  }
+  return Status::success();
+}
+
+// Every FP32 / FP16 element finite: a NaN or infinity in a codebook, a norm or a float weight
+// would otherwise load and only show as NaN motion (t2mx inspect reported such files valid).
+Status check_float_values_finite(VerifyContext& ctx, const fb::Tensor& tensor) {
+  const std::uint8_t* data = tensor.data()->data();
+  const std::size_t bytes = tensor.data()->size();
+  if (tensor.dtype() == fb::DType::FP32) {
+    for (std::size_t i = 0; i < bytes / 4; ++i) {
+      float v;
+      std::memcpy(&v, data + 4 * i, 4);
+      if (!std::isfinite(v)) {
+        auto f = ctx.path.field("data");
+        return ctx.fail("element %zu is %g, expected finite", i, static_cast<double>(v));
+      }
+    }
+  } else if (tensor.dtype() == fb::DType::FP16) {
+    for (std::size_t i = 0; i < bytes / 2; ++i) {
+      std::uint16_t h;
+      std::memcpy(&h, data + 2 * i, 2);
+      if ((h & 0x7c00u) == 0x7c00u) {  // exponent all ones: infinity or NaN
+        auto f = ctx.path.field("data");
+        return ctx.fail("element %zu is %s (fp16 bits 0x%04x), expected finite", i,
+                        (h & 0x03ffu) != 0 ? "nan" : "inf", h);
       }
     }
   }
@@ -249,7 +312,7 @@ Status check_tensor(VerifyContext& ctx, const fb::Tensor* tensor, DTypeSet allow
       return ctx.fail("%u on a %s tensor, expected 0 (only int8 tensors are quantized)",
                       tensor->quant_axis(), dtype_name(dtype));
     }
-    return Status::success();
+    return check_float_values_finite(ctx, *tensor);
   }
   if (tensor->quant_axis() != int8_axis) {
     auto scope = ctx.path.field("quant_axis");

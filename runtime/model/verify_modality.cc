@@ -1,5 +1,6 @@
 // Semantic check of one modality: kind and feature size, feature layout, normalisation
 // statistics, codebook, and the VQ decoder against its own configuration.
+#include "runtime/model/model_limits.h"
 #include "runtime/model/verify_context.h"
 
 namespace t2mx::model {
@@ -74,6 +75,10 @@ Status verify_decoder(VerifyContext& ctx, const fb::Model& model, const fb::Moda
     auto f = ctx.path.field("lookahead_frames");
     return ctx.fail("%u with SYMMETRIC padding, expected 0", d.lookahead_frames());
   }
+  if (d.lookahead_frames() > kMaxLookaheadFrames) {
+    auto f = ctx.path.field("lookahead_frames");
+    return ctx.fail("%u, expected <= %u", d.lookahead_frames(), kMaxLookaheadFrames);
+  }
   {
     auto f = ctx.path.field("conv_in");
     T2MX_RETURN_IF_ERROR(check_conv1d(ctx, d.conv_in(), w, m.code_dim(), 3, 1));
@@ -126,7 +131,8 @@ Status verify_modality(VerifyContext& ctx, const fb::Model& model, const fb::Mod
   const std::uint32_t expected_dim = expected_feature_dim(m.kind(), m.feature_layout());
   if (expected_dim == 0) {
     auto f = ctx.path.field("feature_layout");
-    return ctx.fail("%s, but only BODY has that layout", fb::EnumNameFeatureLayout(m.feature_layout()));
+    return ctx.fail("%s, but only BODY has that layout",
+                    fb::EnumNameFeatureLayout(m.feature_layout()));
   }
   if (m.layout_version() != 1) {
     auto f = ctx.path.field("layout_version");
@@ -136,7 +142,8 @@ Status verify_modality(VerifyContext& ctx, const fb::Model& model, const fb::Mod
   if (m.feature_dim() != expected_dim) {
     auto f = ctx.path.field("feature_dim");
     return ctx.fail("%u, expected %u for %s with the %s layout", m.feature_dim(), expected_dim,
-                    fb::EnumNameModalityKind(m.kind()), fb::EnumNameFeatureLayout(m.feature_layout()));
+                    fb::EnumNameModalityKind(m.kind()),
+                    fb::EnumNameFeatureLayout(m.feature_layout()));
   }
   T2MX_RETURN_IF_ERROR(verify_segments(ctx, m));
   const std::pair<const char*, const fb::Tensor*> stats[] = {{"mean", m.mean()}, {"std", m.std()}};

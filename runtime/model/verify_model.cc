@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "runtime/core/printable.h"
+#include "runtime/model/model_limits.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/verify_context.h"
 
@@ -56,6 +57,23 @@ Status verify_model_level(VerifyContext& ctx, const fb::Model& model) {
   if ((model.downsampling() & (model.downsampling() - 1)) != 0) {
     auto f = ctx.path.field("downsampling");
     return ctx.fail("%u, expected a power of two", model.downsampling());
+  }
+  if (model.fps() > kMaxModelFps) {
+    auto f = ctx.path.field("fps");
+    return ctx.fail("%u, expected <= %u", model.fps(), kMaxModelFps);
+  }
+  if (model.max_tokens() > kMaxTokens) {
+    auto f = ctx.path.field("max_tokens");
+    return ctx.fail("%u, expected <= %u", model.max_tokens(), kMaxTokens);
+  }
+  if (static_cast<std::uint64_t>(model.max_tokens()) * model.downsampling() > kMaxMotionFrames) {
+    auto f = ctx.path.field("max_tokens");
+    return ctx.fail(
+        "%u tokens x downsampling %u = %llu frames, expected <= %u (the longest "
+        "motion)",
+        model.max_tokens(), model.downsampling(),
+        static_cast<unsigned long long>(model.max_tokens()) * model.downsampling(),
+        kMaxMotionFrames);
   }
   if (model.pad_token() != static_cast<std::uint64_t>(model.end_token()) + 1) {
     auto f = ctx.path.field("pad_token");

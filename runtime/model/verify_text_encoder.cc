@@ -1,6 +1,9 @@
 // Semantic check of the text encoder: configuration, CLIP tokenizer layout, embeddings,
 // transformer blocks, final norm and projection.
+#include <algorithm>
 #include <cstring>
+#include <string_view>
+#include <vector>
 
 #include "runtime/core/printable.h"
 #include "runtime/core/sha256.h"
@@ -91,6 +94,23 @@ Status verify_tokenizer(VerifyContext& ctx, const fb::TextEncoder& text) {
       return ctx.fail("is not merges[%u] joined", i);
     }
   }
+  {
+    // A merge listed twice has two ranks: BPE would apply whichever a tokenizer finds first, so
+    // two readers of one file could disagree on the ids. Sorted copies find repeats in
+    // O(n log n) (CLIP has 48,894 merges).
+    std::vector<std::pair<std::string_view, flatbuffers::uoffset_t>> sorted;
+    sorted.reserve(merges.size());
+    for (flatbuffers::uoffset_t i = 0; i < merges.size(); ++i)
+      sorted.emplace_back(std::string_view(merges.Get(i)->data(), merges.Get(i)->size()), i);
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k = 1; k < sorted.size(); ++k) {
+      if (sorted[k].first == sorted[k - 1].first) {
+        auto f = ctx.path.field("merges");
+        auto index = ctx.path.index(sorted[k].second);
+        return ctx.fail("repeats merges[%u] (each merge has one rank)", sorted[k - 1].second);
+      }
+    }
+  }
   const std::uint32_t sot = vocab.size() - 2, eot = vocab.size() - 1;
   if (t.sot_token() != sot || !equals(vocab.Get(sot), "<|startoftext|>", 15)) {
     auto f = ctx.path.field("sot_token");
@@ -112,10 +132,11 @@ Status verify_tokenizer(VerifyContext& ctx, const fb::TextEncoder& text) {
   hash.finish_hex(hex);
   if (!equals(t.merges_sha256(), hex, 64)) {
     char shown[72];
-    escape_unprintable(t.merges_sha256()->c_str(), t.merges_sha256()->size() < 64 ? t.merges_sha256()->size() : 64,
-                       shown, sizeof shown);
-    return ctx.fail("'%s', but the merges hash to %s (merges edited, or another tokenizer)",
-                    shown, hex);
+    escape_unprintable(t.merges_sha256()->c_str(),
+                       t.merges_sha256()->size() < 64 ? t.merges_sha256()->size() : 64, shown,
+                       sizeof shown);
+    return ctx.fail("'%s', but the merges hash to %s (merges edited, or another tokenizer)", shown,
+                    hex);
   }
   return Status::success();
 }

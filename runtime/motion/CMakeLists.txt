@@ -10,6 +10,7 @@ add_library(t2mx_motion STATIC
   root_integrator.cc
   humanml3d.cc
   mirror.cc
-  resample.cc)
+  resample.cc
+  motion_limits.cc)
 target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
 t2mx_runtime_library(t2mx_motion)

@@ -3,14 +3,15 @@
 
 #include <cmath>
 
+#include "runtime/motion/motion_limits.h"
 #include "runtime/motion/rotation.h"
 
 namespace t2mx::motion {
 
-int resampled_frame_count(int num_frames, float fps, float target_fps) {
+double resampled_frame_count(int num_frames, float fps, float target_fps) {
   if (num_frames < 1 || !(fps > 0.0f) || !(target_fps > 0.0f)) return 0;
   // A small epsilon so exact ratios (60 -> 30) are not lost to rounding.
-  return static_cast<int>(std::floor((num_frames - 1) * double(target_fps) / fps + 1e-6)) + 1;
+  return std::floor((num_frames - 1) * double(target_fps) / fps + 1e-6) + 1;
 }
 
 void interpolate_frame(const SmplxFrame& a, const SmplxFrame& b, float w, SmplxFrame* out) {
@@ -29,15 +30,19 @@ void interpolate_frame(const SmplxFrame& a, const SmplxFrame& b, float w, SmplxF
 
 Status resample_sequence(const SmplxSequenceView& in, float target_fps, SmplxSequence* out) {
   T2MX_RETURN_IF_ERROR(validate_sequence(in).with_context("resample_sequence"));
-  if (!(target_fps > 0.0f) || !std::isfinite(target_fps)) {
-    return Status::error(StatusCode::kInvalidArgument,
-                         "resample_sequence: target_fps must be > 0, got %g", double(target_fps));
-  }
+  T2MX_RETURN_IF_ERROR(check_fps(target_fps, "resample_sequence: target_fps"));
   if (out == nullptr || in.num_frames < 1) {
     return Status::error(StatusCode::kInvalidArgument,
                          "resample_sequence: out is null or the sequence has no frames");
   }
-  const int count = resampled_frame_count(in.num_frames, in.fps, target_fps);
+  const double frames = resampled_frame_count(in.num_frames, in.fps, target_fps);
+  if (frames > kMaxFrames) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "resample_sequence: %d frames at %g fps would become %.0f frames at %g "
+                         "fps, more than the %d frames a motion may have",
+                         in.num_frames, double(in.fps), frames, double(target_fps), kMaxFrames);
+  }
+  const int count = static_cast<int>(frames);
   out->fps = target_fps;
   out->num_expression = in.num_expression;
   out->betas.assign(in.betas, in.betas + in.num_betas);

@@ -10,11 +10,15 @@
 
 namespace t2mx::motion {
 
-int resampled_frame_count(int num_frames, float fps, float target_fps);
+// floor((num_frames - 1) * target_fps / fps) + 1, in double (it can be far past int: 2 frames at
+// 1e-45 fps to 30 fps); 0 for no frames or a rate that is not > 0.
+double resampled_frame_count(int num_frames, float fps, float target_fps);
 
 // Interpolates one frame between `a` (w = 0) and `b` (w = 1) into `out`. No heap.
 void interpolate_frame(const SmplxFrame& a, const SmplxFrame& b, float w, SmplxFrame* out);
 
+// Errors: validate_sequence's (fps outside [1, 1000], ...), a target_fps outside [1, 1000], or
+// a result of more than kMaxFrames frames (motion_limits.h), each checked before allocating.
 Status resample_sequence(const SmplxSequenceView& in, float target_fps, SmplxSequence* out);
 
 }  // namespace t2mx::motion

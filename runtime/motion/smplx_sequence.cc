@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "runtime/motion/motion_limits.h"
+
 namespace t2mx::motion {
 namespace {
 
@@ -28,10 +30,8 @@ SmplxSequenceView SmplxSequence::view() const {
 }
 
 Status validate_sequence(const SmplxSequenceView& s) {
-  if (!(s.fps > 0.0f) || !std::isfinite(s.fps)) {
-    return Status::error(StatusCode::kInvalidArgument, "sequence.fps must be > 0, got %g",
-                         double(s.fps));
-  }
+  T2MX_RETURN_IF_ERROR(check_fps(s.fps, "sequence.fps"));
+  T2MX_RETURN_IF_ERROR(check_frame_count(s.num_frames, "sequence.num_frames"));
   if (s.num_expression < 0 || s.num_expression > kMaxExpression) {
     return Status::error(StatusCode::kInvalidArgument,
                          "sequence.num_expression must be in [0, %d], got %d", kMaxExpression,

@@ -60,8 +60,9 @@ struct SmplxSequence {
   SmplxSequenceView view() const;
 };
 
-// Checks counts (fps > 0, 0 <= num_expression <= 100, num_betas <= 300, frames non-null when
-// num_frames > 0) and that every value is finite; the message names the field and frame.
+// Checks counts (fps in [1, 1000] and at most kMaxFrames frames, motion_limits.h;
+// 0 <= num_expression <= 100, num_betas <= 300, frames non-null when num_frames > 0) and that
+// every value is finite; the message names the field and frame.
 Status validate_sequence(const SmplxSequenceView& sequence);
 
 // Frame <-> SMPL-X full pose (55 x 3 axis-angle, index == joint index: global, 21 body, jaw,

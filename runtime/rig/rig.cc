@@ -119,7 +119,14 @@ Result<Rig> Rig::from_bytes(const std::uint8_t* data, std::size_t size) {
     return Status::error(StatusCode::kInvalidFile,
                          "rig: flatbuffers verification failed (truncated or corrupt buffer)");
   }
-  T2MX_RETURN_IF_ERROR(check_rig_invariants(*fb::GetRig(data)));
+  const fb::Rig& file = *fb::GetRig(data);
+  T2MX_RETURN_IF_ERROR(check_rig_invariants(file));
+  if (file.file_size() != size) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "rig field 'file_size': %llu recorded, but the file has %zu bytes "
+                         "(truncated, or bytes appended)",
+                         static_cast<unsigned long long>(file.file_size()), size);
+  }
   Rig rig;
   T2MX_RETURN_IF_ERROR(rig.bind(data));
   return rig;

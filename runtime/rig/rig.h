@@ -25,8 +25,8 @@ struct Rig;
 
 namespace t2mx::rig {
 
-// The schema version this runtime reads and the converter writes.
-constexpr std::uint32_t kRigSchemaVersion = 1;
+// The schema version this runtime reads and the converter writes (2: file_size required).
+constexpr std::uint32_t kRigSchemaVersion = 2;
 // Nine entries of a 3x3 rotation per pose-corrective joint (SMPL-X's pose_feature).
 constexpr int kCorrectiveFeaturesPerJoint = 9;
 // Offsets c*9+e for 3 coordinates x 9 rotation entries.

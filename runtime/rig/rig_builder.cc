@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include "platform/atomic_file.h"
@@ -98,12 +99,18 @@ std::vector<std::uint8_t> build_rig_file(const RigSource& source) {
   const auto weights = build_sparse(builder, source.skin_weights);
   const auto correctives = build_correctives(builder, source);
   const auto faces = builder.CreateVector(source.faces);
-  const auto rig = fb::CreateRig(builder, kRigSchemaVersion, name, provenance, source.num_vertices,
-                                 parent_vector, joint_names, template_vertices, shape, expression,
-                                 regressor, weights, correctives, faces);
+  // file_size starts as a placeholder that is not the default (so the field is written) and
+  // is patched to the real size once the buffer is complete.
+  const auto rig =
+      fb::CreateRig(builder, kRigSchemaVersion, name, provenance, source.num_vertices,
+                    parent_vector, joint_names, template_vertices, shape, expression, regressor,
+                    weights, correctives, faces, std::numeric_limits<std::uint64_t>::max());
   fb::FinishRigBuffer(builder, rig);
-  return std::vector<std::uint8_t>(builder.GetBufferPointer(),
-                                   builder.GetBufferPointer() + builder.GetSize());
+  std::vector<std::uint8_t> bytes(builder.GetBufferPointer(),
+                                  builder.GetBufferPointer() + builder.GetSize());
+  flatbuffers::GetMutableRoot<flatbuffers::Table>(bytes.data())
+      ->SetField<std::uint64_t>(fb::Rig::VT_FILE_SIZE, bytes.size(), 0);
+  return bytes;
 }
 
 Status verify_rig_bytes(const std::vector<std::uint8_t>& bytes) {

@@ -208,7 +208,8 @@ Status check_pose_correctives(const fb::PoseCorrectives* correctives, std::uint3
 Status check_rig_invariants(const fb::Rig& rig) {
   if (rig.schema_version() != kRigSchemaVersion) {
     return Status::error(StatusCode::kUnsupportedVersion,
-                         "rig field 'schema_version': %u, this runtime reads %u",
+                         "rig field 'schema_version': %u, this runtime reads %u (convert the rig "
+                         "again with t2mx-convert rig or standin-rig)",
                          rig.schema_version(), kRigSchemaVersion);
   }
   const std::uint32_t num_vertices = rig.num_vertices();

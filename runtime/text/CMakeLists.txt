@@ -16,6 +16,6 @@ t2mx_runtime_library(t2mx_text)
 
 if(TARGET ZLIB::ZLIB)
   add_library(t2mx_text_file STATIC clip_vocabulary_file.cc)
-  target_link_libraries(t2mx_text_file PUBLIC t2mx_text PRIVATE ZLIB::ZLIB)
+  target_link_libraries(t2mx_text_file PUBLIC t2mx_text PRIVATE t2mx_platform ZLIB::ZLIB)
   t2mx_runtime_library(t2mx_text_file)
 endif()

@@ -3,15 +3,20 @@
 
 #include <zlib.h>
 
+#include "platform/regular_file.h"
+
 namespace t2mx {
 namespace text {
 
 Result<std::string> read_gzip_file(const char* path) {
   if (path == nullptr) return Status::error(StatusCode::kInvalidArgument, "path is null");
-  gzFile file = gzopen(path, "rb");
+  // Opened without blocking and checked to be a regular file (a FIFO would hang gzopen).
+  T2MX_ASSIGN_OR_RETURN(platform::RegularFile regular, platform::RegularFile::open(path));
+  gzFile file = gzdopen(regular.descriptor(), "rb");
   if (file == nullptr) {
-    return Status::error(StatusCode::kNotFound, "cannot open '%s'", path);
+    return Status::error(StatusCode::kIoError, "cannot read '%s' as gzip", path);
   }
+  regular.release();  // gzclose closes the descriptor
   std::string content;
   char chunk[1 << 16];
   for (;;) {
@@ -25,6 +30,12 @@ Result<std::string> read_gzip_file(const char* path) {
       return status;
     }
     if (n == 0) break;
+    if (content.size() + static_cast<size_t>(n) > kMaxVocabularyTextBytes) {
+      gzclose(file);
+      return Status::error(StatusCode::kOutOfRange,
+                           "'%s' inflates to more than %zu bytes (CLIP's merges are 1.4 MB)", path,
+                           kMaxVocabularyTextBytes);
+    }
     content.append(chunk, static_cast<size_t>(n));
   }
   // A stream cut short reads as end of file without an error; gzclose reports it.

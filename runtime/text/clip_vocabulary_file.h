@@ -3,6 +3,7 @@
 // and uses ClipTokenizer::from_merges / from_merge_text directly. Library t2mx_text_file.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "runtime/core/result.h"
@@ -11,7 +12,12 @@
 namespace t2mx {
 namespace text {
 
+// More text than this is refused while inflating (a gzip bomb would otherwise fill memory).
+constexpr std::size_t kMaxVocabularyTextBytes = 64u << 20;
+
 // The whole decompressed content of a gzip file (a plain, uncompressed file reads as is).
+// Errors: anything but a regular file (kInvalidFile, without blocking on a FIFO), corrupt or
+// truncated data, more than kMaxVocabularyTextBytes (kOutOfRange).
 Result<std::string> read_gzip_file(const char* path);
 
 // The merges of CLIP's merge file at `path` (read_gzip_file + merge_lines), as strings.

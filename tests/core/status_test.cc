@@ -46,6 +46,28 @@ TEST(Status, LongMessageIsTruncatedNotOverflowed) {
   EXPECT_EQ(std::strlen(s.message()), Status::kMessageCapacity - 1);
 }
 
+// A long path used to push the reason past the buffer's end ("cannot open '/very/long...").
+TEST(Status, LongPathKeepsTheStartOfThePathAndTheReason) {
+  const std::string path = "/data/" + std::string(600, 'd') + "/motion.npz";
+  Status s = Status::error(StatusCode::kNotFound, "cannot open '%s': No such file or directory",
+                           path.c_str());
+  const std::string message = s.message();
+  EXPECT_LT(message.size(), Status::kMessageCapacity);
+  EXPECT_EQ(message.rfind("cannot open '/data/dd", 0), 0u) << message;
+  EXPECT_NE(message.find("..."), std::string::npos) << message;
+  EXPECT_NE(message.find("/motion.npz': No such file or directory"), std::string::npos) << message;
+}
+
+TEST(Status, LongContextKeepsTheInnerReason) {
+  const std::string path = std::string(400, 'p') + ".t2mx";
+  Status s = Status::error(StatusCode::kInvalidFile, "gpt.block_size: 9000, expected <= 4097")
+                 .with_context("%s", path.c_str());
+  const std::string message = s.message();
+  EXPECT_EQ(message.rfind("ppp", 0), 0u);
+  EXPECT_NE(message.find(".t2mx: gpt.block_size: 9000, expected <= 4097"), std::string::npos)
+      << message;
+}
+
 TEST(Status, WithContextPrefixesTheMessage) {
   Status s = Status::error(StatusCode::kNotFound, "no such key").with_context("file %s", "a.t2mx");
   EXPECT_STREQ(s.message(), "file a.t2mx: no such key");

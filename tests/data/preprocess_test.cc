@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -171,6 +172,23 @@ TEST(Jitter, SeriesFilterKeepsSlowSinesAndRemovesFastOnes) {
   }
   EXPECT_LT(slow_err, 0.01);
   EXPECT_LT(fast_energy, 0.03);
+}
+
+// Found by adversarial testing: `data jitter --cutoff 1e-30` made the padding
+// ceil(3 * fps / cutoff) overflow int, then wrote before the buffer.
+TEST(Jitter, TinyCutoffPadsWithTheWholeSeriesAndWritesInBounds) {
+  std::vector<float> values(40);
+  for (int i = 0; i < 40; ++i) values[i] = std::sin(0.3f * i);
+  for (float cutoff : {1e-30f, 1e-12f, std::numeric_limits<float>::denorm_min()}) {
+    std::vector<float> filtered = values;
+    lowpass_series(filtered.data(), 40, 1, cutoff, 30.0f);
+    for (float v : filtered) EXPECT_TRUE(std::isfinite(v)) << cutoff;
+  }
+  motion::SmplxSequence seq = motion::testing::make_motion({}, 12, 30.0f, 4);
+  motion::SmplxSequence out;
+  ASSERT_TRUE(lowpass_sequence(seq, 1e-30f, &out).is_ok());
+  EXPECT_EQ(out.frames.size(), seq.frames.size());
+  EXPECT_TRUE(motion::validate_sequence(out.view()).is_ok());
 }
 
 TEST(Jitter, SweepChoosesTheHighestCutoffMeetingBothGoals) {

@@ -16,12 +16,16 @@
 #include "runtime/motion/rotation.h"
 #include "tests/data/data_fixtures.h"
 #include "tests/motion/motion_fixtures.h"
+#include "tests/support/fifo_input.h"
 #include "training/data/import/dataset_import.h"
 #include "training/data/import/source_format.h"
+#include "training/data/packed/packed_dataset.h"
+#include "training/data/packed/packed_writer.h"
 #include "training/data/preprocess/frame_rate.h"
 #include "training/data/readers/bvh_reader.h"
 #include "training/data/readers/humanml3d_reader.h"
 #include "training/data/readers/mixamo_joint_map.h"
+#include "training/data/readers/text_file.h"
 
 namespace t2mx::data {
 namespace {
@@ -498,6 +502,127 @@ TEST(DatasetImport, MalformedFilesAreNamedAndSkippedWhileTheRestImport) {
   EXPECT_EQ(report.samples_written, 5u);  // 3 samples, mirrors of the 2 with a body
   EXPECT_EQ(report.mirrors_written, 2u);  // face-only samples are not mirrored
   EXPECT_TRUE(std::filesystem::exists(dir.file("out.t2mxdata")));
+}
+
+// Found by adversarial testing: one AMASS file with mocap_frame_rate 1e-6 aborted the whole
+// folder's import (the resampled frame count overflowed); now that file is named and skipped.
+TEST(DatasetImport, AFileWithAnImpossibleFrameRateIsNamedAndSkipped) {
+  ScratchFolder dir;
+  const motion::SmplxSequence motion = testing::whole_body_motion(20, 30.0f, 1);
+  testing::write_motionx_npy(dir.file("src/good.npy"), motion);
+  const float pelvis[3] = {0.0f, 0.9f, 0.0f};
+  Result<exporter::NpzArchive> slow = exporter::make_amass_npz(motion, "neutral", pelvis);
+  ASSERT_TRUE(slow.ok());
+  slow->set("mocap_frame_rate", exporter::make_float64_scalar(1e-6));
+  ASSERT_TRUE(exporter::write_npz_file(dir.file("src/slow.npz").c_str(), *slow,
+                                       exporter::NpzCompression::kDeflate)
+                  .is_ok());
+  Result<exporter::NpzArchive> fast = exporter::make_amass_npz(motion, "neutral", pelvis);
+  ASSERT_TRUE(fast.ok());
+  fast->set("mocap_frame_rate", exporter::make_float64_scalar(1e9));
+  ASSERT_TRUE(exporter::write_npz_file(dir.file("src/fast.npz").c_str(), *fast,
+                                       exporter::NpzCompression::kDeflate)
+                  .is_ok());
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  ImportOptions options;
+  options.canonical = &skeleton;
+  ImportReport report;
+  const Status s = import_dataset(dir.path() + "/src", dir.file("out.t2mxdata"), options, &report);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  EXPECT_EQ(report.files_read, 1u);
+  ASSERT_EQ(report.skipped.size(), 2u);
+  EXPECT_NE(report.skipped[0].find("fast.npz: key 'mocap_frame_rate' is 1e+09, expected a frame "
+                                   "rate in [1, 1000]"),
+            std::string::npos)
+      << report.skipped[0];
+  EXPECT_NE(report.skipped[1].find("slow.npz: key 'mocap_frame_rate' is 1e-06"), std::string::npos)
+      << report.skipped[1];
+}
+
+// Found by adversarial testing: a NUL byte in a caption was imported, then `data stats` refused
+// the whole dataset. The caption file is refused where it is read, naming the line.
+TEST(DatasetImport, ACaptionWithANulByteIsRefusedNamingTheLine) {
+  ScratchFolder dir;
+  testing::write_motionx_npy(dir.file("src/walk.npy"), testing::whole_body_motion(20, 30.0f, 1));
+  testing::write_text(dir.file("src/walk.txt"), std::string("a person walks\nthen st\0ops\n", 27));
+  testing::write_motionx_npy(dir.file("src/wave.npy"), testing::whole_body_motion(20, 30.0f, 2));
+  testing::write_text(dir.file("src/wave.txt"), "a person waves\n");
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  ImportOptions options;
+  options.canonical = &skeleton;
+  ImportReport report;
+  const Status s = import_dataset(dir.path() + "/src", dir.file("out.t2mxdata"), options, &report);
+  ASSERT_TRUE(s.is_ok()) << s.message();
+  EXPECT_EQ(report.files_read, 1u);
+  ASSERT_EQ(report.skipped.size(), 1u);
+  EXPECT_NE(report.skipped[0].find("walk.txt: line 2 holds a NUL byte"), std::string::npos)
+      << report.skipped[0];
+  MotionSample sample;
+  sample.id = "x";
+  sample.source = "y";
+  sample.texts = {std::string("a\0b", 3)};
+  sample.modalities.face = true;
+  sample.smplx = testing::whole_body_motion(4, 30.0f, 1);
+  EXPECT_NE(std::string(validate_sample(sample).message()).find("sample.texts[0] holds a NUL byte"),
+            std::string::npos);
+}
+
+// Found by adversarial testing: `data import X -o X` replaced its own input with the result.
+TEST(DatasetImport, AnOutputThatIsAnInputIsRefused) {
+  ScratchFolder dir;
+  const std::string input = dir.file("src/walk.npy");
+  testing::write_motionx_npy(input, testing::whole_body_motion(20, 30.0f, 1));
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  ImportOptions options;
+  options.canonical = &skeleton;
+  ImportReport report;
+  const auto size_before = std::filesystem::file_size(input);
+  Status s = import_dataset(input, input, options, &report);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("the output is the input"), std::string::npos)
+      << s.message();
+  s = import_dataset(dir.path() + "/src", dir.path() + "/src/./walk.npy", options, &report);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("the output is one of the inputs"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(std::filesystem::file_size(input), size_before);
+}
+
+// Found by adversarial testing: the writer's block files had fixed names (OUT.tmp.body, ...):
+// two imports to one output shared them, and a killed import left them behind. The blocks now
+// have no name at all and the result is renamed into place.
+TEST(DatasetImport, TwoWritersToOneOutputShareNoFileAndLeaveNoneBehind) {
+  ScratchFolder dir;
+  const std::string out = dir.file("out/data.t2mxdata");
+  const motion::Skeleton skeleton = motion::testing::make_test_skeleton();
+  Result<std::unique_ptr<PackedDatasetWriter>> a = PackedDatasetWriter::create(out, &skeleton);
+  Result<std::unique_ptr<PackedDatasetWriter>> b = PackedDatasetWriter::create(out, &skeleton);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path() + "/out"));  // nothing with a name yet
+  MotionSample sample;
+  sample.id = "walk";
+  sample.source = "test";
+  sample.modalities.body = true;
+  sample.smplx = testing::whole_body_motion(10, 30.0f, 1);
+  ASSERT_TRUE((*a)->add(sample).is_ok());
+  sample.id = "run";
+  ASSERT_TRUE((*b)->add(sample).is_ok());
+  ASSERT_TRUE((*b)->finish(1).is_ok());
+  ASSERT_TRUE((*a)->finish(1).is_ok());
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path() + "/out"))
+    names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"data.t2mxdata"});
+  Result<PackedDataset> read = PackedDataset::open(out);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ASSERT_EQ(read->num_samples(), 1u);
+  EXPECT_EQ(read->sample(0).id, "walk");  // the writer that finished last
+}
+
+TEST(DatasetImport, AFifoAsACaptionFileIsRefusedWithoutBlocking) {
+  Status s = test_support::read_from_fifo(
+      "caption.txt", [](const std::string& path) { return read_text_lines(path).status(); });
+  EXPECT_EQ(s.code(), StatusCode::kInvalidFile) << s.message();
 }
 
 }  // namespace

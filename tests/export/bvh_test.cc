@@ -8,10 +8,14 @@
 #include <string>
 
 #include "runtime/export/bvh.h"
+#include "runtime/export/smplx_motion_files.h"
+#include "runtime/motion/motion_limits.h"
 #include "runtime/motion/rotation.h"
 #include "runtime/motion/skeleton.h"
 #include "tests/export/fixtures.h"
 #include "tests/export/host_programs.h"
+#include "tests/support/allocation_counter.h"
+#include "tests/support/fifo_input.h"
 #include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
@@ -207,6 +211,87 @@ TEST(Bvh, EveryTruncationIsAnErrorNeverACrash) {
   }
   // Cutting inside the last value still parses (a shorter number); anything earlier cannot.
   EXPECT_LE(ok, 2);
+}
+
+// A hierarchy of one root with `channels` rotation channels, then `frames` frames.
+std::string one_joint_bvh(const std::string& frames, const std::string& frame_time,
+                          int channels = 3) {
+  std::string text = "HIERARCHY\nROOT pelvis\n{\n OFFSET 0 0 0\n CHANNELS " +
+                     std::to_string(channels) + (channels ? " Zrotation Xrotation Yrotation" : "") +
+                     "\n}\nMOTION\nFrames: " + frames + "\nFrame Time: " + frame_time + "\n";
+  return text;
+}
+
+// Found by adversarial testing: `Frame Time: 1000000` (1e-6 fps) made resampling to 30 fps ask
+// for 30 million frames per frame; a huge Frames with no channels asked for memory the file
+// never held.
+TEST(Bvh, FrameCountsAndRatesOutsideTheLimitsAreRefused) {
+  auto parse = [](const std::string& text) { return parse_bvh(text.data(), text.size(), "m.bvh"); };
+  Result<BvhMotion> many = parse(one_joint_bvh("300000", "0.0333"));
+  ASSERT_FALSE(many.ok());
+  EXPECT_NE(std::string(many.status().message())
+                .find("line 8 at '300000': Frames 300000 is more than the 262144"),
+            std::string::npos)
+      << many.status().message();
+  Result<BvhMotion> still = parse(one_joint_bvh("200000", "0.0333", 0));
+  ASSERT_FALSE(still.ok());
+  EXPECT_NE(std::string(still.status().message()).find("no joint has a channel"), std::string::npos)
+      << still.status().message();
+
+  // The minimised file of the report: SMPL-X joint names, two frames, Frame Time 1e6.
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  auto made = make_bvh_motion(skeleton, testing::random_animation(skeleton, 2));
+  ASSERT_TRUE(made.ok());
+  made->frame_time = 1000000.0;
+  const std::string slow = serialize_bvh(*made, 3);
+  Result<BvhMotion> parsed = parse_bvh(slow.data(), slow.size(), "slow.bvh");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+  Result<motion::SmplxSequence> sequence = smplx_from_bvh(*parsed, 1.0f, "slow.bvh");
+  ASSERT_FALSE(sequence.ok());
+  EXPECT_NE(
+      std::string(sequence.status().message())
+          .find("slow.bvh: Frame Time 1e+06 s is 1e-06 fps, expected a frame rate in [1, 1000]"),
+      std::string::npos)
+      << sequence.status().message();
+}
+
+TEST(Bvh, MoreJointsThanTheLimitAreRefused) {
+  std::string text = "HIERARCHY\nROOT j0\n{\n OFFSET 0 0 0\n";
+  for (std::size_t j = 1; j <= kMaxBvhJoints; ++j)
+    text += " JOINT j" + std::to_string(j) +
+            "\n {\n  OFFSET 0 1 0\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n";
+  text += "}\nMOTION\nFrames: 0\nFrame Time: 0.1\n";
+  Result<BvhMotion> r = parse_bvh(text.data(), text.size(), "wide.bvh");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(std::string(r.status().message()).find("more than 1024 joints"), std::string::npos)
+      << r.status().message();
+}
+
+// Found by adversarial testing: parsing took about 33 times the file's size (a std::string per
+// token). Now everything the parser allocates, summed, stays under 4 times the file: one double
+// per value of at least 2 bytes of text, plus the joints.
+TEST(Bvh, ParsingAllocatesLessThanFourTimesTheFile) {
+  ExportSkeleton skeleton = testing::smplx_like_skeleton();
+  auto made = make_bvh_motion(skeleton, testing::random_animation(skeleton, 400));
+  ASSERT_TRUE(made.ok());
+  for (double& v : made->values) v = 0.0;  // the shortest values ("0"): the worst case per byte
+  const std::string text = serialize_bvh(*made, 0);
+  ASSERT_GT(text.size(), 100000u);
+  std::size_t allocated = 0;
+  {
+    const test_support::AllocationCounter counter;
+    Result<BvhMotion> r = parse_bvh(text.data(), text.size(), "big.bvh");
+    allocated = counter.bytes();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+  }
+  EXPECT_LT(allocated, 4 * text.size())
+      << allocated << " bytes for a " << text.size() << "-byte file";
+}
+
+TEST(Bvh, FifoIsRefusedWithoutBlocking) {
+  Status s = test_support::read_from_fifo(
+      "motion.bvh", [](const std::string& path) { return read_bvh_file(path.c_str()).status(); });
+  EXPECT_EQ(s.code(), StatusCode::kInvalidFile) << s.message();
 }
 
 TEST(Bvh, InvalidSkeletonIsRefusedNamingTheJoint) {

@@ -3,10 +3,13 @@
 // validator); good inputs of each layout exit 0, bad ones exit 1 with the reason on stderr,
 // usage errors exit 2.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,7 @@
 #include "tests/export/gltf_validator.h"
 #include "tests/export/host_programs.h"
 #include "tests/export/test_rig.h"
+#include "tests/support/fifo_input.h"
 #include "tests/support/scratch_files.h"
 #include "tools/t2mx/export_command.h"
 
@@ -316,6 +320,147 @@ TEST(ExportCommand, RigSearchIsEnvThenBesideTheExecutableThenTheSourceTree) {
   ::unsetenv("T2MX_RIG");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find(missing), std::string::npos) << run.err;
+}
+
+// Found by adversarial testing: each of these aborted `t2mx export` (frame counts past int, or
+// billions of frames asked for); now each is refused naming the file and the field.
+TEST(ExportCommand, FrameRatesOutsideTheLimitsAreRefusedNamingTheField) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  const SmplxSequence s = small_sequence(3);
+  const float zero[3] = {0, 0, 0};
+  const std::string motionx = test_support::scratch_path("m.npy");
+  ASSERT_TRUE(write_smplx_motion_file(motionx.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  const std::string bvh = test_support::scratch_path("o.bvh");
+  EXPECT_EQ(run_export_command({motionx, "-o", bvh, "--rig", fx.path, "--fps", "1e9"}).exit_code,
+            2);
+
+  Result<NpzArchive> amass = make_amass_npz(s, "neutral", zero);
+  ASSERT_TRUE(amass.ok());
+  amass->set("mocap_frame_rate", make_float64_scalar(1e-6));
+  const std::string amass_path = test_support::scratch_path("slow_amass.npz");
+  ASSERT_TRUE(write_npz_file(amass_path.c_str(), *amass, NpzCompression::kDeflate).is_ok());
+  CommandRun run = run_export_command({amass_path, "-o", bvh, "--rig", fx.path});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(amass_path + ": key 'mocap_frame_rate' is 1e-06, expected a frame rate "
+                                      "in [1, 1000]"),
+            std::string::npos)
+      << run.err;
+
+  Result<NpzArchive> ours = make_t2mx_motion_npz(s);
+  ASSERT_TRUE(ours.ok());
+  ours->set("fps", make_float32_array({}, {1e-45f}));
+  const std::string ours_path = test_support::scratch_path("denormal_fps.npz");
+  ASSERT_TRUE(write_npz_file(ours_path.c_str(), *ours, NpzCompression::kDeflate).is_ok());
+  run = run_export_command({ours_path, "-o", bvh, "--rig", fx.path});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("key 'fps' is 1.4013e-45, expected a frame rate in [1, 1000]"),
+            std::string::npos)
+      << run.err;
+
+  ASSERT_EQ(run_export_command({motionx, "-o", bvh, "--rig", fx.path}).exit_code, 0);
+  std::FILE* f = std::fopen(bvh.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::string text = read_all(f);
+  const std::size_t at = text.find("Frame Time: ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "Frame Time: 1000000");
+  const std::string slow_bvh = test_support::scratch_path("slow.bvh");
+  f = std::fopen(slow_bvh.c_str(), "wb");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  run = run_export_command({slow_bvh, "-o", test_support::scratch_path("o.glb"), "--rig", fx.path});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("Frame Time 1e+06 s is 1e-06 fps"), std::string::npos) << run.err;
+}
+
+// Found by adversarial testing: a mistyped $T2MX_RIG fell back to the stand-in rig without a
+// word for .npz/.npy output (whose AMASS translation then moved by the rigs' pelvis difference).
+TEST(ExportCommand, AMistypedRigInTheEnvironmentIsAnErrorForEveryFormat) {
+  const SmplxSequence s = small_sequence(2);
+  const float zero[3] = {0, 0, 0};
+  const std::string motion = test_support::scratch_path("in.npy");
+  ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  const std::string missing = test_support::scratch_path("standin.t2mxirg");
+  ::setenv("T2MX_RIG", missing.c_str(), 1);
+  const CommandRun npz = run_export_command({motion, "-o", test_support::scratch_path("o.npz")});
+  const CommandRun npy = run_export_command({motion, "-o", test_support::scratch_path("o.npy")});
+  ::unsetenv("T2MX_RIG");
+  for (const CommandRun* run : {&npz, &npy}) {
+    EXPECT_EQ(run->exit_code, 1);
+    EXPECT_NE(run->err.find("rig from $T2MX_RIG: cannot open '" + missing + "'"), std::string::npos)
+        << run->err;
+  }
+}
+
+TEST(ExportCommand, AFifoAsTheMotionIsRefusedWithoutBlocking) {
+  const std::string out = test_support::scratch_path("fifo_out.npz");
+  Status status = test_support::read_from_fifo("motion.npz", [&](const std::string& path) {
+    const CommandRun run = run_export_command({path, "-o", out});
+    return run.exit_code == 1 && run.err.find("is not a regular file (a FIFO)") != std::string::npos
+               ? Status::success()
+               : Status::error(StatusCode::kInternal, "exit %d: %s", run.exit_code,
+                               run.err.c_str());
+  });
+  EXPECT_TRUE(status.is_ok()) << status.message();
+}
+
+// Keeps the process's file-size limit at `bytes` (writes past it fail with EFBIG instead of a
+// signal) for its lifetime: how a full disk looks to a writer.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &saved_);
+    previous_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit limited = saved_;
+    limited.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &limited);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, previous_handler_);
+  }
+
+ private:
+  rlimit saved_{};
+  void (*previous_handler_)(int) = nullptr;
+};
+
+// Found by adversarial testing: every export format was written in place, so a failed write
+// (a full disk) truncated an existing file. Now the old file stays, no temporary is left, and
+// the message names the path given.
+TEST(ExportCommand, AFailedWriteLeavesTheExistingOutputAsItWas) {
+  RigFixture fx;
+  ASSERT_TRUE(testing::write_test_rig(fx.skeleton, fx.path).is_ok());
+  const SmplxSequence s = small_sequence(30);
+  const float zero[3] = {0, 0, 0};
+  const std::string motion = test_support::scratch_path("long.npy");
+  ASSERT_TRUE(write_smplx_motion_file(motion.c_str(), s, SmplxFileLayout::kMotionX, zero).is_ok());
+  const std::string folder = test_support::scratch_folder("out");
+  for (const char* name : {"old.glb", "old.bvh", "old.npz", "old.npy"}) {
+    SCOPED_TRACE(name);
+    const std::string out = folder + "/" + name;
+    std::FILE* f = std::fopen(out.c_str(), "wb");
+    std::fputs("the previous export", f);
+    std::fclose(f);
+    CommandRun run;
+    {
+      const FileSizeLimit limit(1024);
+      run = run_export_command({motion, "-o", out, "--rig", fx.path});
+    }
+    EXPECT_EQ(run.exit_code, 1) << run.out;
+    EXPECT_NE(run.err.find("cannot write '" + out + "'"), std::string::npos) << run.err;
+    EXPECT_EQ(run.err.find(".tmp-"), std::string::npos) << run.err;
+    f = std::fopen(out.c_str(), "rb");
+    ASSERT_NE(f, nullptr);
+    EXPECT_EQ(read_all(f), "the previous export");
+  }
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 4u);
 }
 
 TEST(ExportCommand, TheStandInRigIsTheDefaultAndGivesAValidGlb) {

@@ -11,7 +11,10 @@
 
 #include "runtime/export/npy.h"
 #include "runtime/export/npz.h"
+#include "runtime/export/smplx_motion_files.h"
+#include "runtime/export/zip_archive.h"
 #include "tests/export/host_programs.h"
+#include "tests/export/zip_writer.h"
 #include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
@@ -333,6 +336,51 @@ TEST(Npz, PickledObjectEntriesAreSkippedWithANote) {
   EXPECT_EQ(r->find("joint2num"), nullptr);
   ASSERT_NE(r->find("poses"), nullptr);
   EXPECT_EQ(r->find("poses")->shape, (std::vector<std::int64_t>{2, 3}));
+}
+
+// Found by adversarial testing: a 1 MB npz with a 1 GB member nobody reads cost 2 GB, because
+// every member was inflated. A member outside the keys asked for is not even looked at: here it
+// is a broken deflate stream, an error only when read.
+TEST(Npz, OnlyTheKeysAskedForAreInflated) {
+  const Bytes zip =
+      testing::write_zip({{"poses.npy", good_npy(), false}, {"unused.npy", Bytes(100000, 0), true}})
+          .bytes;
+  // Replace the unused member's stream by garbage of the same length (sizes and CRC stay).
+  Bytes damaged = zip;
+  Result<ZipArchive> layout = ZipArchive::open(zip.data(), zip.size(), "layout");
+  ASSERT_TRUE(layout.ok());
+  const ZipEntry& unused = *layout->find("unused.npy");
+  for (std::size_t i = 0; i < unused.compressed_size; ++i) damaged[unused.data_offset + i] = 0xff;
+
+  NpzReadOptions options;
+  options.keys = {"poses", "trans"};
+  Result<NpzArchive> some = parse_npz(damaged.data(), damaged.size(), "big.npz", options);
+  ASSERT_TRUE(some.ok()) << some.status().message();
+  ASSERT_NE(some->find("poses"), nullptr);
+  EXPECT_EQ(some->not_read, std::vector<std::string>{"unused"});
+  Result<NpzArchive> all = parse_npz(damaged.data(), damaged.size(), "big.npz");
+  ASSERT_FALSE(all.ok());
+  EXPECT_NE(std::string(all.status().message()).find("entry 'unused.npy'"), std::string::npos)
+      << all.status().message();
+}
+
+// Found by adversarial testing: an AMASS file whose 'poses' held Python objects was reported as
+// having no 'poses' at all.
+TEST(Npz, AKeyHoldingPythonObjectsIsNamedAsSuchNotAsMissing) {
+  Bytes object_npy = handmade_npy("{'descr': '|O', 'fortran_order': False, 'shape': (2,), }", 12);
+  Bytes zip = handmade_zip({{"poses.npy", object_npy}, {"trans.npy", good_npy()}});
+  const std::string path = test_support::scratch_path("objects.npz");
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(zip.data(), 1, zip.size(), f);
+  std::fclose(f);
+  const float pelvis[3] = {0, 0, 0};
+  Result<motion::SmplxSequence> read = read_smplx_motion_file(path.c_str(), pelvis);
+  ASSERT_FALSE(read.ok());
+  const std::string message = read.status().message();
+  EXPECT_NE(message.find("key 'poses' was not read: poses: dtype object (pickled Python objects)"),
+            std::string::npos)
+      << message;
 }
 
 TEST(Npz, NumpyReadsOurFilesAndWeReadNumpysFiles) {

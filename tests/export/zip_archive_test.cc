@@ -15,148 +15,26 @@
 #include <vector>
 
 #include "tests/export/host_programs.h"
+#include "tests/export/zip_writer.h"
 #include "tests/support/scratch_files.h"
 
 namespace t2mx::exporter {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-void put(Bytes* b, std::uint64_t v, int n) {
-  for (int i = 0; i < n; ++i) b->push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-
-Bytes raw_deflate(const Bytes& data) {
-  z_stream z;
-  std::memset(&z, 0, sizeof(z));
-  EXPECT_EQ(deflateInit2(&z, 9, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY), Z_OK);
-  Bytes out(deflateBound(&z, static_cast<uLong>(data.size())));
-  z.next_in = const_cast<Bytef*>(data.data());
-  z.avail_in = static_cast<uInt>(data.size());
-  z.next_out = out.data();
-  z.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
-}
-
-std::uint32_t crc_of(const Bytes& data) {
-  return static_cast<std::uint32_t>(crc32(0, data.data(), static_cast<uInt>(data.size())));
-}
-
-struct Member {
-  std::string name;
-  Bytes data;
-  bool deflate = false;
-};
-
-struct ZipLayout {
-  Bytes bytes;
-  std::vector<std::size_t> local_offsets;  // each member's local header
-  std::vector<std::size_t> data_offsets;   // each member's first data byte
-  std::vector<std::size_t> central_offsets;
-  std::size_t end_offset = 0;  // the (32-bit) end-of-central-directory record
-};
-
-// A zip writer of the test's own (not the one under test). With `zip64`, every size and
-// offset in the central directory and the end record is 0xFFFFFFFF and the real values sit
-// in zip64 extra fields and a zip64 end record with its locator, as large archives have them.
-ZipLayout write_zip(const std::vector<Member>& members, bool zip64 = false,
-                    const std::string& comment = "") {
-  ZipLayout z;
-  Bytes& out = z.bytes;
-  Bytes dir;
-  for (const Member& m : members) {
-    const Bytes packed = m.deflate ? raw_deflate(m.data) : m.data;
-    const std::uint32_t crc = crc_of(m.data);
-    z.local_offsets.push_back(out.size());
-    put(&out, 0x04034b50, 4);
-    put(&out, 20, 2);
-    put(&out, 0, 2);
-    put(&out, m.deflate ? 8 : 0, 2);
-    put(&out, 0, 4);
-    put(&out, crc, 4);
-    put(&out, packed.size(), 4);
-    put(&out, m.data.size(), 4);
-    put(&out, m.name.size(), 2);
-    put(&out, 4, 2);  // a 4-byte extra field of an unknown id, to be skipped
-    out.insert(out.end(), m.name.begin(), m.name.end());
-    put(&out, 0xcafe, 2);
-    put(&out, 0, 2);
-    z.data_offsets.push_back(out.size());
-    out.insert(out.end(), packed.begin(), packed.end());
-
-    z.central_offsets.push_back(dir.size());
-    put(&dir, 0x02014b50, 4);
-    put(&dir, zip64 ? 45 : 20, 2);
-    put(&dir, zip64 ? 45 : 20, 2);
-    put(&dir, 0, 2);
-    put(&dir, m.deflate ? 8 : 0, 2);
-    put(&dir, 0, 4);
-    put(&dir, crc, 4);
-    put(&dir, zip64 ? 0xFFFFFFFFu : packed.size(), 4);
-    put(&dir, zip64 ? 0xFFFFFFFFu : m.data.size(), 4);
-    put(&dir, m.name.size(), 2);
-    put(&dir, zip64 ? 28 : 0, 2);
-    put(&dir, 0, 6);  // comment length, disk, internal attributes
-    put(&dir, 0, 4);  // external attributes
-    put(&dir, zip64 ? 0xFFFFFFFFu : z.local_offsets.back(), 4);
-    dir.insert(dir.end(), m.name.begin(), m.name.end());
-    if (zip64) {  // uncompressed, compressed, local offset: the order the format fixes
-      put(&dir, 0x0001, 2);
-      put(&dir, 24, 2);
-      put(&dir, m.data.size(), 8);
-      put(&dir, packed.size(), 8);
-      put(&dir, z.local_offsets.back(), 8);
-    }
-  }
-  const std::size_t dir_offset = out.size();
-  for (std::size_t& c : z.central_offsets) c += dir_offset;
-  out.insert(out.end(), dir.begin(), dir.end());
-  if (zip64) {
-    const std::size_t record = out.size();
-    put(&out, 0x06064b50, 4);
-    put(&out, 44, 8);  // size of the rest of the record
-    put(&out, 45, 2);
-    put(&out, 45, 2);
-    put(&out, 0, 8);  // disk numbers
-    put(&out, members.size(), 8);
-    put(&out, members.size(), 8);
-    put(&out, dir.size(), 8);
-    put(&out, dir_offset, 8);
-    put(&out, 0x07064b50, 4);
-    put(&out, 0, 4);
-    put(&out, record, 8);
-    put(&out, 1, 4);
-  }
-  z.end_offset = out.size();
-  put(&out, 0x06054b50, 4);
-  put(&out, 0, 4);
-  put(&out, zip64 ? 0xFFFF : members.size(), 2);
-  put(&out, zip64 ? 0xFFFF : members.size(), 2);
-  put(&out, zip64 ? 0xFFFFFFFFu : dir.size(), 4);
-  put(&out, zip64 ? 0xFFFFFFFFu : dir_offset, 4);
-  put(&out, comment.size(), 2);
-  out.insert(out.end(), comment.begin(), comment.end());
-  return z;
-}
-
-Bytes patterned(std::size_t n, unsigned seed) {
-  Bytes b(n);
-  for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<std::uint8_t>((i * seed) % 7 + i / 97);
-  return b;
-}
+using testing::Bytes;
+using testing::crc_of;
+using testing::Member;
+using testing::patterned;
+using testing::raw_deflate;
+using testing::set_le;
+using testing::write_zip;
+using testing::ZipLayout;
 
 std::vector<Member> sample_members() {
   return {{"stored.bin", patterned(300, 5), false},
           {"dir/deflated.bin", patterned(5000, 3), true},
           {"empty.bin", {}, false},
           {"empty_deflated.bin", {}, true}};
-}
-
-void set_le(Bytes* b, std::size_t at, std::uint64_t v, int n) {
-  for (int i = 0; i < n; ++i) (*b)[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
 TEST(ZipArchive, StoredAndDeflatedMembersReadBackByteForByte) {
@@ -261,7 +139,7 @@ TEST(ZipArchive, CorruptArchivesAreRefusedNamingTheMemberOrOffset) {
     Bytes b = good.bytes;
     set_le(&b, good.end_offset + 8, 3, 2);
     set_le(&b, good.end_offset + 10, 3, 2);
-    table.push_back({"more entries than records", b, "central directory record 2"});
+    table.push_back({"more entries than records", b, "the central directory claims 3 members"});
   }
   {
     Bytes b = good.bytes;
@@ -424,6 +302,88 @@ print('ok')
   }
   EXPECT_EQ(zip->find("sub/deflated.bin")->method, kZipMethodDeflate);
   EXPECT_EQ(zip->find("stored.txt")->method, kZipMethodStored);
+}
+
+// Found by adversarial testing: a 510 KB npz whose central directory named one deflate stream
+// under many names inflated it once per name (3.7 GB RSS, then an abort).
+TEST(ZipArchive, CentralEntriesSharingOneStreamAreRefused) {
+  const ZipLayout one = write_zip({{"a.npy", Bytes(200000, 0), true}});
+  // The same archive with its one central record repeated under other names, every copy
+  // pointing at the same local header and stream.
+  const std::size_t record = one.end_offset - one.central_offsets[0];
+  Bytes b(one.bytes.begin(), one.bytes.begin() + static_cast<std::ptrdiff_t>(one.end_offset));
+  const Bytes central(b.begin() + static_cast<std::ptrdiff_t>(one.central_offsets[0]), b.end());
+  for (char c : {'b', 'c', 'd'}) {
+    Bytes copy = central;
+    copy[46] = static_cast<std::uint8_t>(c);  // the name's first byte
+    b.insert(b.end(), copy.begin(), copy.end());
+  }
+  const std::size_t end = b.size();
+  b.insert(b.end(), one.bytes.begin() + static_cast<std::ptrdiff_t>(one.end_offset),
+           one.bytes.end());
+  set_le(&b, end + 8, 4, 2);
+  set_le(&b, end + 10, 4, 2);
+  set_le(&b, end + 12, 4 * record, 4);
+  Result<ZipArchive> zip = ZipArchive::open(b.data(), b.size(), "bomb.npz");
+  ASSERT_FALSE(zip.ok());
+  EXPECT_EQ(zip.status().code(), StatusCode::kInvalidFile);
+  EXPECT_NE(
+      std::string(zip.status().message()).find("bomb.npz: members 'a.npy' and 'b.npy' overlap"),
+      std::string::npos)
+      << zip.status().message();
+}
+
+// numpy reads the last of two members with one name, this reader read the first: the same file
+// meant two different motions.
+TEST(ZipArchive, TwoMembersOfOneNameAreRefused) {
+  const ZipLayout z = write_zip({{"poses.npy", patterned(64, 3), false},
+                                 {"trans.npy", patterned(64, 5), false},
+                                 {"poses.npy", patterned(64, 7), false}});
+  Result<ZipArchive> zip = ZipArchive::open(z.bytes.data(), z.bytes.size(), "twice.npz");
+  ASSERT_FALSE(zip.ok());
+  EXPECT_NE(std::string(zip.status().message()).find("member name 'poses.npy' appears twice"),
+            std::string::npos)
+      << zip.status().message();
+}
+
+TEST(ZipArchive, AMemberCountTheDirectoryCannotHoldIsRefused) {
+  ZipLayout z = write_zip({{"a.bin", patterned(10, 3), false}});
+  set_le(&z.bytes, z.end_offset + 8, 60000, 2);
+  set_le(&z.bytes, z.end_offset + 10, 60000, 2);
+  Result<ZipArchive> zip = ZipArchive::open(z.bytes.data(), z.bytes.size(), "count.zip");
+  ASSERT_FALSE(zip.ok());
+  EXPECT_NE(std::string(zip.status().message()).find("claims 60000 members"), std::string::npos)
+      << zip.status().message();
+}
+
+TEST(ZipArchive, InflationStaysWithinThePerMemberAndTotalLimits) {
+  const ZipLayout z = write_zip({{"a.bin", Bytes(6000, 1), true}, {"b.bin", Bytes(6000, 2), true}});
+  ZipLimits limits;
+  limits.max_inflated_member_bytes = 5000;
+  {
+    Result<ZipArchive> zip = ZipArchive::open(z.bytes.data(), z.bytes.size(), "big.zip", limits);
+    ASSERT_TRUE(zip.ok()) << zip.status().message();
+    std::vector<std::uint8_t> buffer;
+    Result<ZipBytes> a = zip->read(zip->entries()[0], &buffer);
+    ASSERT_FALSE(a.ok());
+    EXPECT_EQ(a.status().code(), StatusCode::kOutOfRange);
+    EXPECT_NE(std::string(a.status().message()).find("more than the 5000 a member may"),
+              std::string::npos)
+        << a.status().message();
+    EXPECT_TRUE(buffer.empty());  // refused before allocating
+  }
+  limits.max_inflated_member_bytes = 10000;
+  limits.max_inflated_total_bytes = 10000;
+  Result<ZipArchive> zip = ZipArchive::open(z.bytes.data(), z.bytes.size(), "big.zip", limits);
+  ASSERT_TRUE(zip.ok());
+  std::vector<std::uint8_t> buffer;
+  ASSERT_TRUE(zip->read(zip->entries()[0], &buffer).ok());
+  EXPECT_EQ(zip->inflated_bytes(), 6000u);
+  Result<ZipBytes> b = zip->read(zip->entries()[1], &buffer);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.status().code(), StatusCode::kOutOfRange);
+  EXPECT_NE(std::string(b.status().message()).find("past 10000"), std::string::npos)
+      << b.status().message();
 }
 
 }  // namespace

@@ -1,5 +1,12 @@
 # import-t2mgpt tests: T2M-GPT-format files written by Debian's python3-torch
 # (make_t2mgpt_fixtures.py, run by the test itself) read back without Python. Host only.
+# torch_pickle_test: the torch-free pickle reader alone, in every host build.
+if(TARGET t2mx_torch_save_format)
+  t2mx_add_test(torch_pickle_test
+    SOURCES torch_pickle_test.cc
+    LIBS t2mx_torch_save_format
+    HOST_ONLY)
+endif()
 if(NOT TARGET t2mx_import_t2mgpt)
   return()
 endif()

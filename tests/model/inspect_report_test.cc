@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <string>
 
+#include "converter/model_writer/tensor_builders.h"
 #include "tests/export/host_programs.h"
 #include "tests/model/model_test_support.h"
 #include "tests/support/scratch_files.h"
@@ -141,6 +143,55 @@ TEST(InspectReport, BadFileGivesOneErrorLineAndStatusOne) {
   EXPECT_EQ(missing.status, 1);
   EXPECT_TRUE(has(missing.err, "not_found"));
   std::remove(path.c_str());
+}
+
+// Found by adversarial testing: a float weight of NaN (a tensor kept float) passed
+// `t2mx inspect` as a valid model.
+TEST(InspectReport, NonFiniteWeightIsABadFileNamingTheTensor) {
+  auto model = model::testing::tiny_model(4);
+  std::vector<float> weight(32 * 32, 0.01f);
+  weight[70] = std::numeric_limits<float>::infinity();
+  *model->gpt->base_blocks[1]->attn->value->weight = converter::float_tensor(weight, {32, 32});
+  model->gpt->base_blocks[1]->attn->value->input_quant->kind = fb::ActivationQuantKind::FLOAT;
+  model->gpt->base_blocks[1]->attn->value->bias->dtype = fb::DType::FP32;
+  const std::string path = test_support::scratch_path("inf_weight.t2mx");
+  ASSERT_TRUE(converter::write_model_file(path, *model).is_ok());
+  const Captured c = inspect(path, ReportFormat::kText);
+  EXPECT_EQ(c.status, 1);
+  EXPECT_TRUE(has(c.err,
+                  "gpt.base_blocks[1].attn.value.weight.data: element 70 is inf, expected "
+                  "finite"))
+      << c.err;
+}
+
+// Found by adversarial testing: `inspect --json` wrote file names byte for byte, so a name
+// that is not UTF-8 (or holds a control byte) made the output invalid JSON.
+TEST(InspectReport, JsonStaysValidForUnusualFileNames) {
+  const std::string folder = test_support::scratch_folder("odd names");
+  const std::string name = folder + "/a \"quoted\" \\ name\x01 \xff \xc3\x28 \xe2\x82.t2mx";
+  ASSERT_TRUE(converter::write_model_file(name, *model::testing::tiny_model(4)).is_ok());
+  const Captured good = inspect(name, ReportFormat::kJson);
+  EXPECT_EQ(good.status, 0);
+  const Captured missing = inspect(name + "\xfe.missing", ReportFormat::kJson);
+  EXPECT_EQ(missing.status, 1);
+  const std::string checks[][2] = {{good.out, "ok.json"}, {missing.out, "missing.json"}};
+  for (const auto& [json, file] : checks) {
+    const std::string json_path = test_support::scratch_path(file);
+    std::FILE* f = std::fopen(json_path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fputs(json.c_str(), f);
+    std::fclose(f);
+    const exporter::testing::CommandResult parsed = exporter::testing::run_debian_python(
+        "import json\n"
+        "r = json.load(open('" +
+        json_path +
+        "', encoding='utf-8', errors='strict'))\n"
+        "p = r['path']\n"
+        "assert '\"quoted\" \\\\ name\\x01 \\ufffd \\ufffd( \\ufffd' in p, repr(p)\n"
+        "print('valid', repr(p[-12:]))\n");
+    EXPECT_EQ(parsed.exit_code, 0) << parsed.output << json.substr(0, 300);
+    EXPECT_NE(parsed.output.find("valid"), std::string::npos) << parsed.output;
+  }
 }
 
 }  // namespace

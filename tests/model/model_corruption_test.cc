@@ -131,7 +131,8 @@ const Corruption kCorruptions[] = {
      [](fb::ModelT& m) {
        m.text_encoder->ln_final->weight->layout = static_cast<fb::TensorLayout>(7);
      },
-     nullptr, StatusCode::kInvalidFile, "text_encoder.ln_final.weight.layout: unknown TensorLayout value 7"},
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.ln_final.weight.layout: unknown TensorLayout value 7"},
     {"PackedPaddingNotZero",
      [](fb::ModelT& m) {
        // Head [33, 32]: output 33 is in the third block, whose lanes 1..15 are padding.
@@ -144,17 +145,19 @@ const Corruption kCorruptions[] = {
      [](fb::ModelT& m) { m.text_encoder->blocks[0]->attn->value->weight->data[70] = 0x80; },
      nullptr, StatusCode::kInvalidFile,
      "text_encoder.blocks[0].attn.value.weight.data: byte 70 is -128"},
-    {"QuantAxisOnAFloatTensor",
-     [](fb::ModelT& m) { m.modalities[0]->codebook->quant_axis = 1; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[0].codebook.quant_axis: 1 on a fp32 tensor, expected 0"},
+    {"QuantAxisOnAFloatTensor", [](fb::ModelT& m) { m.modalities[0]->codebook->quant_axis = 1; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].codebook.quant_axis: 1 on a fp32 tensor, expected 0"},
     {"HumanMl3dLayoutOnAHand",
      [](fb::ModelT& m) { m.modalities[1]->feature_layout = fb::FeatureLayout::HUMANML3D_263; },
      nullptr, StatusCode::kInvalidFile,
      "modalities[1].feature_layout: HUMANML3D_263, but only BODY has that layout"},
-    {"BodyOf263WithTheT2mxLayout", [](fb::ModelT& m) { m.modalities[0]->feature_dim = 263; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[0].feature_dim: 263, expected 260 for BODY with the T2MX layout"},
+    {"BodyOf263WithTheT2mxLayout", [](fb::ModelT& m) { m.modalities[0]->feature_dim = 263; },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].feature_dim: 263, expected 260 for BODY with the T2MX layout"},
     {"UnknownLayoutVersion", [](fb::ModelT& m) { m.modalities[2]->layout_version = 2; }, nullptr,
-     StatusCode::kInvalidFile, "modalities[2].layout_version: 2, this reader knows version 1 of T2MX"},
+     StatusCode::kInvalidFile,
+     "modalities[2].layout_version: 2, this reader knows version 1 of T2MX"},
     {"MergesEditedAfterHashing",
      [](fb::ModelT& m) {
        std::swap(m.text_encoder->tokenizer->merges[3], m.text_encoder->tokenizer->merges[4]);
@@ -241,6 +244,90 @@ const Corruption kCorruptions[] = {
     {"ConvPaddingInconsistent",
      [](fb::ModelT& m) { m.modalities[1]->decoder->conv_out->padding = 0; }, nullptr,
      StatusCode::kInvalidFile, "modalities[1].decoder.conv_out.padding: 0, expected 1"},
+    // Issue 16: files the old verifier accepted but the kernels could not run safely.
+    {"ConvReductionPastExactInt32Accumulation",
+     [](fb::ModelT& m) {
+       // conv_in [32, code_dim, 3]: 21846 x 3 = 65538 products per output, past 65536.
+       m.modalities[1]->code_dim = 21846;
+       *m.modalities[1]->codebook =
+           converter::fp16_tensor(std::vector<float>(32 * 21846, 0.0f), {32, 21846});
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[1].decoder.conv_in.weight: reduction length 65538 (inputs x taps), expected "
+     "<= 65536"},
+    {"Int32BiasWithoutRoomForTheAccumulator",
+     [](fb::ModelT& m) {
+       // conv_out [260, 32, 3] with static int8 input: its bias is int32, added to
+       // accumulators of up to 96 x 127 x 255.
+       auto& conv = *m.modalities[0]->decoder->conv_out;
+       conv.input_quant->kind = fb::ActivationQuantKind::STATIC_PER_TENSOR;
+       conv.input_quant->scale = 0.05f;
+       std::vector<std::int32_t> bias(260, 100);
+       bias[5] = std::numeric_limits<std::int32_t>::max();
+       conv.bias->dtype = fb::DType::INT32;
+       conv.bias->data.resize(4 * bias.size());
+       std::memcpy(conv.bias->data.data(), bias.data(), conv.bias->data.size());
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].decoder.conv_out.bias[5]: 2147483647, expected |bias| <= 2144374687"},
+    {"MaxTokensPastTheLimit",
+     [](fb::ModelT& m) {
+       m.max_tokens = 5000;
+       m.gpt->block_size = 5001;
+     },
+     nullptr, StatusCode::kInvalidFile, "max_tokens: 5000, expected <= 4096"},
+    {"LongestMotionPastTheFrameLimit", [](fb::ModelT& m) { m.downsampling = 4096; }, nullptr,
+     StatusCode::kInvalidFile,
+     "max_tokens: 128 tokens x downsampling 4096 = 524288 frames, expected <= 262144"},
+    {"BlockSizePastTheLimit", [](fb::ModelT& m) { m.gpt->block_size = 5000; }, nullptr,
+     StatusCode::kInvalidFile, "gpt.block_size: 5000, expected <= 4097"},
+    {"LookaheadPastTheLimit",
+     [](fb::ModelT& m) {
+       m.modalities[2]->decoder->padding_mode = fb::PaddingMode::CAUSAL;
+       m.modalities[2]->decoder->lookahead_frames = 5000;
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[2].decoder.lookahead_frames: 5000, expected <= 4096"},
+    {"FpsPastTheLimit", [](fb::ModelT& m) { m.fps = 5000; }, nullptr, StatusCode::kInvalidFile,
+     "fps: 5000, expected <= 1000"},
+    {"NanInACodebook",
+     [](fb::ModelT& m) {
+       const float nan = std::numeric_limits<float>::quiet_NaN();
+       std::memcpy(m.modalities[1]->codebook->data.data() + 4 * 5, &nan, 4);
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[1].codebook.data: element 5 is nan, expected finite"},
+    {"InfinityInALayerNorm",
+     [](fb::ModelT& m) {
+       const float inf = std::numeric_limits<float>::infinity();
+       std::memcpy(m.gpt->base_blocks[0]->ln1->weight->data.data() + 4 * 2, &inf, 4);
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.base_blocks[0].ln1.weight.data: element 2 is inf, expected finite"},
+    {"NanInAnFp16Weight",
+     [](fb::ModelT& m) {
+       std::vector<float> table(34 * 32, 0.25f);
+       table[7] = std::numeric_limits<float>::quiet_NaN();
+       *m.gpt->token_embedding = converter::fp16_tensor(table, {34, 32});
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.token_embedding.data: element 7 is nan (fp16 bits 0x7e00), expected finite"},
+    {"InfiniteStaticOutputScale",
+     [](fb::ModelT& m) {
+       auto& q = *m.modalities[0]->decoder->conv_mid->output_quant;
+       q.kind = fb::ActivationQuantKind::STATIC_PER_TENSOR;
+       q.scale = std::numeric_limits<float>::infinity();
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "modalities[0].decoder.conv_mid.output_quant: scale inf, expected finite and > 0"},
+    {"DuplicateMerge",
+     [](fb::ModelT& m) {
+       auto& t = *m.text_encoder->tokenizer;
+       t.merges[5] = t.merges[3];
+       t.vocab[512 + 5] = t.vocab[512 + 3];
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.tokenizer.merges[5]: repeats merges[3] (each merge has one rank)"},
 };
 
 void PrintTo(const Corruption& c, std::ostream* os) {

@@ -59,6 +59,43 @@ TEST(SmplxSequence, ValidationNamesTheFieldAtFault) {
   EXPECT_NE(std::string(s.message()).find("frames[3]"), std::string::npos) << s.message();
 }
 
+// Found by adversarial testing: `t2mx export M.npy --fps 1e9` and an npz with fps 1e-45 asked
+// for billions (or, through an int overflow, a negative number) of frames and aborted.
+TEST(Resample, TargetRateOutsideTheLimitsIsRefusedBeforeAllocating) {
+  const SmplxSequence seq = testing::make_motion({}, 11, 30.0f, 4);
+  SmplxSequence out;
+  for (float target : {1e9f, 0.5f, 1e-45f, 1001.0f}) {
+    const Status s = resample_sequence(seq.view(), target, &out);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << target;
+    EXPECT_NE(std::string(s.message()).find("target_fps is"), std::string::npos) << s.message();
+    EXPECT_TRUE(out.frames.empty());
+  }
+}
+
+TEST(Resample, SourceRateOutsideTheLimitsIsRefused) {
+  SmplxSequence seq = testing::make_motion({}, 2, 30.0f, 4);
+  seq.fps = 1e-45f;
+  SmplxSequence out;
+  const Status s = resample_sequence(seq.view(), 30.0f, &out);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message())
+                .find("sequence.fps is 1.4013e-45, expected a frame rate in "
+                      "[1, 1000]"),
+            std::string::npos)
+      << s.message();
+}
+
+TEST(Resample, ResultLongerThanTheFrameLimitIsRefused) {
+  // 300 frames at 1 fps to 1000 fps: 299,001 frames, past kMaxFrames (262,144).
+  const SmplxSequence seq = testing::make_motion({}, 300, 1.0f, 4);
+  SmplxSequence out;
+  const Status s = resample_sequence(seq.view(), 1000.0f, &out);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("would become 299001 frames"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(resampled_frame_count(2, 1e-45f, 30.0f), std::floor(30.0 / double(1e-45f)) + 1);
+}
+
 TEST(Resample, HalvingTheRateKeepsEveryOtherFrame) {
   const SmplxSequence seq = testing::make_motion({}, 11, 60.0f, 4);
   SmplxSequence out;

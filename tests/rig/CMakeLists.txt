@@ -24,7 +24,7 @@ t2mx_add_benchmark(rig_benchmark
 if(TARGET t2mx-convert AND TARGET t2mx_rig_convert AND NOT CMAKE_CROSSCOMPILING)
   t2mx_add_test(rig_convert_cli_test WRITES_FILES
     SOURCES convert_cli_test.cc
-    LIBS t2mx_rig_test_support t2mx_export)
+    LIBS t2mx_rig_test_support t2mx_export t2mx_export_test_support)
   add_dependencies(rig_convert_cli_test t2mx-convert)
   target_compile_definitions(rig_convert_cli_test
     PRIVATE T2MX_CONVERT_PROGRAM="$<TARGET_FILE:t2mx-convert>")

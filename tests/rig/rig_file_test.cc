@@ -166,9 +166,17 @@ TEST(RigFile, CorruptBuffersAreRejectedWithTheFieldName) {
        StatusCode::kInvalidFile, "verification failed"},
       {"newer schema version",
        [](std::vector<std::uint8_t>& b) {
-         overwrite_root_scalar<std::uint32_t>(b, fb::Rig::VT_SCHEMA_VERSION, 2);
+         overwrite_root_scalar<std::uint32_t>(b, fb::Rig::VT_SCHEMA_VERSION, 3);
        },
        StatusCode::kUnsupportedVersion, "'schema_version'"},
+      {"version 1, before file_size",
+       [](std::vector<std::uint8_t>& b) {
+         overwrite_root_scalar<std::uint32_t>(b, fb::Rig::VT_SCHEMA_VERSION, 1);
+       },
+       StatusCode::kUnsupportedVersion, "'schema_version': 1, this runtime reads 2 (convert"},
+      // Found by adversarial testing: verified, as a flatbuffer records no size.
+      {"bytes appended", [](std::vector<std::uint8_t>& b) { b.insert(b.end(), 16, 0); },
+       StatusCode::kInvalidFile, "rig field 'file_size': "},
       {"vertex count disagrees",
        [](std::vector<std::uint8_t>& b) {
          overwrite_root_scalar<std::uint32_t>(b, fb::Rig::VT_NUM_VERTICES, 61);
@@ -195,6 +203,27 @@ TEST(RigFile, CorruptBuffersAreRejectedWithTheFieldName) {
     EXPECT_NE(std::string(status.message()).find(row.expected), std::string::npos)
         << row.name << ": " << status.message();
   }
+}
+
+// Found by adversarial testing: a rig cut short inside its trailing padding verified (the
+// stand-in rig ends in padding after its name). Every cut of the last 64 bytes is refused now,
+// by the flatbuffers Verifier or, where that passes, by file_size.
+TEST(RigFile, EveryCutOfTheLastBytesIsRefused) {
+  std::vector<std::vector<std::uint8_t>> rigs = {build_rig_file(small_source(false)),
+                                                 build_rig_file(small_source(true))};
+  RigSource named = small_source(false);
+  named.name = "t2mx_standin";  // 12 bytes + NUL: 3 bytes of padding end the file
+  rigs.push_back(build_rig_file(named));
+  int caught_by_file_size = 0;
+  for (const std::vector<std::uint8_t>& valid : rigs) {
+    for (std::size_t cut = 1; cut <= 64; ++cut) {
+      const std::vector<std::uint8_t> bytes(valid.begin(), valid.end() - static_cast<long>(cut));
+      const Status status = load_status(bytes);
+      ASSERT_EQ(status.code(), StatusCode::kInvalidFile) << cut << ": " << status.message();
+      caught_by_file_size += std::string(status.message()).find("'file_size'") != std::string::npos;
+    }
+  }
+  EXPECT_EQ(caught_by_file_size, 3);  // the named rig's three padding bytes
 }
 
 TEST(RigFile, MisalignedArraysAreRejected) {

@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "platform/regular_file.h"
 #include "runtime/export/motion_export.h"
 #include "runtime/export/smplx_motion_files.h"
+#include "runtime/motion/motion_limits.h"
 #include "runtime/motion/resample.h"
 #include "runtime/rig/rig.h"
 
@@ -33,19 +35,19 @@ constexpr const char* kHelp =
     "         .bvh: 55-joint BVH (Z/X/Y rotation channels, degrees; metres unless --bvh-units cm)\n"
     "         .npz: AMASS layout (Z up), or t2mx's own with --npz-layout t2mx\n"
     "         .npy: Motion-X 322-dim layout\n"
-    "--rig    the rig to pose (default: $T2MX_RIG, else the stand-in rig found first of\n"
-    "         %s)\n"
+    "--rig    the rig to pose (default: $T2MX_RIG, which must then load, else the stand-in\n"
+    "         rig found first of %s)\n"
     "--gender 'gender' written into AMASS files (default neutral)\n"
-    "--fps F  frame rate written, resampling (joint rotations slerped, translation and\n"
-    "         expression linear); default 30 for .bvh and .glb, the source's rate for\n"
+    "--fps F  frame rate written (1..1000), resampling (joint rotations slerped, translation\n"
+    "         and expression linear); default 30 for .bvh and .glb, the source's rate for\n"
     "         .npz and .npy; 0 keeps the source's rate\n"
+    "OUT is replaced in one step (a temporary beside it, renamed): a failed export leaves an\n"
+    "existing OUT as it was.\n"
     "Exit status: 0 done, 1 bad input or output file, 2 bad usage.\n";
 
+// stat, never open: a FIFO named here must not block the tool.
 bool file_exists(const char* path) {
-  std::FILE* f = std::fopen(path, "rb");
-  if (f == nullptr) return false;
-  std::fclose(f);
-  return true;
+  return platform::is_regular_file(path);
 }
 
 // The rate BVH and glb animations are written at by default (the features' and issue 3's).
@@ -128,8 +130,9 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
       const char* f = value();
       char* end = nullptr;
       fps = f != nullptr ? std::strtof(f, &end) : -1.0f;
-      if (f == nullptr || end == f || *end != '\0' || !std::isfinite(fps) || fps < 0.0f) {
-        return usage_error(err, "--fps takes a frame rate >= 0 (0: the source's), not",
+      if (f == nullptr || end == f || *end != '\0' ||
+          !(fps == 0.0f || (fps >= motion::kMinFps && fps <= motion::kMaxFps))) {
+        return usage_error(err, "--fps takes a frame rate in [1, 1000] (0: the source's), not",
                            f != nullptr ? f : "nothing");
       }
     } else if (a[0] == '-' && a[1] != '\0') {
@@ -151,7 +154,14 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
 
   // The rig: required for glb/bvh; for npz/npy only the pelvis rest position comes from it.
   // --rig, then $T2MX_RIG, then the stand-in rig beside the executable or in the source tree.
+  // A rig the user named (--rig or $T2MX_RIG) must load: falling back to the stand-in for a
+  // mistyped $T2MX_RIG moved an AMASS file's translation by 0.9 m without a word.
   std::optional<rig::Rig> rig;
+  const char* env_rig = std::getenv("T2MX_RIG");
+  if (rig_path == nullptr && env_rig != nullptr && env_rig[0] != '\0') rig_path = env_rig;
+  const char* rig_source = rig_path == nullptr   ? nullptr
+                           : rig_path == env_rig ? "$T2MX_RIG"
+                                                 : "--rig";
   const std::string rig_file = rig_path != nullptr ? std::string(rig_path) : default_rig_path();
   if (rig_file.empty() && needs_rig) {
     std::string tried;
@@ -165,7 +175,8 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   if (rig_path != nullptr || needs_rig || file_exists(rig_file.c_str())) {
     Result<rig::Rig> loaded = rig::Rig::open(rig_file.c_str());
     if (!loaded.ok()) {
-      std::fprintf(err, "t2mx export: rig: %s\n", loaded.status().message());
+      std::fprintf(err, "t2mx export: rig%s%s: %s\n", rig_source != nullptr ? " from " : "",
+                   rig_source != nullptr ? rig_source : "", loaded.status().message());
       if (rig_path == nullptr)
         std::fprintf(err, "t2mx export: pass a rig with --rig RIG.t2mxrig\n");
       return 1;

@@ -1,6 +1,8 @@
 // Command-line reading for t2mx-train (see arguments.h).
 #include "training/cli/arguments.h"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -51,17 +53,30 @@ bool parse_arguments(int argc, char** argv, const std::vector<OptionSpec>& specs
 }
 
 bool parse_uint64(const std::string& text, unsigned long long* value) {
-  if (text.empty() || text[0] == '-') return false;
+  // Digits only: strtoull also takes leading spaces and a '+', and wraps "-1" around.
+  if (text.empty() || text.size() > 20 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
   char* end = nullptr;
-  *value = std::strtoull(text.c_str(), &end, 10);
-  return end == text.c_str() + text.size();
+  errno = 0;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  // ERANGE: a value past 2^64 - 1 came back as ULLONG_MAX (a --seed that silently changed).
+  if (errno == ERANGE || end != text.c_str() + text.size()) return false;
+  *value = v;
+  return true;
 }
 
 bool parse_float(const std::string& text, float* value) {
   if (text.empty()) return false;
   char* end = nullptr;
-  *value = std::strtof(text.c_str(), &end);
-  return end == text.c_str() + text.size();
+  errno = 0;
+  const float v = std::strtof(text.c_str(), &end);
+  // "nan", "inf" and values past float's range (ERANGE, returned as inf) are no numbers here;
+  // underflow to a tiny value is kept (range checks of the callers decide).
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
 }
 
 }  // namespace t2mx::train_cli

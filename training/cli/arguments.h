@@ -27,7 +27,9 @@ struct Arguments {
 bool parse_arguments(int argc, char** argv, const std::vector<OptionSpec>& specs, Arguments* out,
                      std::string* error);
 
-// Parses an unsigned integer / a float; false when `text` is not one.
+// Parses an unsigned integer (decimal digits only, at most 2^64 - 1: an overflowing --seed is
+// refused, not clamped) / a finite float ("nan", "inf" and overflowing values are refused);
+// false when `text` is not one, leaving `value` as it was.
 bool parse_uint64(const std::string& text, unsigned long long* value);
 bool parse_float(const std::string& text, float* value);
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/export/json_text.h"
 #include "training/cli/arguments.h"
 #include "training/cli/canonical_skeleton.h"
 #include "training/data/import/source_format.h"
@@ -170,18 +171,24 @@ int run_data_jitter(int argc, char** argv) {
   }
   const float chosen = data::choose_cutoff(rows.value());
   if (args.has("--json")) {
-    std::printf(
-        "{\"motions\": %zu, \"measure_cutoff_hz\": %g, \"distance_to\": \"%s\", \"rows\": [",
-        pairs.size(), double(data::kJitterMeasureCutoffHz), with_clean ? "clean" : "input");
+    // Numbers through json_number: a reduction of an already clean motion is infinite, which
+    // printf would write as "inf" (not JSON).
+    using exporter::json_number;
+    std::string json = "{\"motions\": " + std::to_string(pairs.size()) +
+                       ", \"measure_cutoff_hz\": " + json_number(data::kJitterMeasureCutoffHz) +
+                       ", \"distance_to\": \"" + (with_clean ? "clean" : "input") +
+                       "\", \"rows\": [";
     for (size_t i = 0; i < rows->size(); ++i) {
       const data::JitterSweepRow& r = rows.value()[i];
-      std::printf(
-          "%s{\"cutoff_hz\": %g, \"jitter_before\": %.6g, \"jitter_after\": %.6g, "
-          "\"reduction\": %.4g, \"distance_before_mm\": %.4f, \"distance_after_mm\": %.4f}",
-          i ? ", " : "", double(r.cutoff_hz), r.jitter_before, r.jitter_after, r.reduction(),
-          r.distance_before_m * 1e3, r.distance_after_m * 1e3);
+      json += std::string(i ? ", " : "") + "{\"cutoff_hz\": " + json_number(r.cutoff_hz) +
+              ", \"jitter_before\": " + json_number(r.jitter_before) +
+              ", \"jitter_after\": " + json_number(r.jitter_after) +
+              ", \"reduction\": " + json_number(r.reduction(), 4) +
+              ", \"distance_before_mm\": " + json_number(r.distance_before_m * 1e3, 7) +
+              ", \"distance_after_mm\": " + json_number(r.distance_after_m * 1e3, 7) + "}";
     }
-    std::printf("], \"chosen_cutoff_hz\": %g}\n", double(chosen));
+    json += "], \"chosen_cutoff_hz\": " + json_number(chosen) + "}\n";
+    std::fputs(json.c_str(), stdout);
     return 0;
   }
   std::printf(

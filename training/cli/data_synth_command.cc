@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "platform/clock.h"
+#include "runtime/export/json_text.h"
 #include "training/cli/arguments.h"
 #include "training/cli/canonical_skeleton.h"
 #include "training/cli/progress_bar.h"
@@ -130,10 +131,14 @@ int run_data_synth(int argc, char** argv) {
   }
   const double rate = seconds > 0.0 ? count / seconds : 0.0;
   if (args.has("--json")) {
+    // Paths through json_string: a file name with a quote or invalid UTF-8 stays valid JSON.
+    using exporter::json_number;
+    using exporter::json_string;
     std::printf(
-        "{\"output\": \"%s\", \"labels\": \"%s.labels.jsonl\", \"sequences\": %llu, \"seed\": "
-        "%llu, \"threads\": %llu, \"seconds\": %.3f, \"sequences_per_second\": %.1f}\n",
-        write.path.c_str(), write.path.c_str(), count, seed, threads, seconds, rate);
+        "{\"output\": %s, \"labels\": %s, \"sequences\": %llu, \"seed\": %llu, "
+        "\"threads\": %llu, \"seconds\": %s, \"sequences_per_second\": %s}\n",
+        json_string(write.path).c_str(), json_string(write.path + ".labels.jsonl").c_str(), count,
+        seed, threads, json_number(seconds, 4).c_str(), json_number(rate, 4).c_str());
   } else {
     std::printf(
         "wrote %llu sequences to %s (labels: %s.labels.jsonl) in %.2f s: %.1f sequences/s "

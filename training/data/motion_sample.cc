@@ -56,6 +56,24 @@ Status validate_sample(const MotionSample& sample) {
     return Status::error(StatusCode::kInvalidArgument, "sample.source is empty (id %s)",
                          sample.id.c_str());
   }
+  // Strings are stored NUL-separated in the packed dataset: one with a NUL inside would be
+  // read back as two (data stats then rejects the whole file), so it is refused here.
+  const auto nul_in = [](const std::string& s) { return s.find('\0') != std::string::npos; };
+  if (nul_in(sample.id) || nul_in(sample.source)) {
+    return Status::error(StatusCode::kInvalidArgument, "sample.%s holds a NUL byte",
+                         nul_in(sample.id) ? "id" : "source");
+  }
+  for (size_t i = 0; i < sample.texts.size(); ++i) {
+    if (nul_in(sample.texts[i])) {
+      return Status::error(StatusCode::kInvalidArgument, "sample.texts[%zu] holds a NUL byte", i);
+    }
+  }
+  for (size_t i = 0; i < sample.labels.size(); ++i) {
+    if (nul_in(sample.labels[i].label)) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "sample.labels[%zu].label holds a NUL byte", i);
+    }
+  }
   const ModalitySet& m = sample.modalities;
   if (!m.body && !m.hand && !m.face) {
     return Status::error(StatusCode::kInvalidArgument, "sample.modalities: none present");

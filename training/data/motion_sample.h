@@ -90,9 +90,10 @@ const char* split_name(Split split);             // "unassigned", "train", "val"
 const char* label_track_name(LabelTrack track);  // "body_action", "hand_gesture", ...
 const char* motion_form_name(MotionForm form);   // "smplx", "humanml3d_body"
 
-// Checks a finished sample: non-empty id and source, fps 30 (kSmplx) and a valid sequence, a
-// body feature buffer of the stated size with finite values (kHumanMl3dBody, body only), at
-// least one modality, labels inside the motion. The message names the field at fault.
+// Checks a finished sample: non-empty id and source, no NUL byte in any string, fps 30 (kSmplx) and
+// a valid sequence, a body feature buffer of the stated size with finite values (kHumanMl3dBody,
+// body only), at least one modality, labels inside the motion. The message names the field at
+// fault.
 Status validate_sample(const MotionSample& sample);
 
 }  // namespace t2mx::data

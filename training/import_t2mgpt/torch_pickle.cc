@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
 
 namespace t2mx::import_t2mgpt {
 namespace {
@@ -43,6 +46,58 @@ class Unpickler {
  public:
   Unpickler(const std::uint8_t* data, std::size_t size, const char* what)
       : data_(data), size_(size), what_(what) {}
+
+  // True when some value contains itself, directly or through others (`L = []; L.append(L)`
+  // is two opcodes). Values made by an opcode only refer to older values, so every cycle goes
+  // through a container that APPEND(S), SETITEM(S) or BUILD changed later: the search starts
+  // from those, each value visited once (linear in the values and references).
+  bool has_cycle() const {
+    enum : char { kOnPath = 1, kDone = 2 };
+    std::unordered_map<const PickleValue*, char> color;
+    std::vector<std::pair<const PickleValue*, std::vector<const PickleValue*>>> path;
+    auto children = [](const PickleValue* v) {
+      std::vector<const PickleValue*> c;
+      for (const PickleRef& item : v->items) c.push_back(item.get());
+      for (const auto& entry : v->entries) {
+        c.push_back(entry.first.get());
+        c.push_back(entry.second.get());
+      }
+      c.push_back(v->state.get());
+      return c;
+    };
+    for (const PickleRef& start : mutated_) {
+      if (color[start.get()] != 0) continue;
+      color[start.get()] = kOnPath;
+      path.emplace_back(start.get(), children(start.get()));
+      while (!path.empty()) {
+        auto& [node, next] = path.back();
+        if (next.empty()) {
+          color[node] = kDone;
+          path.pop_back();
+          continue;
+        }
+        const PickleValue* child = next.back();
+        next.pop_back();
+        if (child == nullptr) continue;
+        char& c = color[child];
+        if (c == kOnPath) return true;
+        if (c == kDone) continue;
+        c = kOnPath;
+        path.emplace_back(child, children(child));
+      }
+    }
+    return false;
+  }
+
+  // Drops every reference a changed container holds, so that no cycle outlives the unpickler
+  // (shared_ptr cycles are never freed). Only for a result that is thrown away.
+  void break_cycles() {
+    for (const PickleRef& v : mutated_) {
+      v->items.clear();
+      v->entries.clear();
+      v->state.reset();
+    }
+  }
 
   Result<PickleRef> run() {
     while (true) {
@@ -183,6 +238,7 @@ class Unpickler {
       }
       if (!replaced) entries.emplace_back(items[i], items[i + 1]);
     }
+    mutated(*dict);
     return Status::success();
   }
 
@@ -191,6 +247,7 @@ class Unpickler {
       return unsupported("APPENDS on a %s", (*list)->describe().c_str());
     }
     for (PickleRef& item : items) (*list)->items.push_back(std::move(item));
+    mutated(*list);
     return Status::success();
   }
 
@@ -452,6 +509,7 @@ class Unpickler {
         T2MX_RETURN_IF_ERROR(pop(&a));
         T2MX_RETURN_IF_ERROR(top(&target));
         (*target)->state = std::move(a);
+        mutated(*target);
         return Status::success();
       case 'Q':  // BINPERSID
         T2MX_RETURN_IF_ERROR(pop(&a));
@@ -472,6 +530,13 @@ class Unpickler {
   std::vector<PickleRef> stack_;
   std::vector<std::size_t> marks_;
   std::map<std::uint64_t, PickleRef> memo_;
+  // The containers changed after they were made (see has_cycle), each once.
+  std::vector<PickleRef> mutated_;
+  std::unordered_set<const PickleValue*> mutated_set_;
+
+  void mutated(const PickleRef& value) {
+    if (mutated_set_.insert(value.get()).second) mutated_.push_back(value);
+  }
 };
 
 }  // namespace
@@ -562,7 +627,22 @@ const PickleValue* PickleValue::find(const std::string& key) const {
 }
 
 Result<PickleRef> unpickle(const std::uint8_t* data, std::size_t size, const char* what) {
-  return Unpickler(data, size, what).run();
+  Unpickler unpickler(data, size, what);
+  Result<PickleRef> value = unpickler.run();
+  if (!value.ok()) {
+    unpickler.break_cycles();
+    return value;
+  }
+  // Found by fuzzing: a list appended to itself (or a dict, or a BUILD state holding its own
+  // object) leaked, and any walk of the tree never ended. torch.save never writes one.
+  if (unpickler.has_cycle()) {
+    unpickler.break_cycles();
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: a value contains itself (a cyclic pickle; torch.save checkpoints "
+                         "have none)",
+                         what);
+  }
+  return value;
 }
 
 }  // namespace t2mx::import_t2mgpt

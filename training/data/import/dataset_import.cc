@@ -1,6 +1,8 @@
 // The import pipeline (see dataset_import.h).
 #include "training/data/import/dataset_import.h"
 
+#include <sys/stat.h>
+
 #include "training/data/packed/packed_writer.h"
 #include "training/data/preprocess/frame_rate.h"
 #include "training/data/preprocess/mirror_sample.h"
@@ -31,6 +33,17 @@ Status prepare_sample(MotionSample* sample, const motion::Skeleton& canonical, b
   return Status::success();
 }
 
+namespace {
+
+// True when `a` and `b` name one existing file (hard links and "./x" included).
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
+}  // namespace
+
 Status import_dataset(const std::string& src, const std::string& out, const ImportOptions& options,
                       ImportReport* report, const ImportProgress& progress) {
   if (options.canonical == nullptr) {
@@ -41,6 +54,17 @@ Status import_dataset(const std::string& src, const std::string& out, const Impo
   report->files_total = scan.items.size();
   if (scan.items.empty()) {
     return Status::error(StatusCode::kNotFound, "%s: no .npy, .npz or .bvh files", src.c_str());
+  }
+  // `data import X -o X` would replace its own input with the packed result.
+  if (same_file(src, out)) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "%s: the output is the input; choose another -o", out.c_str());
+  }
+  for (const SourceItem& item : scan.items) {
+    if (same_file(item.path, out)) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "%s: the output is one of the inputs; choose another -o", out.c_str());
+    }
   }
   ReaderContext context;
   context.canonical = options.canonical;

@@ -65,7 +65,8 @@ Status prepare_sample(MotionSample* sample, const motion::Skeleton& canonical, b
 
 // Runs the whole import of `src` into the packed file `out`. Returns an error only when
 // nothing could be written (bad options, unreadable source, no sample imported, output not
-// writable); skipped files are listed in `report`.
+// writable, an output that is the input or one of its files); skipped files are listed in
+// `report`. The output is replaced atomically (PackedDatasetWriter).
 Status import_dataset(const std::string& src, const std::string& out, const ImportOptions& options,
                       ImportReport* report, const ImportProgress& progress = {});
 

@@ -12,6 +12,7 @@
 #include "training/data/readers/face_reader.h"
 #include "training/data/readers/humanml3d_reader.h"
 #include "training/data/readers/motionx_reader.h"
+#include "training/data/readers/npz_fields.h"
 #include "training/data/readers/smplx_sample.h"
 #include "training/data/readers/text_file.h"
 
@@ -136,7 +137,7 @@ Status read_source_item(const SourceScan& scan, const SourceItem& item,
   }
   if (format == SourceFormat::kAmass || format == SourceFormat::kFace ||
       (format == SourceFormat::kAuto && ext == ".npz")) {
-    T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, exporter::read_npz_file(item.path.c_str()));
+    T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, read_dataset_npz(item.path));
     if (format == SourceFormat::kAuto && npz.find("format") != nullptr) {
       // t2mx's own SMPL-X motion npz (runtime/export/smplx_motion_files.h).
       T2MX_ASSIGN_OR_RETURN(motion::SmplxSequence sequence,

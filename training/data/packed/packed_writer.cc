@@ -1,14 +1,17 @@
 // Packed dataset writer (see packed_writer.h).
 #include "training/data/packed/packed_writer.h"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
+#include "platform/atomic_file.h"
 #include "platform/file_mapping.h"
 #include "runtime/motion/feature_encoder.h"
 #include "training/data/preprocess/normalization_stats.h"
@@ -33,14 +36,6 @@ Status write_bytes(std::FILE* f, const void* data, std::size_t size, const std::
   return Status::success();
 }
 
-Status pad_to(std::FILE* f, std::uint64_t* position, std::uint64_t target,
-              const std::string& path) {
-  static const char zeros[kPackedAlignment] = {};
-  T2MX_RETURN_IF_ERROR(write_bytes(f, zeros, target - *position, path));
-  *position = target;
-  return Status::success();
-}
-
 }  // namespace
 
 PackedDatasetWriter::PackedDatasetWriter(std::string path, const motion::Skeleton* canonical)
@@ -54,10 +49,33 @@ void PackedDatasetWriter::remove_temp_files() {
   for (int b = 0; b < 3; ++b) {
     if (blocks_[b] != nullptr) std::fclose(blocks_[b]);
     blocks_[b] = nullptr;
-    if (!block_paths_[b].empty()) std::remove(block_paths_[b].c_str());
-    block_paths_[b].clear();
   }
 }
+
+namespace {
+
+// A scratch file for one feature block: made beside the output (same disk, which has room
+// for the output anyway) with a unique name, then unlinked at once, so it has no name: two
+// imports to one output never share it, and a killed import leaves nothing behind.
+Result<std::FILE*> anonymous_scratch_file(const std::string& out, const char* block) {
+  std::string name = out + ".tmp-" + std::to_string(::getpid()) + "-" + block + "-XXXXXX";
+  const int fd = ::mkstemp(&name[0]);
+  if (fd < 0) {
+    return Status::error(StatusCode::kIoError, "cannot write '%s': %s", out.c_str(),
+                         std::strerror(errno));
+  }
+  ::unlink(name.c_str());
+  std::FILE* file = ::fdopen(fd, "w+b");
+  if (file == nullptr) {
+    const int err = errno;
+    ::close(fd);
+    return Status::error(StatusCode::kIoError, "cannot write '%s': %s", out.c_str(),
+                         std::strerror(err));
+  }
+  return file;
+}
+
+}  // namespace
 
 Result<std::unique_ptr<PackedDatasetWriter>> PackedDatasetWriter::create(
     const std::string& path, const motion::Skeleton* canonical) {
@@ -66,14 +84,9 @@ Result<std::unique_ptr<PackedDatasetWriter>> PackedDatasetWriter::create(
   }
   std::unique_ptr<PackedDatasetWriter> w(new PackedDatasetWriter(path, canonical));
   for (int b = 0; b < 3; ++b) {
-    w->block_paths_[b] = path + ".tmp." + kBlockNames[b];
-    w->blocks_[b] = std::fopen(w->block_paths_[b].c_str(), "w+b");
-    if (w->blocks_[b] == nullptr) {
-      const Status s = Status::error(StatusCode::kIoError, "%s: cannot create: %s",
-                                     w->block_paths_[b].c_str(), std::strerror(errno));
-      w->block_paths_[b].clear();
-      return s;
-    }
+    // Messages name the output the user gave; the block only as a detail.
+    w->block_paths_[b] = path + " (" + kBlockNames[b] + " block)";
+    T2MX_ASSIGN_OR_RETURN(w->blocks_[b], anonymous_scratch_file(path, kBlockNames[b]));
   }
   return w;
 }
@@ -202,8 +215,9 @@ Status PackedDatasetWriter::finish(std::uint64_t seed) {
     StatsAccumulator train(kDims[b]);
     StatsAccumulator all(kDims[b]);
     if (block_rows_[b] > 0) {
-      T2MX_ASSIGN_OR_RETURN(platform::MappedFile map,
-                            platform::MappedFile::open(block_paths_[b].c_str()));
+      T2MX_ASSIGN_OR_RETURN(
+          platform::MappedFile map,
+          platform::MappedFile::map_descriptor(::fileno(blocks_[b]), block_paths_[b].c_str()));
       const float* data = reinterpret_cast<const float*>(map.data());
       for (const PackedIndexRecord& r : records_) {
         const std::uint64_t row = b == 0 ? r.body_row : b == 1 ? r.hand_row : r.face_row;
@@ -253,25 +267,28 @@ Status PackedDatasetWriter::finish(std::uint64_t seed) {
       static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(&h),
                                        static_cast<uInt>(offsetof(PackedHeader, header_crc32))));
 
-  const std::string temp = path_ + ".tmp";
-  std::FILE* out = std::fopen(temp.c_str(), "wb");
-  if (out == nullptr) {
-    return Status::error(StatusCode::kIoError, "%s: cannot create: %s", temp.c_str(),
-                         std::strerror(errno));
-  }
+  // Through platform/atomic_file.h: a per-process temporary beside `path`, renamed on success,
+  // so two writers never share a temporary and a failed finish leaves the old file.
+  T2MX_ASSIGN_OR_RETURN(platform::AtomicFile out, platform::AtomicFile::create(path_));
   Status status = [&]() -> Status {
     std::uint64_t position = 0;
-    T2MX_RETURN_IF_ERROR(write_bytes(out, &h, sizeof(h), temp));
+    T2MX_RETURN_IF_ERROR(out.write(&h, sizeof(h)));
     position = sizeof(h);
+    static const char zeros[kPackedAlignment] = {};
+    auto pad_to = [&](std::uint64_t target) -> Status {
+      T2MX_RETURN_IF_ERROR(out.write(zeros, target - position));
+      position = target;
+      return Status::success();
+    };
     const void* small[4] = {records_.data(), labels_.data(), strings_.data(), stats.data()};
     for (int s = 0; s < 4; ++s) {
-      T2MX_RETURN_IF_ERROR(pad_to(out, &position, h.sections[s].offset, temp));
-      T2MX_RETURN_IF_ERROR(write_bytes(out, small[s], sizes[s], temp));
+      T2MX_RETURN_IF_ERROR(pad_to(h.sections[s].offset));
+      if (sizes[s] != 0) T2MX_RETURN_IF_ERROR(out.write(small[s], sizes[s]));
       position += sizes[s];
     }
     std::vector<char> buffer(1 << 20);
     for (int b = 0; b < 3; ++b) {
-      T2MX_RETURN_IF_ERROR(pad_to(out, &position, h.sections[kSectionBody + b].offset, temp));
+      T2MX_RETURN_IF_ERROR(pad_to(h.sections[kSectionBody + b].offset));
       std::rewind(blocks_[b]);
       std::uint64_t left = sizes[kSectionBody + b];
       while (left > 0) {
@@ -281,27 +298,14 @@ Status PackedDatasetWriter::finish(std::uint64_t seed) {
           return Status::error(StatusCode::kIoError, "%s: read back failed",
                                block_paths_[b].c_str());
         }
-        T2MX_RETURN_IF_ERROR(write_bytes(out, buffer.data(), chunk, temp));
+        T2MX_RETURN_IF_ERROR(out.write(buffer.data(), chunk));
         left -= chunk;
       }
       position += sizes[kSectionBody + b];
     }
-    if (std::fflush(out) != 0) {
-      return Status::error(StatusCode::kIoError, "%s: flush failed: %s", temp.c_str(),
-                           std::strerror(errno));
-    }
-    return Status::success();
+    return out.commit();
   }();
-  if (std::fclose(out) != 0 && status.is_ok()) {
-    status = Status::error(StatusCode::kIoError, "%s: close failed: %s", temp.c_str(),
-                           std::strerror(errno));
-  }
   remove_temp_files();
-  if (status.is_ok() && std::rename(temp.c_str(), path_.c_str()) != 0) {
-    status = Status::error(StatusCode::kIoError, "%s: rename to %s failed: %s", temp.c_str(),
-                           path_.c_str(), std::strerror(errno));
-  }
-  if (!status.is_ok()) std::remove(temp.c_str());
   return status;
 }
 

@@ -1,10 +1,12 @@
 // Writing a packed dataset file (packed_format.h) without holding the features in memory:
-// each added sample's features go straight to three temp files (one per modality block) beside
-// the output; only the small metadata (index, strings, labels) stays in RAM. finish() assigns
-// the seeded 80/10/10 split (split.h; HumanML3D's official splits kept), computes the
-// normalisation statistics over the train split in one pass over the temp blocks, writes the
-// file to "<path>.tmp" and renames it onto `path`, so `path` is either the old file or a
-// complete new one. Temp files are removed on finish and when the writer is destroyed unfinished.
+// each added sample's features go straight to three scratch files (one per modality block)
+// beside the output, unlinked as soon as they are made (they have no name: concurrent writers
+// never share one and a killed writer leaves nothing); only the small metadata (index,
+// strings, labels) stays in RAM. finish() assigns the seeded 80/10/10 split (split.h;
+// HumanML3D's official splits kept), computes the normalisation statistics over the train
+// split in one pass over the blocks, and writes the file through platform/atomic_file.h (a
+// per-process temporary renamed onto `path`), so `path` is either the old file or a complete
+// new one. Errors name `path`, never a temporary.
 //
 // Ownership: the writer borrows `canonical` (it must outlive the writer).
 #pragma once
@@ -24,7 +26,7 @@ namespace t2mx::data {
 
 class PackedDatasetWriter {
  public:
-  // Errors: kIoError naming the temp file that could not be created.
+  // Errors: kIoError naming `path` when its folder takes no scratch file.
   static Result<std::unique_ptr<PackedDatasetWriter>> create(const std::string& path,
                                                              const motion::Skeleton* canonical);
   ~PackedDatasetWriter();
@@ -50,7 +52,7 @@ class PackedDatasetWriter {
   std::string path_;
   const motion::Skeleton* canonical_;
   std::FILE* blocks_[3] = {nullptr, nullptr, nullptr};
-  std::string block_paths_[3];
+  std::string block_paths_[3];  // "<path> (body block)": how messages name the blocks
   std::uint64_t block_rows_[3] = {0, 0, 0};
   std::vector<PackedIndexRecord> records_;
   std::vector<std::string> split_keys_;  // "source/id", what the split groups by

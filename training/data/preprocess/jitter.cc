@@ -89,11 +89,14 @@ void filter_pass(const Butterworth& c, std::vector<double>& x) {
 }  // namespace
 
 void lowpass_series(float* values, int count, int stride, float cutoff_hz, float fps) {
-  if (count < 2) return;
+  if (count < 2 || !(cutoff_hz > 0.0f && cutoff_hz < fps / 2.0f)) return;
   const Butterworth c = design_lowpass(cutoff_hz, fps);
   // Odd reflection about both ends (scipy's filtfilt padding), long enough for the filter's
-  // transient: about three periods of the cutoff, at most count - 1.
-  const int pad = std::min(count - 1, static_cast<int>(std::ceil(3.0 * fps / cutoff_hz)));
+  // transient: about three periods of the cutoff, at most count - 1. Clamped in double before
+  // the cast: for a tiny cutoff 3 * fps / cutoff is far past int (the cast was undefined and
+  // gave a negative pad, then writes before the buffer).
+  const double periods = std::ceil(3.0 * static_cast<double>(fps) / cutoff_hz);
+  const int pad = !(periods < count - 1) ? count - 1 : static_cast<int>(periods);
   std::vector<double> x(static_cast<size_t>(count + 2 * pad));
   const double first = values[0];
   const double last = values[static_cast<size_t>(count - 1) * stride];

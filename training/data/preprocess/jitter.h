@@ -50,7 +50,8 @@ Result<double> mean_joint_distance(const motion::SmplxSequence& a, const motion:
                                    const motion::Skeleton& canonical);
 
 // Zero-phase 2nd-order Butterworth low-pass of one series (`count` values with `stride` floats
-// between them), in place; exposed for tests. `cutoff_hz` < `fps` / 2.
+// between them), in place; exposed for tests. Leaves the values as they are unless
+// 0 < `cutoff_hz` < `fps` / 2 (any positive cutoff, however small, is safe).
 void lowpass_series(float* values, int count, int stride, float cutoff_hz, float fps);
 
 }  // namespace t2mx::data

@@ -26,10 +26,7 @@ Result<motion::SmplxSequence> sequence_from_split_keys(const exporter::NpzArchiv
                          path.c_str());
   }
   T2MX_ASSIGN_OR_RETURN(double fps, npz_scalar(npz, path, rate_key));
-  if (!(fps > 0.0) || fps > 1000.0) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is %g, want (0, 1000] fps",
-                         path.c_str(), rate_key, fps);
-  }
+  T2MX_RETURN_IF_ERROR(check_npz_fps(fps, path, rate_key));
   int frames = 0;
   T2MX_ASSIGN_OR_RETURN(std::vector<float> root, npz_matrix(npz, path, "root_orient", 3, &frames));
   std::vector<float> full(static_cast<size_t>(frames) * 165, 0.0f);
@@ -97,7 +94,7 @@ Result<motion::SmplxSequence> sequence_from_split_keys(const exporter::NpzArchiv
 Status read_amass_file(const std::string& path, const std::string& id,
                        const std::vector<std::string>& texts, const ReaderContext& context,
                        std::vector<MotionSample>* out) {
-  T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, exporter::read_npz_file(path.c_str()));
+  T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, read_dataset_npz(path));
   return read_amass_archive(npz, path, id, texts, context, out);
 }
 

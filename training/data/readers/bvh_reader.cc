@@ -104,10 +104,11 @@ Status bvh_to_smplx(const exporter::BvhMotion& bvh, const motion::Skeleton& cano
   out->frames.assign(bvh.num_frames, motion::SmplxFrame{});
   std::vector<float> world(static_cast<size_t>(bvh_joints) * 9);
   std::vector<float> root_position(3);
+  const exporter::BvhChannelLayout channel_layout = exporter::bvh_channel_layout(bvh);
   for (int f = 0; f < bvh.num_frames; ++f) {
     for (int b = 0; b < bvh_joints; ++b) {
       float local[9];
-      exporter::bvh_local_rotation(bvh, f, b, local);
+      exporter::bvh_local_rotation(bvh, channel_layout, f, b, local);
       const int p = bvh.joints[b].parent;
       if (p < 0) {
         std::memcpy(&world[9 * b], local, sizeof(local));
@@ -137,7 +138,7 @@ Status bvh_to_smplx(const exporter::BvhMotion& bvh, const motion::Skeleton& cano
     motion::SmplxFrame& frame = out->frames[f];
     motion::full_pose_to_frame(full_pose, &frame);
     float hips[3];
-    exporter::bvh_local_translation(bvh, f, source[0], hips);
+    exporter::bvh_local_translation(bvh, channel_layout, f, source[0], hips);
     // Hips in world units (the BVH root's parent space is the world; a non-root hips joint
     // under an unmapped root would add that root's offset, which Mixamo files do not have).
     for (int k = 0; k < 3; ++k) {

@@ -9,7 +9,7 @@ namespace t2mx::data {
 Status read_face_file(const std::string& path, const std::string& id,
                       const std::vector<std::string>& texts, const ReaderContext& context,
                       std::vector<MotionSample>* out) {
-  T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, exporter::read_npz_file(path.c_str()));
+  T2MX_ASSIGN_OR_RETURN(exporter::NpzArchive npz, read_dataset_npz(path));
   return read_face_archive(npz, path, id, texts, context, out);
 }
 
@@ -41,10 +41,7 @@ Status read_face_archive(const exporter::NpzArchive& npz, const std::string& pat
                          frames);
   }
   T2MX_ASSIGN_OR_RETURN(double fps, npz_scalar(npz, path, "fps"));
-  if (!(fps > 0.0) || fps > 1000.0) {
-    return Status::error(StatusCode::kInvalidFile, "%s: key 'fps' is %g, want (0, 1000]",
-                         path.c_str(), fps);
-  }
+  T2MX_RETURN_IF_ERROR(check_npz_fps(fps, path, "fps"));
   std::string label;
   if (npz.find("label") != nullptr) {
     T2MX_ASSIGN_OR_RETURN(label, npz_string(npz, path, "label"));

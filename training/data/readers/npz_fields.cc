@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include "runtime/export/smplx_motion_files.h"
+#include "runtime/motion/motion_limits.h"
+
 namespace t2mx::data {
 namespace {
 
@@ -10,6 +13,10 @@ Result<const exporter::NpyArray*> find_key(const exporter::NpzArchive& archive,
                                            const std::string& file, const std::string& name) {
   const exporter::NpyArray* array = archive.find(name);
   if (array == nullptr) {
+    if (const std::string* reason = archive.skip_reason(name)) {
+      return Status::error(StatusCode::kInvalidFile, "%s: key '%s' was not read: %s", file.c_str(),
+                           name.c_str(), reason->c_str());
+    }
     return Status::error(StatusCode::kInvalidFile, "%s: key '%s' is missing", file.c_str(),
                          name.c_str());
   }
@@ -43,6 +50,12 @@ Result<std::vector<float>> npz_matrix(const exporter::NpzArchive& archive, const
     }
     return Status::error(StatusCode::kInvalidFile, "%s: key '%s' must be 2-d", file.c_str(),
                          name.c_str());
+  }
+  if (array->shape[0] > motion::kMaxFrames) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: key '%s' has %lld rows, more than the %d frames a motion may have",
+                         file.c_str(), name.c_str(), static_cast<long long>(array->shape[0]),
+                         motion::kMaxFrames);
   }
   *rows = static_cast<int>(array->shape[0]);
   if (width_out != nullptr) *width_out = static_cast<int>(array->shape[1]);
@@ -81,6 +94,25 @@ Result<std::string> npz_string(const exporter::NpzArchive& archive, const std::s
   Result<std::string> text = array->string_at(0);
   if (!text.ok()) return text.status().with_context("%s: key '%s'", file.c_str(), name.c_str());
   return std::move(text).value();
+}
+
+std::vector<std::string> dataset_npz_keys() {
+  std::vector<std::string> keys = exporter::smplx_motion_keys();
+  for (const char* key : {"root_orient", "pose_body", "pose_jaw", "pose_eye", "pose_hand", "label"})
+    keys.push_back(key);
+  return keys;
+}
+
+Result<exporter::NpzArchive> read_dataset_npz(const std::string& path) {
+  exporter::NpzReadOptions options;
+  options.keys = dataset_npz_keys();
+  return exporter::read_npz_file(path.c_str(), options);
+}
+
+Status check_npz_fps(double fps, const std::string& file, const std::string& name) {
+  const std::string field = file + ": key '" + name + "'";
+  const Status status = motion::check_fps(fps, field.c_str());
+  return status.is_ok() ? status : Status::error(StatusCode::kInvalidFile, "%s", status.message());
 }
 
 }  // namespace t2mx::data

@@ -6,7 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+
+#include "platform/regular_file.h"
 
 namespace t2mx::data {
 namespace fs = std::filesystem;
@@ -40,22 +41,32 @@ bool is_file(const fs::path& p) {
 }  // namespace
 
 Result<std::vector<std::string>> read_text_lines(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    return Status::error(StatusCode::kNotFound, "%s: no such file", path.c_str());
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Status::error(StatusCode::kIoError, "%s: cannot open: %s", path.c_str(),
-                         std::strerror(errno));
+  Result<std::string> text = platform::read_regular_file(path.c_str(), kMaxTextFileBytes);
+  if (!text.ok()) {
+    if (text.status().code() == StatusCode::kNotFound) {
+      return Status::error(StatusCode::kNotFound, "%s: no such file", path.c_str());
+    }
+    return text.status();
   }
   std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
-    line = trim(line);
+  std::size_t begin = 0;
+  int number = 1;
+  const std::string& bytes = text.value();
+  while (begin < bytes.size()) {
+    std::size_t end = bytes.find('\n', begin);
+    if (end == std::string::npos) end = bytes.size();
+    const std::string raw = bytes.substr(begin, end - begin);
+    // A NUL would end the caption early wherever it is stored (the packed dataset keeps
+    // NUL-separated strings): refuse the file, naming the line, rather than store it.
+    if (raw.find('\0') != std::string::npos) {
+      return Status::error(StatusCode::kInvalidFile, "%s: line %d holds a NUL byte", path.c_str(),
+                           number);
+    }
+    const std::string line = trim(raw);
     if (!line.empty()) lines.push_back(line);
+    begin = end + 1;
+    ++number;
   }
-  if (in.bad()) return Status::error(StatusCode::kIoError, "%s: read failed", path.c_str());
   return lines;
 }
 

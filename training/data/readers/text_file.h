@@ -2,6 +2,7 @@
 // lines, and finding the text file of a motion file in the layouts the datasets ship.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -9,8 +10,13 @@
 
 namespace t2mx::data {
 
+// Caption files longer than this are refused (HumanML3D's longest is a few kB).
+constexpr std::size_t kMaxTextFileBytes = 16u << 20;
+
 // The non-empty lines of a UTF-8 text file, trimmed of surrounding whitespace and a trailing
-// '\r'. Errors: kNotFound / kIoError naming the path.
+// '\r'. Errors: kNotFound / kIoError naming the path; kInvalidFile for a line holding a NUL
+// byte (naming the line) or anything but a regular file (a FIFO is refused without blocking);
+// kOutOfRange past kMaxTextFileBytes.
 Result<std::vector<std::string>> read_text_lines(const std::string& path);
 
 // One line of a HumanML3D texts/*.txt: "caption#tagged tokens#start#end" (start/end in seconds
