@@ -39,7 +39,8 @@ endif()
 # IEEE arithmetic as written, everywhere: GCC otherwise fuses a * b + c into one rounding where
 # the CPU has FMA (always on AArch64), so the same source would give x86-64 and aarch64
 # different bits (a model file written on one, a token drawn on the other). Kernels that want
-# a fused multiply-add say so (std::fma, intrinsics).
+# a fused multiply-add say so (std::fma, intrinsics). Clang contracts by default too, even when
+# folding constants (clang-14 built a different synthetic benchmark: tests/synth/golden_hash_test.cc).
 add_compile_options(-ffp-contract=off)
 
 # force_align: 64 in the schemas needs this wherever flatbuffers headers are used.

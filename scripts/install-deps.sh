@@ -20,7 +20,10 @@ fi
 # that is the netlib reference BLAS, several times slower for training.
 # libcairo2-dev + fonts-dejavu-core: tools/plot draws every image (loss curves, previews) with
 # Cairo, its text in DejaVu Sans. clang-14: the host-clang-synth preset (GCC and Clang must
-# build the same synthetic benchmark).
+# build the same synthetic benchmark) and, with libclang-rt-14-dev, the `fuzz` preset
+# (libFuzzer, scripts/fuzz.sh).
+# nlohmann-json3-dev: the JSON parser the tests check every --json output with; libzip-dev and
+# libcli11-dev: what the parser decisions were measured against (docs/untrusted-input.md).
 HOST_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format clang-14
   libtorch-dev libxnnpack-dev libflatbuffers-dev flatbuffers-compiler
@@ -29,6 +32,8 @@ HOST_PACKAGES=(
   python3-numpy python3-torch zlib1g-dev libutf8proc-dev
   libopenblas0-pthread libcairo2-dev fonts-dejavu-core
   g++-aarch64-linux-gnu qemu-user
+  libclang-rt-14-dev
+  nlohmann-json3-dev libzip-dev libcli11-dev
 )
 # Multiarch-safe arm64 packages for the cross build (installed after the host
 # set: they move the host libc6 to the same Debian revision).

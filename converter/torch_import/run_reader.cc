@@ -1,9 +1,12 @@
 // A trained run folder -> FloatModel (see run_reader.h). One LibTorch translation unit.
 #include "converter/torch_import/run_reader.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -12,6 +15,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include "platform/regular_file.h"
 #include "runtime/core/sha256.h"
 #include "runtime/export/npy.h"
 #include "runtime/rig/rig.h"
@@ -250,9 +254,9 @@ Result<FloatModality> RunReader::expert(Modality modality, const models::ModelCo
   const models::VqConfig& v = config.vq(modality);
   if (expert_architecture(v) != expert_architecture(gpt_config.vq(modality))) {
     return Status::error(StatusCode::kInvalidFile,
-                         "%s: the %s expert's config (%s) disagrees with gpt.ckpt's (%s): the GPT "
-                         "was trained on another expert",
-                         file.c_str(), name.c_str(), expert_architecture(v).c_str(),
+                         "the %s expert's config disagrees with gpt.ckpt's, so the GPT was "
+                         "trained on another expert: %s has (%s), gpt.ckpt (%s)",
+                         name.c_str(), file.c_str(), expert_architecture(v).c_str(),
                          expert_architecture(gpt_config.vq(modality)).c_str());
   }
   if (config.fps != gpt_config.fps) {
@@ -605,15 +609,20 @@ Result<FloatModel> RunReader::read() {
 }  // namespace
 
 Result<std::string> sha256_of_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(StatusCode::kIoError, "cannot read '%s'", path.c_str());
+  // Opened without blocking and checked to be a regular file (a FIFO would hang the read).
+  T2MX_ASSIGN_OR_RETURN(platform::RegularFile file, platform::RegularFile::open(path.c_str()));
   Sha256 hash;
   std::vector<char> buffer(1 << 20);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    hash.update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t n = ::read(file.descriptor(), buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      return Status::error(StatusCode::kIoError, "cannot read '%s': %s", path.c_str(),
+                           std::strerror(errno));
+    }
+    if (n == 0) break;
+    hash.update(buffer.data(), static_cast<std::size_t>(n));
   }
-  if (in.bad()) return Status::error(StatusCode::kIoError, "cannot read '%s'", path.c_str());
   char hex[65];
   hash.finish_hex(hex);
   return std::string(hex);

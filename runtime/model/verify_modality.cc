@@ -1,5 +1,6 @@
 // Semantic check of one modality: kind and feature size, feature layout, normalisation
 // statistics, codebook, and the VQ decoder against its own configuration.
+#include "runtime/model/model_limits.h"
 #include "runtime/model/verify_context.h"
 
 namespace t2mx::model {
@@ -73,6 +74,10 @@ Status verify_decoder(VerifyContext& ctx, const fb::Model& model, const fb::Moda
   if (d.padding_mode() == fb::PaddingMode::SYMMETRIC && d.lookahead_frames() != 0) {
     auto f = ctx.path.field("lookahead_frames");
     return ctx.fail("%u with SYMMETRIC padding, expected 0", d.lookahead_frames());
+  }
+  if (d.lookahead_frames() > kMaxLookaheadFrames) {
+    auto f = ctx.path.field("lookahead_frames");
+    return ctx.fail("%u, expected <= %u", d.lookahead_frames(), kMaxLookaheadFrames);
   }
   {
     auto f = ctx.path.field("conv_in");

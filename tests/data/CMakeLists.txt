@@ -26,9 +26,8 @@ endif()
 t2mx_add_test(data_export_test WRITES_FILES
   SOURCES data_export_test.cc
           ${PROJECT_SOURCE_DIR}/training/cli/data_export_command.cc
-          ${PROJECT_SOURCE_DIR}/training/cli/arguments.cc
           ${PROJECT_SOURCE_DIR}/training/cli/canonical_skeleton.cc
-  LIBS t2mx_synth t2mx_data t2mx_export_rig t2mx_motion_preview t2mx_rig
+  LIBS t2mx_train_arguments t2mx_synth t2mx_data t2mx_export_rig t2mx_motion_preview t2mx_rig
   HOST_ONLY)
 if(TARGET data_export_test)
   target_compile_definitions(data_export_test PRIVATE

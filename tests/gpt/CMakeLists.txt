@@ -17,7 +17,8 @@ if(TARGET gpt_equivalence_test)
     T2MX_CLIP_MERGES_FOR_TEST="${PROJECT_SOURCE_DIR}/assets/clip/bpe_simple_vocab_16e6.txt.gz")
 endif()
 
-if(TARGET t2mx_read_bandwidth)
+# t2mx_read_bandwidth is made by tests/kernels (x86-64 benchmark builds), added after this folder.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   t2mx_add_benchmark(gpt_benchmark SOURCES gpt_benchmark.cc
                      LIBS t2mx_gpt t2mx_model_writer t2mx_read_bandwidth)
 endif()

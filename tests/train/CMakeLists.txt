@@ -22,8 +22,7 @@ t2mx_add_test(train_stages_test HOST_ONLY WRITES_FILES
           ${PROJECT_SOURCE_DIR}/training/cli/train_text_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_gpt_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_all_command.cc
-          ${PROJECT_SOURCE_DIR}/training/cli/arguments.cc
-  LIBS t2mx_train_stages t2mx_synth
+  LIBS t2mx_train_stages t2mx_synth t2mx_train_arguments
   TORCH)
 if(TARGET train_stages_test)
   target_precompile_headers(train_stages_test PRIVATE <torch/torch.h>)
