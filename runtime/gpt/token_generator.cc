@@ -5,18 +5,45 @@ namespace t2mx::gpt {
 
 Status TokenGenerator::begin(std::string_view text, const SamplingOptions& options,
                              std::uint64_t seed, TextEncoding* info) {
+  return begin_after(text, options, seed, nullptr, 0, info);
+}
+
+Status TokenGenerator::begin_after(std::string_view text, const SamplingOptions& options,
+                                   std::uint64_t seed, const int* history, int count,
+                                   TextEncoding* info) {
   ended_ = true;
   T2MX_RETURN_IF_ERROR(validate_sampling_options(options));
-  T2MX_RETURN_IF_ERROR(session_->begin(text, info));
   const GptModel& model = session_->model();
-  SamplingOptions capped = options;
-  if (capped.max_tokens == 0 || capped.max_tokens > model.max_tokens()) {
-    capped.max_tokens = model.max_tokens();
+  if (count < 0 || (count > 0 && history == nullptr)) {
+    return Status::error(StatusCode::kInvalidArgument, "history: %d tokens at %p", count,
+                         static_cast<const void*>(history));
   }
+  if (count >= model.max_tokens()) {
+    return Status::error(StatusCode::kOutOfRange,
+                         "history: %d tokens leave no room in the model's longest motion (%d)",
+                         count, model.max_tokens());
+  }
+  for (int i = 0; i < count; ++i) {
+    if (history[i] < 0 || history[i] >= model.codebook_size()) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "history[%d] = %d, expected a code in [0, %d)", i, history[i],
+                           model.codebook_size());
+    }
+  }
+  T2MX_RETURN_IF_ERROR(session_->begin(text, info));
+  const int room = model.max_tokens() - count;
+  SamplingOptions capped = options;
+  if (capped.max_tokens == 0 || capped.max_tokens > room) capped.max_tokens = room;
   if (capped.min_tokens > capped.max_tokens) capped.min_tokens = capped.max_tokens;
+  // Positions 0 .. count - 1: the condition, then every history token but the last as input
+  // (their logits are not needed); the last one is the next step's input.
+  StepLogits unused;
+  for (int i = 0; i < count; ++i) {
+    T2MX_RETURN_IF_ERROR(session_->step(i == 0 ? -1 : history[i - 1], &unused));
+  }
   sampler_.emplace(capped, seed, model.logits_count(), session_->sampler_scratch());
   tokens_ = 0;
-  last_body_ = -1;
+  last_body_ = count > 0 ? history[count - 1] : -1;
   ended_ = false;
   return Status::success();
 }

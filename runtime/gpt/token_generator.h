@@ -27,6 +27,14 @@ class TokenGenerator {
   Status begin(std::string_view text, const SamplingOptions& options, std::uint64_t seed,
                TextEncoding* info = nullptr);
 
+  // As begin(), then the body tokens `history` (count of them, codes in [0, K)) are run as the
+  // first positions after the condition, so the new sentence continues them (the session's
+  // continue). The new motion may take the model's longest motion minus `count` tokens;
+  // tokens() and the sampler's min/max count only new tokens. Errors: kInvalidArgument for a
+  // bad history token, kOutOfRange when count leaves no room.
+  Status begin_after(std::string_view text, const SamplingOptions& options, std::uint64_t seed,
+                     const int* history, int count, TextEncoding* info = nullptr);
+
   // The next step's tokens, and the logits they were drawn from (may be null). After the body
   // ended (tokens->body_ended), further calls fail with kFailedPrecondition.
   Status next(StepTokens* tokens, StepLogits* logits = nullptr);
