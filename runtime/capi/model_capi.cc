@@ -1,57 +1,33 @@
 // The model part of the C API (runtime/include/t2mx/t2mx.h): open/close and info getters
-// over t2mx::model::Model. No exception can escape (the runtime is built without them);
-// the handle is allocated with nothrow new.
-#include <cstdio>
-#include <cstring>
+// over t2mx::model::Model, and the MotionModel every session of the model shares. No exception
+// can escape (the runtime is built without them); the handle is allocated with nothrow new.
 #include <new>
 
-#include "runtime/core/status.h"
-#include "runtime/include/t2mx/t2mx.h"
-#include "runtime/model/model.h"
+#include "runtime/capi/capi_handles.h"
 #include "runtime/model/model_version.h"
 #include "runtime/model/tensor_view.h"
 
-struct t2mx_model {
-  t2mx::model::Model model;
-};
-
 namespace {
 
-// The status codes are the same numbers on both sides (checked here at compile time).
-static_assert(static_cast<int>(t2mx::StatusCode::kInvalidArgument) == T2MX_INVALID_ARGUMENT);
-static_assert(static_cast<int>(t2mx::StatusCode::kFailedPrecondition) == T2MX_FAILED_PRECONDITION);
-static_assert(static_cast<int>(t2mx::StatusCode::kOutOfRange) == T2MX_OUT_OF_RANGE);
-static_assert(static_cast<int>(t2mx::StatusCode::kNotFound) == T2MX_NOT_FOUND);
-static_assert(static_cast<int>(t2mx::StatusCode::kIoError) == T2MX_IO_ERROR);
-static_assert(static_cast<int>(t2mx::StatusCode::kOutOfMemory) == T2MX_OUT_OF_MEMORY);
-static_assert(static_cast<int>(t2mx::StatusCode::kArenaExhausted) == T2MX_ARENA_EXHAUSTED);
-static_assert(static_cast<int>(t2mx::StatusCode::kInvalidFile) == T2MX_INVALID_FILE);
-static_assert(static_cast<int>(t2mx::StatusCode::kUnsupportedVersion) == T2MX_UNSUPPORTED_VERSION);
-static_assert(static_cast<int>(t2mx::StatusCode::kInternal) == T2MX_INTERNAL);
-static_assert(T2MX_ERROR_MESSAGE_CAPACITY >= t2mx::Status::kMessageCapacity);
-
-t2mx_status_code report(const t2mx::Status& status, t2mx_error* error) {
-  const auto code = static_cast<t2mx_status_code>(status.code());
-  if (error != nullptr) {
-    error->code = code;
-    std::snprintf(error->message, sizeof error->message, "%s", status.message());
-  }
-  return code;
-}
+using t2mx::capi::report;
+using t2mx::capi::report_error;
 
 t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded, t2mx_model** model,
                              t2mx_error* error) {
   if (!loaded.ok()) return report(loaded.status(), error);
-  auto* handle = new (std::nothrow) t2mx_model{std::move(loaded).value()};
-  if (handle == nullptr)
-    return report(t2mx::Status::error(t2mx::StatusCode::kOutOfMemory, "model: handle allocation"),
-                  error);
-  *model = handle;
-  if (error != nullptr) {
-    error->code = T2MX_OK;
-    error->message[0] = '\0';
+  auto* handle = new (std::nothrow) t2mx_model(std::move(loaded).value());
+  if (handle == nullptr) {
+    return report_error(error, t2mx::StatusCode::kOutOfMemory, "model: handle allocation");
   }
-  return T2MX_OK;
+  // Prepared once here, against the model's final address (the GPT keeps a pointer to it).
+  auto motion = t2mx::session::MotionModel::prepare(handle->model);
+  if (motion.ok()) {
+    handle->motion = std::move(motion).value();
+  } else {
+    handle->motion_status = motion.status();
+  }
+  *model = handle;
+  return t2mx::capi::report_ok(error);
 }
 
 const t2mx::fb::Modality* modality_at(const t2mx_model* model, uint32_t index) {
@@ -84,25 +60,28 @@ const char* t2mx_status_code_name(t2mx_status_code code) {
 
 t2mx_status_code t2mx_model_open(const char* path, t2mx_model** model, t2mx_error* error) {
   if (model == nullptr)
-    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "model: null"), error);
+    return report_error(error, t2mx::StatusCode::kInvalidArgument, "model: null");
   *model = nullptr;
-  if (path == nullptr)
-    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "path: null"), error);
+  if (path == nullptr) return report_error(error, t2mx::StatusCode::kInvalidArgument, "path: null");
   return finish_open(t2mx::model::Model::load(path), model, error);
 }
 
 t2mx_status_code t2mx_model_open_bytes(const void* data, size_t size, t2mx_model** model,
                                        t2mx_error* error) {
   if (model == nullptr)
-    return report(t2mx::Status::error(t2mx::StatusCode::kInvalidArgument, "model: null"), error);
+    return report_error(error, t2mx::StatusCode::kInvalidArgument, "model: null");
   *model = nullptr;
   return finish_open(
       t2mx::model::Model::load_from_bytes(static_cast<const std::uint8_t*>(data), size), model,
       error);
 }
 
-void t2mx_model_close(t2mx_model* model) {
+t2mx_status_code t2mx_model_close(t2mx_model* model, t2mx_error* error) {
+  if (model != nullptr && model->sessions.load() > 0) {
+    return t2mx::capi::refuse_while_in_use(model->sessions, "model", error);
+  }
   delete model;
+  return t2mx::capi::report_ok(error);
 }
 
 uint32_t t2mx_model_fps(const t2mx_model* model) {

@@ -9,6 +9,7 @@ add_library(t2mx_motion STATIC
   motion_assembler.cc
   root_integrator.cc
   humanml3d.cc
+  humanml3d_stream.cc
   mirror.cc
   resample.cc
   motion_limits.cc)

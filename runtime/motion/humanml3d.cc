@@ -2,10 +2,12 @@
 // Read from HumanML3D's motion_representation / paramUtil / skeleton code (not copied).
 #include "runtime/motion/humanml3d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "runtime/motion/body_feature.h"
+#include "runtime/motion/humanml3d_stream.h"
 #include "runtime/motion/root_integrator.h"
 #include "runtime/motion/rotation.h"
 
@@ -230,21 +232,12 @@ Status humanml3d_recover_from_ric(const float* features, int num_frames, float* 
   }
   RootIntegrator root;
   for (int t = 0; t < num_frames; ++t) {
-    const float* in = features + static_cast<size_t>(t) * kHumanMl3dDim;
-    float* out = positions + static_cast<size_t>(t) * kHumanMl3dJoints * 3;
-    if (headings != nullptr) headings[t] = root.heading();
-    float to_world[9];
-    yaw_to_matrix(root.heading(), to_world);
-    out[0] = root.x();
-    out[1] = in[3];
-    out[2] = root.z();
-    for (int j = 1; j < kHumanMl3dJoints; ++j) {
-      float* q = out + 3 * j;
-      rotate(to_world, in + kHumanMl3dPositionsSegment.offset + 3 * (j - 1), q);
-      q[0] += root.x();
-      q[2] += root.z();
-    }
-    root.advance(in);
+    float heading = 0.0f;
+    humanml3d_recover_frame(
+        features + static_cast<size_t>(t) * kHumanMl3dDim, &root,
+        reinterpret_cast<float(*)[3]>(positions + static_cast<size_t>(t) * kHumanMl3dJoints * 3),
+        &heading);
+    if (headings != nullptr) headings[t] = heading;
   }
   return Status::success();
 }
@@ -262,66 +255,22 @@ Status humanml3d_to_body_features(const float* features, int num_frames, float* 
   if (body == nullptr) {
     return Status::error(StatusCode::kInvalidArgument, "humanml3d_to_body_features: body is null");
   }
-  const int n = num_frames;
-  std::vector<float> positions(static_cast<size_t>(n) * kHumanMl3dJoints * 3);
-  std::vector<float> headings(static_cast<size_t>(n));
-  T2MX_RETURN_IF_ERROR(humanml3d_recover_from_ric(features, n, positions.data(), headings.data()));
-  std::vector<Quat> rotations(static_cast<size_t>(n) * kHumanMl3dJoints);
-  for (int t = 0; t < n; ++t) {
-    for (int j = 1; j < kHumanMl3dJoints; ++j) {
-      float r[9];
-      rotation_6d_to_matrix(features + static_cast<size_t>(t) * kHumanMl3dDim +
-                                kHumanMl3dRotationsSegment.offset + 6 * (j - 1),
-                            r);
-      rotations[static_cast<size_t>(t) * kHumanMl3dJoints + j] = matrix_to_quat(r);
+  // The streamed conversion over the whole sequence (the two are one code path).
+  struct Writer {
+    float* next;
+    static void row(void* context, const float* row) {
+      auto* w = static_cast<Writer*>(context);
+      std::copy(row, row + kBodyFeatureDim, w->next);
+      w->next += kBodyFeatureDim;
     }
+  } writer{body};
+  Humanml3dBodyStream stream;
+  for (int t = 0; t < num_frames; ++t) {
+    T2MX_RETURN_IF_ERROR(
+        stream.push(features + static_cast<size_t>(t) * kHumanMl3dDim, &Writer::row, &writer)
+            .with_context("humanml3d_to_body_features"));
   }
-
-  // One resampled frame at 30 fps: source time u = m * 20 / 30 frames.
-  struct Resampled {
-    float positions[kHumanMl3dJoints][3];
-    float local[kHumanMl3dJoints][9];
-    float heading;
-  };
-  auto resample = [&](int m, Resampled* out) {
-    const double u = m * (kHumanMl3dFps / kFeatureFps);
-    int a = static_cast<int>(std::floor(u));
-    if (a > n - 2) a = n - 2;
-    const float w = static_cast<float>(u - a);
-    const int b = a + 1;
-    for (int j = 0; j < kHumanMl3dJoints; ++j) {
-      for (int i = 0; i < 3; ++i) {
-        const float pa = positions[(static_cast<size_t>(a) * kHumanMl3dJoints + j) * 3 + i];
-        const float pb = positions[(static_cast<size_t>(b) * kHumanMl3dJoints + j) * 3 + i];
-        out->positions[j][i] = pa + w * (pb - pa);
-      }
-      if (j == 0) {
-        set_identity(out->local[0]);
-      } else {
-        quat_to_matrix(quat_slerp(rotations[static_cast<size_t>(a) * kHumanMl3dJoints + j],
-                                  rotations[static_cast<size_t>(b) * kHumanMl3dJoints + j], w),
-                       out->local[j]);
-      }
-    }
-    out->heading = headings[a] + w * (headings[b] - headings[a]);
-  };
-
-  const int rows = humanml3d_body_frames_at_30fps(n);
-  Resampled frames[2];
-  resample(0, &frames[0]);
-  for (int m = 0; m < rows; ++m) {
-    Resampled& now = frames[m % 2];
-    Resampled& next = frames[(m + 1) % 2];
-    resample(m + 1, &next);
-    BodyFrameJoints a, b;
-    a.positions = now.positions;
-    a.heading = now.heading;
-    a.local_rotations = now.local;
-    b.positions = next.positions;
-    b.heading = next.heading;
-    b.local_rotations = next.local;
-    encode_body_frame(a, b, body + static_cast<size_t>(m) * kBodyFeatureDim);
-  }
+  stream.finish(&Writer::row, &writer);
   return Status::success();
 }
 

@@ -23,12 +23,16 @@ constexpr int kPartFeatureDims[kParts] = {motion::kBodyFeatureDim, motion::kHand
 
 // Frames a part may hold before every part has released them: the spread of the decoders'
 // look-aheads plus what one push or the final flush adds.
+// A HumanML3D body turns 20 fps decoder rows into 30 fps rows: 3 / 2 as many, and the
+// stream's own tail at the end.
 int ring_frames_of(const MotionModel& m) {
-  return m.max_lookahead_frames() + 2 * m.frames_per_token();
+  const int decoder_rows = m.max_lookahead_frames() + 2 * m.frames_per_token();
+  if (!m.humanml3d_body()) return decoder_rows;
+  return decoder_rows * 3 / 2 + 1 + motion::Humanml3dBodyStream::kMaxRowsPerFinish;
 }
 
 int release_bound_of(const MotionModel& m) {
-  return m.max_lookahead_frames() + 2 * m.frames_per_token();
+  return ring_frames_of(m);
 }
 
 // A second of frames beyond two steps' worth: room for an app that takes frames per video frame.
@@ -56,12 +60,19 @@ Layout layout_of(const MotionModel& m) {
     const vq::DecoderModel* d = m.decoder(static_cast<Part>(p));
     if (d == nullptr) continue;
     l.state[p] = align64(vq::StreamingDecoder::state_bytes(*d));
-    l.ring[p] =
-        align64(static_cast<std::size_t>(ring_frames_of(m)) * d->feature_dim() * sizeof(float));
+    const int row_dim = p == 0 && m.humanml3d_body() ? motion::kBodyFeatureDim : d->feature_dim();
+    l.ring[p] = align64(static_cast<std::size_t>(ring_frames_of(m)) * row_dim * sizeof(float));
   }
   l.queue = align64(static_cast<std::size_t>(queue_frames_of(m)) * sizeof(motion::SmplxFrame));
   l.history = align64(kMaxHistoryTokens * sizeof(int));
   return l;
+}
+
+Status check_skeleton(const MotionModel& model, const motion::Skeleton* skeleton) {
+  if (model.has_skeleton() || skeleton != nullptr) return Status::success();
+  return Status::error(StatusCode::kFailedPrecondition,
+                       "the model records no canonical skeleton (canonical_rest_joints) and "
+                       "none was given (e.g. a rig's rest skeleton)");
 }
 
 }  // namespace
@@ -71,26 +82,34 @@ Result<std::unique_ptr<MotionModel>> MotionModel::prepare(const model::Model& mo
   std::unique_ptr<MotionModel> m(new MotionModel());
   T2MX_ASSIGN_OR_RETURN(m->gpt_, gpt::GptModel::prepare(model));
   const fb::Model& file = model.file();
-  m->fps_ = static_cast<int>(file.fps());
+  m->decoder_fps_ = static_cast<int>(file.fps());
   m->frames_per_token_ = static_cast<int>(file.downsampling());
   for (int p = 0; p < kParts; ++p) {
     const fb::Modality* modality = model.modality(kPartKinds[p]);
     if (modality == nullptr) continue;
     const char* name = fb::EnumNameModalityKind(kPartKinds[p]);
-    if (modality->feature_layout() != fb::FeatureLayout::T2MX) {
+    const bool humanml3d = p == 0 && modality->feature_layout() == fb::FeatureLayout::HUMANML3D_263;
+    if (modality->feature_layout() != fb::FeatureLayout::T2MX && !humanml3d) {
       return Status::error(StatusCode::kFailedPrecondition,
-                           "modality %s: feature layout %s is not assembled by the session yet "
-                           "(only T2MX)",
+                           "modality %s: feature layout %s is not assembled by the session "
+                           "(T2MX, or HUMANML3D_263 for the body)",
                            name, fb::EnumNameFeatureLayout(modality->feature_layout()));
     }
+    if (humanml3d && file.fps() != static_cast<std::uint32_t>(motion::kHumanMl3dFps)) {
+      return Status::error(StatusCode::kFailedPrecondition,
+                           "modality body: HumanML3D features at %u fps, expected %g", file.fps(),
+                           static_cast<double>(motion::kHumanMl3dFps));
+    }
+    m->humanml3d_body_ = m->humanml3d_body_ || humanml3d;
     Result<vq::DecoderModel> decoder = vq::DecoderModel::prepare(*modality);
     if (!decoder.ok()) return decoder.status().with_context(name);
-    if (decoder->feature_dim() != kPartFeatureDims[p] ||
+    const int expected_dim = humanml3d ? motion::kHumanMl3dDim : kPartFeatureDims[p];
+    if (decoder->feature_dim() != expected_dim ||
         decoder->frames_per_token() != m->frames_per_token_) {
       return Status::error(StatusCode::kFailedPrecondition,
                            "modality %s: %d features at %d frames per token, expected %d at %d",
-                           name, decoder->feature_dim(), decoder->frames_per_token(),
-                           kPartFeatureDims[p], m->frames_per_token_);
+                           name, decoder->feature_dim(), decoder->frames_per_token(), expected_dim,
+                           m->frames_per_token_);
     }
     if (m->gpt_->branch_index(kPartKinds[p]) < 0) {
       return Status::error(StatusCode::kFailedPrecondition,
@@ -104,14 +123,19 @@ Result<std::unique_ptr<MotionModel>> MotionModel::prepare(const model::Model& mo
   if (!m->decoders_[0]) {
     return Status::error(StatusCode::kFailedPrecondition, "the model has no body modality");
   }
+  if (m->humanml3d_body_ && (m->decoders_[1] || m->decoders_[2])) {
+    // Their 30 fps frames would not line up with the 20 fps body's before it is mapped.
+    return Status::error(StatusCode::kFailedPrecondition,
+                         "a HumanML3D body goes alone (T2M-GPT): this model also has %s",
+                         m->decoders_[1] ? "hand" : "face");
+  }
+  m->fps_ = m->humanml3d_body_ ? static_cast<int>(motion::kFeatureFps) : m->decoder_fps_;
   if (const auto* joints = file.canonical_rest_joints()) {
     std::memcpy(&m->skeleton_.rest_joints[0][0], joints->data(), sizeof(m->skeleton_.rest_joints));
+    m->has_skeleton_ = true;
   } else if (skeleton != nullptr) {
     m->skeleton_ = *skeleton;
-  } else {
-    return Status::error(StatusCode::kFailedPrecondition,
-                         "the model records no canonical skeleton (canonical_rest_joints) and "
-                         "none was given (e.g. a rig's rest skeleton)");
+    m->has_skeleton_ = true;
   }
   return m;
 }
@@ -135,24 +159,29 @@ std::size_t MotionSession::required_bytes(const MotionModel& model) {
 }
 
 Result<MotionSession> MotionSession::create(const MotionModel& model, void* buffer,
-                                            std::size_t bytes, platform::ThreadPool* pool) {
+                                            std::size_t bytes, platform::ThreadPool* pool,
+                                            const motion::Skeleton* skeleton) {
   const std::size_t need = required_bytes(model);
   if (bytes < need) {
     return Status::error(StatusCode::kInvalidArgument,
                          "buffer: %zu bytes, a session of this model needs %zu", bytes, need);
   }
   T2MX_ASSIGN_OR_RETURN(arena::Arena arena, arena::Arena::wrap(buffer, bytes, kAlignment));
-  return bind(model, std::move(arena), pool);
+  return bind(model, std::move(arena), pool, skeleton);
 }
 
-Result<MotionSession> MotionSession::create(const MotionModel& model, platform::ThreadPool* pool) {
+Result<MotionSession> MotionSession::create(const MotionModel& model, platform::ThreadPool* pool,
+                                            const motion::Skeleton* skeleton) {
+  T2MX_RETURN_IF_ERROR(check_skeleton(model, skeleton));
   T2MX_ASSIGN_OR_RETURN(arena::Arena arena,
                         arena::Arena::allocate(required_bytes(model), kAlignment));
-  return bind(model, std::move(arena), pool);
+  return bind(model, std::move(arena), pool, skeleton);
 }
 
 Result<MotionSession> MotionSession::bind(const MotionModel& model, arena::Arena arena,
-                                          platform::ThreadPool* pool) {
+                                          platform::ThreadPool* pool,
+                                          const motion::Skeleton* skeleton) {
+  T2MX_RETURN_IF_ERROR(check_skeleton(model, skeleton));
   if (gpt::GptSession::required_alignment(model.gpt()) > kAlignment) {
     return Status::error(StatusCode::kInternal, "the GPT session needs %zu-byte alignment",
                          gpt::GptSession::required_alignment(model.gpt()));
@@ -176,6 +205,11 @@ Result<MotionSession> MotionSession::bind(const MotionModel& model, arena::Arena
     at += l.state[p];
     part.ring = reinterpret_cast<float*>(at);
     part.feature_dim = part.decoder->feature_dim();
+    part.row_dim = part.feature_dim;
+    if (p == 0 && model.humanml3d_body()) {
+      part.humanml3d.emplace();
+      part.row_dim = motion::kBodyFeatureDim;
+    }
     at += l.ring[p];
   }
   s.queue_ = reinterpret_cast<motion::SmplxFrame*>(at);
@@ -183,7 +217,7 @@ Result<MotionSession> MotionSession::bind(const MotionModel& model, arena::Arena
   at += l.queue;
   s.history_ = reinterpret_cast<int*>(at);
   s.history_capacity_ = kMaxHistoryTokens;
-  s.assembler_.emplace(model.skeleton());
+  s.assembler_.emplace(model.has_skeleton() ? model.skeleton() : *skeleton);
   s.reset();
   return s;
 }
@@ -229,7 +263,8 @@ void MotionSession::reset() {
   if (gpt_ && !generator_) generator_.emplace(&*gpt_);
   for (PartState& part : parts_) {
     if (part.stream) part.stream->reset();
-    part.released = 0;
+    if (part.humanml3d) part.humanml3d->reset();
+    part.released = part.skip = 0;
   }
   if (assembler_) assembler_->reset();
   assembled_ = 0;
@@ -268,7 +303,7 @@ Status MotionSession::start(std::string_view text, const SessionOptions& options
   T2MX_RETURN_IF_ERROR(validate_session_options(options));
   gpt::SamplingOptions sampling = options.sampling;
   if (options.target_seconds > 0.0f) {
-    const double frames = static_cast<double>(options.target_seconds) * model_->fps();
+    const double frames = static_cast<double>(options.target_seconds) * model_->decoder_fps();
     const double tokens = std::ceil(frames / model_->frames_per_token());
     const int target = tokens > model_->max_tokens() ? model_->max_tokens()
                                                      : static_cast<int>(tokens < 1 ? 1 : tokens);
@@ -304,9 +339,10 @@ Status MotionSession::start(std::string_view text, const SessionOptions& options
       if (!part.stream) continue;
       part.stream->reset();
       part.released = assembled_;
+      part.skip = 0;
     }
     PartState& body = parts_[0];
-    body.released = assembled_ - static_cast<long long>(count) * model_->frames_per_token();
+    body.skip = static_cast<long long>(count) * model_->frames_per_token();
     sink_part_ = &body;
     for (int i = 0; i < count; ++i) {
       T2MX_RETURN_IF_ERROR(body.stream->push(history[i], &MotionSession::on_frames, this));
@@ -322,20 +358,42 @@ void MotionSession::on_frames(void* context, const float* frames, int count) {
   const float* mean = part.decoder->mean();
   const float* stddev = part.decoder->stddev();
   const int dim = part.feature_dim;
+  static_assert(motion::kHumanMl3dDim >= motion::kBodyFeatureDim &&
+                motion::kHumanMl3dDim >= motion::kHandFeatureDim &&
+                motion::kHumanMl3dDim >= motion::kFaceFeatureDim);
+  float raw[motion::kHumanMl3dDim];  // the widest decoder row
   for (int f = 0; f < count; ++f, frames += dim) {
-    const long long index = part.released++;
-    if (index < self->assembled_) continue;  // re-decoded history: released before
-    if (index - self->assembled_ >= self->ring_frames_) {
-      if (self->sink_status_.is_ok()) {
-        self->sink_status_ = Status::error(
-            StatusCode::kInternal, "decoder ring overflow: frame %lld, %lld assembled, ring %d",
-            index, self->assembled_, self->ring_frames_);
-      }
+    if (part.skip > 0) {  // re-decoded history: released before
+      --part.skip;
       continue;
     }
-    float* row = part.ring + (index % self->ring_frames_) * dim;
-    for (int c = 0; c < dim; ++c) row[c] = frames[c] * stddev[c] + mean[c];
+    for (int c = 0; c < dim; ++c) raw[c] = frames[c] * stddev[c] + mean[c];
+    if (!part.humanml3d) {
+      self->store_row(&part, raw);
+      continue;
+    }
+    const Status pushed = part.humanml3d->push(raw, &MotionSession::on_body_row, self);
+    if (!pushed.is_ok() && self->sink_status_.is_ok()) self->sink_status_ = pushed;
   }
+}
+
+void MotionSession::on_body_row(void* context, const float* row) {
+  auto* self = static_cast<MotionSession*>(context);
+  self->store_row(&self->parts_[0], row);
+}
+
+void MotionSession::store_row(PartState* part, const float* row) {
+  const long long index = part->released++;
+  if (index - assembled_ >= ring_frames_) {
+    if (sink_status_.is_ok()) {
+      sink_status_ = Status::error(StatusCode::kInternal,
+                                   "decoder ring overflow: frame %lld, %lld assembled, ring %d",
+                                   index, assembled_, ring_frames_);
+    }
+    return;
+  }
+  std::memcpy(part->ring + (index % ring_frames_) * part->row_dim, row,
+              static_cast<std::size_t>(part->row_dim) * sizeof(float));
 }
 
 Status MotionSession::assemble_ready() {
@@ -349,7 +407,7 @@ Status MotionSession::assemble_ready() {
     }
     const auto row = [&](const PartState& part) -> const float* {
       if (!part.stream) return nullptr;
-      return part.ring + (assembled_ % ring_frames_) * part.feature_dim;
+      return part.ring + (assembled_ % ring_frames_) * part.row_dim;
     };
     motion::SmplxFrame* out = &queue_[(queue_head_ + queued_) % queue_capacity_];
     T2MX_RETURN_IF_ERROR(
@@ -383,6 +441,7 @@ Status MotionSession::step(StepResult* result) {
         sink_part_ = &part;
         status = part.stream->finish(&MotionSession::on_frames, this);
         if (!status.is_ok()) break;
+        if (part.humanml3d) part.humanml3d->finish(&MotionSession::on_body_row, this);
       }
       running_ = false;
       result->motion_ended = true;

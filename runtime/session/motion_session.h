@@ -32,6 +32,7 @@
 #include "runtime/gpt/gpt_session.h"
 #include "runtime/gpt/token_generator.h"
 #include "runtime/model/model.h"
+#include "runtime/motion/humanml3d_stream.h"
 #include "runtime/motion/motion_assembler.h"
 #include "runtime/motion/skeleton.h"
 #include "runtime/motion/smplx_sequence.h"
@@ -47,9 +48,10 @@ class MotionModel {
  public:
   // Prepares the GPT and every modality's decoder of a verified model. The canonical skeleton
   // is the model's (canonical_rest_joints) or, when the file records none, `skeleton`
-  // (e.g. rig::Rig::rest_skeleton()); neither: kFailedPrecondition. Only T2M-X feature
-  // layouts are assembled (a HUMANML3D_263 body: kFailedPrecondition, not yet supported).
-  // The model must outlive this object.
+  // (e.g. rig::Rig::rest_skeleton()); with neither, each session must be given one at
+  // create(). Hand and face must be T2M-X layouts; the body is T2M-X or, for T2M-GPT files,
+  // HumanML3D 263 at 20 fps, which the session maps to our body feature at 30 fps as it streams
+  // (motion/humanml3d_stream.h; hands and face stay at rest). The model must outlive this object.
   static Result<std::unique_ptr<MotionModel>> prepare(const model::Model& model,
                                                       const motion::Skeleton* skeleton = nullptr);
 
@@ -58,9 +60,15 @@ class MotionModel {
   const vq::DecoderModel* decoder(Part part) const {
     return decoders_[static_cast<int>(part)] ? &*decoders_[static_cast<int>(part)] : nullptr;
   }
+  // The canonical skeleton, when the file or prepare() gave one (else sessions bring theirs).
+  bool has_skeleton() const { return has_skeleton_; }
   const motion::Skeleton& skeleton() const { return skeleton_; }
-  int fps() const { return fps_; }
+  int fps() const { return fps_; }  // of the frames a session makes (30)
+  // The decoders' frame rate (the file's: 30, or 20 for a HumanML3D body) and their frames per
+  // token: a token is frames_per_token() / decoder_fps() seconds.
+  int decoder_fps() const { return decoder_fps_; }
   int frames_per_token() const { return frames_per_token_; }
+  bool humanml3d_body() const { return humanml3d_body_; }
   int max_tokens() const { return gpt_->max_tokens(); }
   // The largest look-ahead (frames) of the model's decoders.
   int max_lookahead_frames() const { return max_lookahead_; }
@@ -70,7 +78,9 @@ class MotionModel {
   std::unique_ptr<gpt::GptModel> gpt_;
   std::optional<vq::DecoderModel> decoders_[kParts];
   motion::Skeleton skeleton_{};
-  int fps_ = 30, frames_per_token_ = 4, max_lookahead_ = 0;
+  bool has_skeleton_ = false;
+  int fps_ = 30, decoder_fps_ = 30, frames_per_token_ = 4, max_lookahead_ = 0;
+  bool humanml3d_body_ = false;
 };
 
 struct SessionOptions {
@@ -104,10 +114,13 @@ class MotionSession {
   static constexpr std::size_t kAlignment = 64;
 
   // In the caller's buffer (at least required_bytes, aligned to kAlignment), or with exactly
-  // one allocation. `pool` may be null.
+  // one allocation. `pool` may be null. `skeleton` (copied) is the canonical skeleton when the
+  // model has none (MotionModel::has_skeleton()); neither: kFailedPrecondition.
   static Result<MotionSession> create(const MotionModel& model, void* buffer, std::size_t bytes,
-                                      platform::ThreadPool* pool);
-  static Result<MotionSession> create(const MotionModel& model, platform::ThreadPool* pool);
+                                      platform::ThreadPool* pool,
+                                      const motion::Skeleton* skeleton = nullptr);
+  static Result<MotionSession> create(const MotionModel& model, platform::ThreadPool* pool,
+                                      const motion::Skeleton* skeleton = nullptr);
 
   MotionSession(MotionSession&&) noexcept;
   MotionSession& operator=(MotionSession&&) noexcept;
@@ -158,16 +171,22 @@ class MotionSession {
   struct PartState {
     const vq::DecoderModel* decoder = nullptr;
     std::optional<vq::StreamingDecoder> stream;
-    float* ring = nullptr;  // ring_frames x feature_dim raw features
-    int feature_dim = 0;
-    long long released = 0;  // frames released by the decoder since begin()
+    // A HumanML3D body: the decoder's 263-dim rows become 260-dim rows at 30 fps here.
+    std::optional<motion::Humanml3dBodyStream> humanml3d;
+    float* ring = nullptr;   // ring_frames x row_dim raw features, the assembler's input
+    int feature_dim = 0;     // of the decoder's rows
+    int row_dim = 0;         // of the ring's rows
+    long long released = 0;  // rows in the ring since begin() (the assembler's frame index)
+    long long skip = 0;      // decoder rows still to drop (a re-decoded history)
   };
   MotionSession() = default;
   static Result<MotionSession> bind(const MotionModel& model, arena::Arena arena,
-                                    platform::ThreadPool* pool);
+                                    platform::ThreadPool* pool, const motion::Skeleton* skeleton);
   Status start(std::string_view text, const SessionOptions& options, gpt::TextEncoding* info,
                bool continuing);
   static void on_frames(void* context, const float* frames, int count);
+  static void on_body_row(void* context, const float* row);
+  void store_row(PartState* part, const float* row);
   Status assemble_ready();
   Status end_motion(int* released);
 

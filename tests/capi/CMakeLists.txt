@@ -7,3 +7,16 @@ target_link_libraries(capi_model_test PRIVATE t2mx_runtime t2mx_model_writer t2m
 t2mx_warnings(capi_model_test)
 add_test(NAME capi_model_test COMMAND capi_model_test)
 set_tests_properties(capi_model_test PROPERTIES LABELS writes_files)
+if(TARGET capi_model_test)
+  target_compile_definitions(capi_model_test PRIVATE
+    T2MX_STANDIN_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+endif()
+
+# The session C API from C++ (GoogleTest): frames, callback, buffers, heap, threads, misuse.
+t2mx_add_test(session_capi_test ISA_VARIANTS
+  SOURCES session_capi_test.cc
+  LIBS t2mx_runtime t2mx_model_writer t2mx_test_support)
+if(TARGET session_capi_test)
+  target_compile_definitions(session_capi_test PRIVATE
+    T2MX_STANDIN_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+endif()

@@ -1,6 +1,8 @@
-/* The C API, compiled as C: open a model from a file and from bytes, read its info, and get
- * clear error codes for bad input. The fixture is written first by the test's C++ helper
- * (capi_fixture.cc) with the project's own writer. */
+/* The C API, compiled as C: open a model from a file and from bytes, read its info, get
+ * clear error codes for bad input, and generate a motion through a session on a rig (the
+ * header and the whole path work from C). The fixture is written first by the test's C++
+ * helper (capi_fixture.cc) with the project's own writer. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,7 +38,7 @@ static void opens_a_file_and_reads_its_info(const char* path) {
   CHECK(strcmp(t2mx_model_branch_name(model, 1), "hand") == 0);
   CHECK(strcmp(t2mx_model_branch_modality(model, 2), "face") == 0);
   CHECK(t2mx_model_branch_name(model, 3) == NULL);
-  t2mx_model_close(model);
+  CHECK(t2mx_model_close(model, &error) == T2MX_OK);
 }
 
 static void opens_aligned_bytes_and_rejects_misaligned_ones(const char* path) {
@@ -54,7 +56,7 @@ static void opens_aligned_bytes_and_rejects_misaligned_ones(const char* path) {
   t2mx_error error;
   CHECK(t2mx_model_open_bytes(buffer, size, &model, &error) == T2MX_OK);
   CHECK(t2mx_model_num_branches(model) == 3);
-  t2mx_model_close(model);
+  CHECK(t2mx_model_close(model, NULL) == T2MX_OK);
 
   memmove(buffer + 1, buffer, size);
   CHECK(t2mx_model_open_bytes(buffer + 1, size, &model, &error) == T2MX_INVALID_ARGUMENT);
@@ -80,7 +82,53 @@ static void reports_bad_files_and_arguments(const char* bad_path) {
   CHECK(t2mx_model_open(bad_path, &model, NULL) == T2MX_INVALID_FILE);
   CHECK(t2mx_model_fps(NULL) == 0);
   CHECK(t2mx_model_num_branches(NULL) == 0);
-  t2mx_model_close(NULL);
+  CHECK(t2mx_model_close(NULL, &error) == T2MX_OK);
+}
+
+static void generates_a_motion_on_a_rig(const char* path) {
+  t2mx_model* model = NULL;
+  t2mx_rig* rig = NULL;
+  t2mx_session* session = NULL;
+  t2mx_error error;
+  CHECK(t2mx_model_open(path, &model, &error) == T2MX_OK);
+  CHECK(t2mx_rig_open(T2MX_STANDIN_RIG, &rig, &error) == T2MX_OK);
+  if (model == NULL || rig == NULL) return;
+
+  t2mx_session_config config;
+  memset(&config, 0, sizeof config);
+  config.rig = rig;
+  CHECK(t2mx_session_create(model, &config, NULL, 0, &session, &error) == T2MX_OK);
+  if (session == NULL) return;
+  t2mx_generation_options options;
+  t2mx_generation_options_init(&options);
+  options.seed = 7;
+  options.min_tokens = 4;
+  options.max_tokens = 10;
+  CHECK(t2mx_session_begin(session, "a person waves", &options, &error) == T2MX_OK);
+
+  t2mx_frame frames[64];
+  uint32_t total = 0;
+  int ended = 0;
+  while (!ended && total < 1000) {
+    t2mx_step_info info;
+    CHECK(t2mx_session_step(session, &info, &error) == T2MX_OK);
+    if (error.code != T2MX_OK) break;
+    ended = info.motion_ended;
+    total += t2mx_session_take_frames(session, frames, 64);
+  }
+  CHECK(ended);
+  CHECK(total >= 4 * 4 && total <= 4 * 10);
+  t2mx_joints joints;
+  CHECK(t2mx_session_pose(session, &frames[0], &joints, NULL, 0, &error) == T2MX_OK);
+  CHECK(isfinite(joints.world_positions[15][1]) && isfinite(joints.world_rotations[54][8]));
+
+  /* Nothing closes while the session uses it. */
+  CHECK(t2mx_model_close(model, &error) == T2MX_FAILED_PRECONDITION);
+  CHECK(strstr(error.message, "session") != NULL);
+  CHECK(t2mx_rig_close(rig, &error) == T2MX_FAILED_PRECONDITION);
+  t2mx_session_destroy(session);
+  CHECK(t2mx_rig_close(rig, &error) == T2MX_OK);
+  CHECK(t2mx_model_close(model, &error) == T2MX_OK);
 }
 
 int main(void) {
@@ -94,6 +142,7 @@ int main(void) {
   opens_a_file_and_reads_its_info(good);
   opens_aligned_bytes_and_rejects_misaligned_ones(good);
   reports_bad_files_and_arguments(bad);
+  generates_a_motion_on_a_rig(good);
   remove(good);
   remove(bad);
   if (failures)

@@ -7,7 +7,7 @@ t2mx_add_test(gpt_test ISA_VARIANTS
 
 t2mx_add_test(gpt_equivalence_test HOST_ONLY TORCH WRITES_FILES
   SOURCES gpt_equivalence_test.cc
-  LIBS t2mx_gpt t2mx_torch_import t2mx_train_stages t2mx_synth t2mx_export_test_support)
+  LIBS t2mx_gpt t2mx_vq t2mx_torch_import t2mx_train_stages t2mx_synth t2mx_export_test_support)
 if(TARGET gpt_equivalence_test)
   target_precompile_headers(gpt_equivalence_test PRIVATE <torch/torch.h>)
   add_dependencies(gpt_equivalence_test t2mx-train)

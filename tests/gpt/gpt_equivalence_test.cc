@@ -1,12 +1,16 @@
-// The device GPT computes what the trained LibTorch model computes: a tiny run trained in the
-// test, converted --fp32, teacher-forced on LibTorch's own greedy tokens, gives logits within
-// 1e-4 of LibTorch's at every position (and the same argmax wherever the top two differ by more
-// than 1e-4); the int8 file's token agreement is reported. T2M-GPT's single-branch layout
-// (plain token table, CLIP text tower from TorchScript) runs and matches too.
+// The device GPT and VQ decoders compute what the trained LibTorch models compute: a tiny run
+// trained in the test, converted --fp32, teacher-forced on LibTorch's own greedy tokens, gives
+// logits within 1e-4 of LibTorch's at every position (and the same argmax wherever the top two
+// differ by more than 1e-4); the int8 file's token agreement is reported. Every modality's
+// streaming decoder releases LibTorch's decode within 1e-4, for the symmetric decoders of that
+// run and the causal ones of a second. T2M-GPT's single-branch layout (plain token table, CLIP
+// text tower from TorchScript) runs and matches too.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -18,12 +22,14 @@
 #include "converter/torch_import/run_reader.h"
 #include "runtime/gpt/gpt_session.h"
 #include "runtime/text/clip_vocabulary_file.h"
+#include "runtime/vq/streaming_decoder.h"
 #include "tests/export/host_programs.h"
 #include "tests/gpt/gpt_test_support.h"
 #include "tests/support/scratch_files.h"
 #include "tests/train/tiny_run_fixture.h"
 #include "training/models/gpt.h"
 #include "training/models/text_encoder.h"
+#include "training/models/vq_vae.h"
 #include "training/train/checkpoint.h"
 
 namespace t2mx::gpt {
@@ -121,14 +127,112 @@ class GptEquivalenceTest : public train::TinyRunTest {
     run_ = new std::string(run_dir("run"));
     const Status trained = train::run_all(tiny_run_options(*run_, 3, 1));
     ASSERT_TRUE(trained.is_ok()) << trained.message();
+    // The same with causal decoders (right padding 1 frame at each layer's rate).
+    models::ModelConfig causal = train::tiny_config();
+    for (models::Modality m :
+         {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+      causal.vq(m).padding = models::ConvPadding::kCausal;
+      causal.vq(m).causal_right_pad = 1;
+    }
+    const std::string causal_config = run_dir("causal_config.txt");
+    std::ofstream(causal_config) << models::config_to_text(causal);
+    causal_run_ = new std::string(run_dir("causal_run"));
+    train::StageRunOptions options = tiny_run_options(*causal_run_, 2, 2);
+    options.config = causal_config;
+    const Status causal_trained = train::run_all(options);
+    ASSERT_TRUE(causal_trained.is_ok()) << causal_trained.message();
   }
   static void TearDownTestSuite() {
     delete run_;
+    delete causal_run_;
     train::TinyRunTest::TearDownTestSuite();
   }
   static std::string* run_;
+  static std::string* causal_run_;
 };
 std::string* GptEquivalenceTest::run_ = nullptr;
+std::string* GptEquivalenceTest::causal_run_ = nullptr;
+
+void collect_frames(void* context, const float* frames, int count);
+struct Released {
+  std::vector<float> values;
+  int dim = 0;
+};
+void collect_frames(void* context, const float* frames, int count) {
+  auto* r = static_cast<Released*>(context);
+  r->values.insert(r->values.end(), frames, frames + static_cast<std::size_t>(count) * r->dim);
+}
+
+// Every modality of `run` converted --fp32: the streaming decoder's released frames against
+// LibTorch's decode of the same tokens (odd count, every code id reachable). Returns the
+// largest difference seen.
+double expect_decoders_match_libtorch(const std::string& run) {
+  const std::vector<std::uint8_t> bytes = converted(run, true);
+  testing::LoadedModel fp32(bytes);
+  EXPECT_TRUE(fp32.ok()) << fp32.error();
+  if (!fp32.ok()) return INFINITY;
+  double worst = 0.0;
+  for (models::Modality m :
+       {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+    const std::string name = models::modality_name(m);
+    auto meta = train::read_checkpoint_meta(run + "/vq_" + name + ".ckpt");
+    EXPECT_TRUE(meta.ok()) << name;
+    if (!meta.ok()) continue;
+    const models::ModelConfig config = models::config_from_text(meta->config_text).value();
+    models::VqVae vq(config.vq(m));
+    train::CheckpointParts parts;
+    parts.modules = {{"vq_" + name, vq.ptr().get()}};
+    parts.torch_cpu_generator = false;
+    EXPECT_TRUE(train::load_checkpoint(run + "/vq_" + name + ".ckpt", parts, "vq_" + name).ok());
+    vq->eval();
+
+    const fb::ModalityKind kind = m == models::Modality::kBody   ? fb::ModalityKind::BODY
+                                  : m == models::Modality::kHand ? fb::ModalityKind::HAND
+                                                                 : fb::ModalityKind::FACE;
+    auto decoder = vq::DecoderModel::prepare(*fp32.model().modality(kind));
+    EXPECT_TRUE(decoder.ok()) << name << ": " << decoder.status().message();
+    if (!decoder.ok()) continue;
+    const int codes = config.vq(m).codebook_size;
+    std::vector<std::int64_t> tokens;
+    for (int i = 0; i < 11; ++i) tokens.push_back((i * 7 + 3) % codes);
+
+    std::vector<std::uint8_t> state(vq::StreamingDecoder::state_bytes(*decoder) + 64);
+    void* aligned = state.data() + (64 - reinterpret_cast<std::uintptr_t>(state.data()) % 64) % 64;
+    auto stream = vq::StreamingDecoder::create(*decoder, aligned, state.size() - 64);
+    EXPECT_TRUE(stream.ok()) << stream.status().message();
+    if (!stream.ok()) continue;
+    Released released;
+    released.dim = decoder->feature_dim();
+    for (std::int64_t t : tokens) {
+      EXPECT_TRUE(stream->push(static_cast<int>(t), collect_frames, &released).is_ok());
+    }
+    EXPECT_TRUE(stream->finish(collect_frames, &released).is_ok());
+
+    torch::NoGradGuard no_grad;
+    const torch::Tensor want =
+        vq->decode(torch::tensor(tokens, torch::kLong).view({1, -1}))[0].contiguous();
+    EXPECT_EQ(static_cast<std::int64_t>(released.values.size()), want.numel()) << name;
+    if (static_cast<std::int64_t>(released.values.size()) != want.numel()) continue;
+    const float* w = want.data_ptr<float>();
+    double max_diff = 0.0;
+    for (std::size_t i = 0; i < released.values.size(); ++i) {
+      max_diff = std::max(max_diff, static_cast<double>(std::fabs(released.values[i] - w[i])));
+    }
+    EXPECT_LE(max_diff, 1e-4) << name << " decoder of " << run;
+    worst = std::max(worst, max_diff);
+  }
+  return worst;
+}
+
+TEST_F(GptEquivalenceTest, Fp32SymmetricDecodersStreamLibTorchsDecode) {
+  std::printf("symmetric decoders: max |fp32 file - LibTorch| = %.3g\n",
+              expect_decoders_match_libtorch(*run_));
+}
+
+TEST_F(GptEquivalenceTest, Fp32CausalDecodersStreamLibTorchsDecode) {
+  std::printf("causal decoders: max |fp32 file - LibTorch| = %.3g\n",
+              expect_decoders_match_libtorch(*causal_run_));
+}
 
 TEST_F(GptEquivalenceTest, Fp32FileMatchesLibTorchTeacherForcedAndInt8AgreementIsReported) {
   auto meta = train::read_checkpoint_meta(*run_ + "/gpt.ckpt");

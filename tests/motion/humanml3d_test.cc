@@ -5,11 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "runtime/motion/feature_encoder.h"
+#include "runtime/motion/humanml3d_stream.h"
 #include "runtime/motion/rotation.h"
 #include "tests/motion/motion_fixtures.h"
 
@@ -225,6 +229,66 @@ TEST(HumanMl3d, BadInputIsRejectedByName) {
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(std::string(s.message()).find("features[1][7]"), std::string::npos) << s.message();
   EXPECT_FALSE(humanml3d_from_positions(p.data(), 1, {}, f.data()).is_ok());
+}
+
+// Feature frames of a real motion (the 2 s walk of the mapping test above), `frames` of them.
+std::vector<float> walk_features(int frames) {
+  const Skeleton skeleton = testing::make_test_skeleton();
+  testing::MotionRecipe recipe;
+  const SmplxSequence at20 = testing::make_motion(recipe, frames + 1, 20.0f, 33);
+  const std::vector<float> positions = joint_positions(at20, skeleton);
+  std::vector<float> f263(static_cast<size_t>(frames) * kHumanMl3dDim);
+  EXPECT_TRUE(humanml3d_from_positions(positions.data(), frames + 1, {}, f263.data()).is_ok());
+  return f263;
+}
+
+struct Rows {
+  std::vector<float> values;
+};
+void keep_row(void* context, const float* row) {
+  auto* rows = static_cast<Rows*>(context);
+  rows->values.insert(rows->values.end(), row, row + kBodyFeatureDim);
+}
+
+TEST(Humanml3dBodyStream, ReleasesTheWholeSequenceMappingRowByRowAsSoonAsFinal) {
+  for (int frames : {2, 3, 4, 5, 17, 40}) {
+    const std::vector<float> f263 = walk_features(frames);
+    const int rows = humanml3d_body_frames_at_30fps(frames);
+    std::vector<float> whole(static_cast<size_t>(rows) * kBodyFeatureDim);
+    ASSERT_TRUE(humanml3d_to_body_features(f263.data(), frames, whole.data()).is_ok());
+
+    Humanml3dBodyStream stream;
+    Rows out;
+    for (int t = 0; t < frames; ++t) {
+      const long long before = stream.rows_out();
+      ASSERT_TRUE(
+          stream.push(&f263[static_cast<size_t>(t) * kHumanMl3dDim], keep_row, &out).is_ok());
+      EXPECT_LE(stream.rows_out() - before, Humanml3dBodyStream::kMaxRowsPerPush);
+      // Row m is out once source frame floor((m + 1) * 2 / 3) + 1 is in: after t + 1 frames,
+      // every row m with (m + 1) * 2 / 3 < t, i.e. m < 3t / 2 - 1, is released.
+      EXPECT_GE(stream.rows_out(), std::max(0, (3 * t + 1) / 2 - 1)) << frames << " at " << t;
+    }
+    const long long before = stream.rows_out();
+    stream.finish(keep_row, &out);
+    EXPECT_LE(stream.rows_out() - before, Humanml3dBodyStream::kMaxRowsPerFinish);
+    ASSERT_EQ(out.values.size(), whole.size()) << frames << " frames";
+    EXPECT_EQ(std::memcmp(out.values.data(), whole.data(), whole.size() * sizeof(float)), 0)
+        << frames << " frames";
+  }
+}
+
+TEST(Humanml3dBodyStream, RefusesNonFiniteFramesWithoutConsumingThem) {
+  std::vector<float> f263 = walk_features(4);
+  Humanml3dBodyStream stream;
+  Rows out;
+  ASSERT_TRUE(stream.push(f263.data(), keep_row, &out).is_ok());
+  f263[kHumanMl3dDim + 70] = NAN;
+  const Status bad = stream.push(&f263[kHumanMl3dDim], keep_row, &out);
+  EXPECT_EQ(bad.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(bad.message()).find("frame 1, feature 70"), std::string::npos)
+      << bad.message();
+  EXPECT_EQ(stream.frames_in(), 1);
+  EXPECT_EQ(stream.push(nullptr, keep_row, &out).code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

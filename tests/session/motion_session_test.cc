@@ -11,8 +11,12 @@
 #include <thread>
 #include <vector>
 
+#include "converter/model_writer/example_model.h"
+#include "converter/model_writer/model_file_builder.h"
+#include "converter/model_writer/model_serializer.h"
 #include "platform/thread_pool.h"
 #include "runtime/core/sha256.h"
+#include "runtime/motion/humanml3d.h"
 #include "runtime/rig/rig.h"
 #include "tests/gpt/gpt_test_support.h"
 #include "tests/support/allocation_counter.h"
@@ -321,10 +325,128 @@ TEST(MotionSession, BadUseIsAClearStatus) {
   EXPECT_EQ(session->step(&step).code(), StatusCode::kFailedPrecondition);
 }
 
-TEST(MotionSession, AModelWithoutASkeletonNeedsOne) {
+TEST(MotionSession, AModelWithoutASkeletonTakesOnePerSession) {
   ASSERT_TRUE(tiny().ok());
   auto prepared = MotionModel::prepare(tiny().model(), nullptr);
-  EXPECT_EQ(prepared.status().code(), StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(prepared.ok()) << prepared.status().message();
+  EXPECT_FALSE(prepared.value()->has_skeleton());
+  EXPECT_EQ(MotionSession::create(*prepared.value(), nullptr).status().code(),
+            StatusCode::kFailedPrecondition);
+  const motion::Skeleton skeleton = standin_skeleton();
+  auto session = MotionSession::create(*prepared.value(), nullptr, &skeleton);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  Generated with_own_skeleton;
+  ASSERT_TRUE(session->begin(kSentence, options(3)).is_ok());
+  run_to_end(&*session, &with_own_skeleton);
+  expect_same_frames(with_own_skeleton.frames, generate(motion_model(), 3, nullptr).frames);
+}
+
+// A T2M-GPT-shaped file: the tiny example with one body branch whose decoder gives HumanML3D
+// 263 features at 20 fps (statistics of the right scale: metres, radians), no hand or face.
+const gpt::testing::LoadedModel& humanml3d_tiny() {
+  static const gpt::testing::LoadedModel* model = [] {
+    auto source = converter::make_example_float_model(converter::example_config("tiny"), 4);
+    EXPECT_TRUE(source.ok()) << source.status().message();
+    converter::FloatModel m = std::move(source).value();
+    m.fps = 20;
+    m.modalities.resize(1);
+    converter::FloatModality& body = m.modalities[0];
+    body.feature_layout = fb::FeatureLayout::HUMANML3D_263;
+    body.feature_dim = motion::kHumanMl3dDim;
+    body.mean.assign(motion::kHumanMl3dDim, 0.0f);
+    body.mean[3] = 0.9f;  // root height
+    body.std.assign(motion::kHumanMl3dDim, 0.05f);
+    converter::FloatConv1d& out = body.decoder.conv_out;
+    out.out = motion::kHumanMl3dDim;
+    out.weight.resize(static_cast<std::size_t>(out.out) * out.in * out.kernel, 0.01f);
+    for (std::size_t i = 0; i < out.weight.size(); ++i) {
+      out.weight[i] = 0.02f * static_cast<float>(static_cast<int>(i * 2654435761u % 17) - 8);
+    }
+    out.bias.assign(out.out, 0.0f);
+    m.gpt.branches.resize(1);  // body
+    auto built = converter::build_model_file(m, converter::WriteOptions{});
+    EXPECT_TRUE(built.ok()) << built.status().message();
+    return new gpt::testing::LoadedModel(converter::serialize_model(*built->model));
+  }();
+  return *model;
+}
+
+TEST(MotionSession, AHumanMl3dBodyStreamsWhatTheOfflineMappingGivesAt30Fps) {
+  ASSERT_TRUE(humanml3d_tiny().ok()) << humanml3d_tiny().error();
+  const motion::Skeleton skeleton = standin_skeleton();
+  auto prepared = MotionModel::prepare(humanml3d_tiny().model(), &skeleton);
+  ASSERT_TRUE(prepared.ok()) << prepared.status().message();
+  const MotionModel& model = *prepared.value();
+  EXPECT_TRUE(model.humanml3d_body());
+  EXPECT_EQ(model.fps(), 30);
+  EXPECT_EQ(model.decoder_fps(), 20);
+  ASSERT_EQ(model.decoder(Part::kHand), nullptr);
+
+  platform::ThreadPool pool(2);
+  auto session = MotionSession::create(model, &pool);
+  ASSERT_TRUE(session.ok()) << session.status().message();
+  Generated g;
+  std::vector<motion::SmplxFrame> buffer(static_cast<std::size_t>(session->queue_capacity()));
+  g.tokens[0].reserve(256);
+  g.frames.reserve(2048);
+  {
+    test_support::AllocationCounter counter(test_support::CountScope::kAllThreads);
+    ASSERT_TRUE(session->begin(kSentence, options(6)).is_ok());
+    StepResult step;
+    do {
+      ASSERT_TRUE(session->step(&step).is_ok());
+      if (!step.motion_ended) g.tokens[0].push_back(step.tokens.body);
+      EXPECT_EQ(step.tokens.hand, -1);
+      const int n = session->take_frames(buffer.data(), static_cast<int>(buffer.size()));
+      for (int i = 0; i < n; ++i) g.frames.push_back(buffer[static_cast<std::size_t>(i)]);
+    } while (!step.motion_ended);
+    EXPECT_EQ(counter.allocations(), 0u) << counter.bytes() << " bytes";
+  }
+
+  // Offline: the whole decode, denormalised, mapped to 260 at 30 fps, assembled body-only.
+  const vq::DecoderModel* decoder = model.decoder(Part::kBody);
+  auto decoded =
+      vq::reference_decode(*decoder, g.tokens[0].data(), static_cast<int>(g.tokens[0].size()));
+  ASSERT_TRUE(decoded.ok());
+  std::vector<float> raw = std::move(decoded).value();
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const int c = static_cast<int>(i % motion::kHumanMl3dDim);
+    raw[i] = raw[i] * decoder->stddev()[c] + decoder->mean()[c];
+  }
+  const int frames20 = static_cast<int>(raw.size()) / motion::kHumanMl3dDim;
+  EXPECT_EQ(frames20, 4 * static_cast<int>(g.tokens[0].size()));
+  const int rows = motion::humanml3d_body_frames_at_30fps(frames20);
+  std::vector<float> body(static_cast<std::size_t>(rows) * motion::kBodyFeatureDim);
+  ASSERT_TRUE(motion::humanml3d_to_body_features(raw.data(), frames20, body.data()).is_ok());
+  std::vector<motion::SmplxFrame> offline(static_cast<std::size_t>(rows));
+  ASSERT_TRUE(
+      motion::assemble_sequence(skeleton, {}, body.data(), nullptr, nullptr, rows, offline.data())
+          .is_ok());
+  expect_same_frames(g.frames, offline);
+  // Hands and face at rest.
+  for (const motion::SmplxFrame& f : g.frames) {
+    EXPECT_EQ(f.left_hand_pose[3][1], 0.0f);
+    EXPECT_EQ(f.expression[0], 0.0f);
+  }
+}
+
+TEST(MotionSession, AHumanMl3dBodysTargetDurationCountsItsOwnFrameRate) {
+  ASSERT_TRUE(humanml3d_tiny().ok());
+  const motion::Skeleton skeleton = standin_skeleton();
+  auto prepared = MotionModel::prepare(humanml3d_tiny().model(), &skeleton);
+  ASSERT_TRUE(prepared.ok());
+  auto session = MotionSession::create(*prepared.value(), nullptr);
+  ASSERT_TRUE(session.ok());
+  SessionOptions o;
+  o.seed = 2;
+  o.target_seconds = 2.0f;  // 40 frames at 20 fps: 10 tokens
+  ASSERT_TRUE(session->begin(kSentence, o).is_ok());
+  Generated g;
+  run_to_end(&*session, &g);
+  EXPECT_GE(session->tokens(), 7);  // END not before 3/4 of the budget
+  EXPECT_LE(session->tokens(), 10);
+  EXPECT_EQ(static_cast<int>(g.frames.size()),
+            motion::humanml3d_body_frames_at_30fps(4 * session->tokens()));
 }
 
 }  // namespace
