@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "converter/accuracy_report.h"
 #include "converter/model_writer/model_file_builder.h"
 #include "converter/model_writer/model_serializer.h"
 #include "converter/torch_import/run_reader.h"
@@ -47,6 +48,13 @@ void print_help() {
       "  --merges FILE           CLIP merge file the text encoder was trained with (default:\n"
       "                          the shipped assets/clip/bpe_simple_vocab_16e6.txt.gz)\n"
       "  --threads N             LibTorch threads (the file does not depend on them)\n"
+      "  --report FILE           measure what int8 costs against the float model (the run\n"
+      "                          converted --fp32), both on the runtime's kernels: per GPT\n"
+      "                          branch greedy-token agreement and KL (first 16 steps, whole\n"
+      "                          sequences), per decoder MPJPE and rotation error; writes\n"
+      "                          FILE (JSON) and prints a table\n"
+      "  --report-prompts N      prompts the report runs, in the synthetic benchmark's\n"
+      "                          phrasing (default 120)\n"
       "  --json                  print a JSON summary on stdout\n"
       "Exit status: 0 written, 1 conversion failed (nothing written), 2 usage error (also\n"
       "when the run needs an option: --clip for a frozen-CLIP run).\n");
@@ -109,12 +117,29 @@ std::string summary_json(const std::string& output, std::size_t bytes, const Flo
          ",\"sources\":" + sources + ",\"seconds\":" + timing + "}\n";
 }
 
+// The bytes in a 64-byte aligned copy (weights are used in place), loaded and verified.
+struct VerifiedCopy {
+  explicit VerifiedCopy(const std::vector<std::uint8_t>& bytes)
+      : storage(bytes.size() + 64),
+        model(model::Model::load_from_bytes(aligned(bytes), bytes.size())) {}
+  const std::uint8_t* aligned(const std::vector<std::uint8_t>& bytes) {
+    std::uint8_t* at =
+        storage.data() + (64 - reinterpret_cast<std::uintptr_t>(storage.data()) % 64) % 64;
+    std::memcpy(at, bytes.data(), bytes.size());
+    return at;
+  }
+  std::vector<std::uint8_t> storage;
+  Result<model::Model> model;
+};
+
 }  // namespace
 
 int run_model(int argc, char** argv) {
   RunReadOptions read;
   WriteOptions write;
   std::string output;
+  std::string report_path;
+  int report_prompts = 120;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -154,6 +179,15 @@ int run_model(int argc, char** argv) {
         keep.dtype = dtype == "fp16" ? fb::DType::FP16 : fb::DType::FP32;
       }
       write.keep_float.push_back(keep);
+    } else if (arg == "--report") {
+      if (!value(&report_path) || report_path.empty()) return usage_error("--report needs a file");
+    } else if (arg == "--report-prompts") {
+      char* end = nullptr;
+      if (!value(&v)) return usage_error("--report-prompts needs a number");
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (end == v.c_str() || *end != '\0' || n < 1 || n > 100000)
+        return usage_error("--report-prompts '" + v + "' is not a number in 1..100000");
+      report_prompts = static_cast<int>(n);
     } else if (arg == "--threads") {
       char* end = nullptr;
       if (!value(&v)) return usage_error("--threads needs a number");
@@ -169,6 +203,8 @@ int run_model(int argc, char** argv) {
   if (output.empty()) return usage_error("-o MODEL.t2mx is required");
   if (write.fp32 && !write.keep_float.empty())
     return usage_error("--fp32 keeps everything float already; drop --keep-float");
+  if (!report_path.empty() && report_path == output)
+    return usage_error("--report and -o name the same file");
 
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
@@ -191,25 +227,54 @@ int run_model(int argc, char** argv) {
   }
   const std::vector<std::uint8_t> bytes = serialize_model(*built->model);
   // The runtime's loader judges the bytes before anything reaches the disk.
-  {
-    std::vector<std::uint8_t> copy(bytes.size() + 64);
-    std::uint8_t* aligned =
-        copy.data() + (64 - reinterpret_cast<std::uintptr_t>(copy.data()) % 64) % 64;
-    std::memcpy(aligned, bytes.data(), bytes.size());
-    auto loaded = model::Model::load_from_bytes(aligned, bytes.size());
-    if (!loaded.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
-                   loaded.status().message());
+  VerifiedCopy converted(bytes);
+  if (!converted.model.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
+                 converted.model.status().message());
+    return 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string report_json;
+  if (!report_path.empty()) {
+    if (terminal) std::fprintf(stderr, "t2mx-convert model: measuring int8 against float\n");
+    WriteOptions float_write;
+    float_write.fp32 = true;
+    Result<BuiltModel> float_built = build_model_file(*source, float_write);
+    if (!float_built.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: the float model: %s\n",
+                   float_built.status().message());
       return 1;
     }
+    VerifiedCopy float_copy(serialize_model(*float_built->model));
+    if (!float_copy.model.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: the float model is invalid: %s\n",
+                   float_copy.model.status().message());
+      return 1;
+    }
+    AccuracyOptions accuracy;
+    accuracy.prompts = benchmark_prompts(report_prompts);
+    Result<AccuracyReport> report = measure_accuracy(*float_copy.model, *converted.model, accuracy);
+    if (!report.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());
+      return 1;
+    }
+    report_json = accuracy_json(*report, bytes.size(), seconds);
+    if (!json) std::fputs(accuracy_table(*report, bytes.size(), seconds).c_str(), stdout);
   }
   const Status written = platform::write_file_atomically(output, bytes.data(), bytes.size());
   if (!written.is_ok()) {
     std::fprintf(stderr, "t2mx-convert model: %s\n", written.message());
     return 1;
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!report_json.empty()) {
+    const Status report_written =
+        platform::write_file_atomically(report_path, report_json.data(), report_json.size());
+    if (!report_written.is_ok()) {
+      std::fprintf(stderr, "t2mx-convert model: %s\n", report_written.message());
+      return 1;
+    }
+  }
   std::fprintf(stderr, "t2mx-convert model: wrote %s (%zu bytes, %zu layers, %.1f s)\n",
                output.c_str(), bytes.size(), built->layers.size(), seconds);
   if (json)

@@ -13,10 +13,13 @@ t2mx_add_test(data_test WRITES_FILES
   LIBS t2mx_data_fixtures t2mx_data t2mx_export_rig t2mx_export_test_support
   HOST_ONLY)
 
-t2mx_add_test(data_cli_test WRITES_FILES
-  SOURCES cli_test.cc
-  LIBS t2mx_data_fixtures t2mx_data
-  HOST_ONLY TORCH)
+if(NOT T2MX_RUNTIME_ONLY AND T2MX_WITH_TORCH)
+  find_package(nlohmann_json 3 REQUIRED)  # the --json output read back by a real parser
+  t2mx_add_test(data_cli_test WRITES_FILES
+    SOURCES cli_test.cc
+    LIBS t2mx_data_fixtures t2mx_data nlohmann_json::nlohmann_json
+    HOST_ONLY TORCH)
+endif()
 if(TARGET data_cli_test)
   add_dependencies(data_cli_test t2mx-train)
   target_compile_definitions(data_cli_test PRIVATE T2MX_TRAIN_EXE="$<TARGET_FILE:t2mx-train>")

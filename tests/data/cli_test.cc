@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -140,6 +141,21 @@ TEST(TrainCli, DefaultCutoffIsWhatTheSweepChoosesOnTheBenchmarksNoisySubset) {
   std::snprintf(chosen, sizeof(chosen), "\"chosen_cutoff_hz\": %g}",
                 double(kDefaultSmoothingCutoffHz));
   EXPECT_NE(r.out.find(chosen), std::string::npos) << r.out;
+}
+
+// Found by adversarial testing: `data synth --json` wrote the output path between quotes byte
+// for byte, invalid JSON for a name holding a quote or a backslash. A real parser reads it back.
+TEST(TrainCli, DataSynthJsonStaysValidForAnUnusualOutputName) {
+  ScratchFolder dir;
+  const std::string name = dir.path() + "/my \"data\" \\ \xC3\xA9t\xC3\xA9.t2mxdata";
+  const CommandRun run = run_train(dir, "data synth -o '" + name + "' --count 3 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object()) << run.out;
+  EXPECT_EQ(j.value("output", std::string()), name);
+  EXPECT_EQ(j.value("labels", std::string()), name + ".labels.jsonl");
+  EXPECT_EQ(j.value("sequences", 0), 3);
+  EXPECT_TRUE(std::ifstream(name).good());
 }
 
 }  // namespace

@@ -7,3 +7,12 @@ if(TARGET session_test)
   target_compile_definitions(session_test PRIVATE
     T2MX_STANDIN_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
 endif()
+
+# The seam of continue_with() on a trained model (T2MX_SEAM_MODEL): prints, never asserts.
+t2mx_add_benchmark(seam_benchmark
+  SOURCES seam_benchmark.cc
+  LIBS t2mx_session t2mx_rig)
+if(TARGET seam_benchmark)
+  target_compile_definitions(seam_benchmark PRIVATE
+    T2MX_STANDIN_RIG="${PROJECT_SOURCE_DIR}/assets/standin.t2mxrig")
+endif()

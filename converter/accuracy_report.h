@@ -1,0 +1,70 @@
+// What int8 costs, measured (issue "int8 accuracy"): the converted file against the float
+// model, both run by the runtime's own kernels. The float side is the same run converted
+// --fp32, which computes LibTorch's values within 1e-4 per logit and decoded feature
+// (tests/gpt/gpt_equivalence_test), so any file the converter makes (T2M-X runs, T2M-GPT
+// imports) is measured without a second, LibTorch forward pass to keep in step.
+//
+// GPT, per branch, over the prompts: teacher-forced on the float model's greedy body tokens,
+// the share of positions where int8 and float pick the same token (the first 16 steps, and the
+// whole sequences) and the mean KL(float || int8) of their softmaxes; free-running, the share of
+// prompts whose int8 greedy motion is the float one token for token.
+// Decoders, per modality: the float model's greedy tokens of every prompt decoded by both
+// files, assembled and posed on the model's canonical skeleton: MPJPE (body: world joints
+// 0..21; hands: finger joints relative to their wrist) and the mean geodesic error of the
+// local joint rotations; for the face the jaw's rotation error and the expression RMS.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runtime/core/result.h"
+#include "runtime/model/model.h"
+
+namespace t2mx::converter {
+
+struct AccuracyOptions {
+  std::vector<std::string> prompts;
+  int first_steps = 16;  // "the first 16 steps"
+};
+
+struct BranchAccuracy {
+  std::string name;
+  int positions_first = 0, agree_first = 0;  // teacher-forced, positions < first_steps
+  int positions_all = 0, agree_all = 0;      // teacher-forced, every position
+  double kl_first = 0.0, kl_all = 0.0;       // mean KL(float || int8), nats per position
+  int sequences = 0, sequences_equal = 0;    // free-running greedy motions (body branch only)
+};
+
+struct DecoderAccuracy {
+  std::string modality;
+  int frames = 0;
+  double mpjpe_mm = -1.0;        // -1: not applicable (face)
+  double rotation_deg = 0.0;     // mean geodesic error of the modality's local rotations
+  double expression_rms = -1.0;  // face only
+};
+
+struct AccuracyReport {
+  int prompts = 0;
+  std::vector<BranchAccuracy> branches;
+  std::vector<DecoderAccuracy> decoders;
+  std::string decoder_note;  // why decoders were not measured, when they were not
+  double seconds = 0.0;
+};
+
+// `prompts` built from the synthetic benchmark's phrasing (body action, hand gesture and facial
+// expression phrases, every label and side in turn): deterministic, `count` of them.
+std::vector<std::string> benchmark_prompts(int count);
+
+// Both models verified, converted from the same run (float: --fp32). Errors: a model the
+// runtime cannot run, no prompts.
+Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
+                                        const model::Model& int8_model,
+                                        const AccuracyOptions& options);
+
+// The report as JSON (with the file's size and the conversion time), and as a table.
+std::string accuracy_json(const AccuracyReport& report, std::size_t file_bytes,
+                          double conversion_seconds);
+std::string accuracy_table(const AccuracyReport& report, std::size_t file_bytes,
+                           double conversion_seconds);
+
+}  // namespace t2mx::converter

@@ -1,0 +1,149 @@
+// `t2mx-convert model --report`: what int8 costs against the float model, on a run the test
+// trains. The report's counts are recomputed here from its own inputs (the two files, the
+// prompts) by stepping the runtime's GPT sessions directly; a float file against itself agrees
+// everywhere with zero error; bad report options are usage errors with nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "converter/accuracy_report.h"
+#include "runtime/gpt/gpt_session.h"
+#include "tests/export/host_programs.h"
+#include "tests/gpt/gpt_test_support.h"
+#include "tests/support/scratch_files.h"
+#include "tests/train/tiny_run_fixture.h"
+
+namespace t2mx::converter {
+namespace {
+
+using exporter::testing::CommandResult;
+using exporter::testing::run_host_command;
+
+CommandResult convert(const std::string& args) {
+  return run_host_command(std::string(T2MX_CONVERT_PROGRAM) + " model " + args);
+}
+
+std::vector<std::uint8_t> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
+                                   std::istreambuf_iterator<char>());
+}
+
+int argmax(const float* v, int n) {
+  int best = 0;
+  for (int i = 1; i < n; ++i) best = v[i] > v[best] ? i : best;
+  return best;
+}
+
+class AccuracyReportTest : public train::TinyRunTest {
+ public:
+  static void SetUpTestSuite() {
+    train::TinyRunTest::SetUpTestSuite();
+    run_ = new std::string(run_dir("run"));
+    const Status trained = train::run_all(tiny_run_options(*run_, 2, 5));
+    ASSERT_TRUE(trained.is_ok()) << trained.message();
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    train::TinyRunTest::TearDownTestSuite();
+  }
+  static std::string* run_;
+};
+std::string* AccuracyReportTest::run_ = nullptr;
+
+TEST_F(AccuracyReportTest, ItsCountsAreWhatTheRuntimesSessionsGiveOnTheSamePrompts) {
+  const std::string model = test_support::scratch_path("report.t2mx");
+  const std::string report = test_support::scratch_path("report.json");
+  const std::string fp32 = test_support::scratch_path("report_fp32.t2mx");
+  const CommandResult run =
+      convert("--run " + *run_ + " -o " + model + " --report " + report + " --report-prompts 3");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("agree first16"), std::string::npos) << run.output;  // the table
+  ASSERT_EQ(convert("--run " + *run_ + " -o " + fp32 + " --fp32").exit_code, 0);
+
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["prompts"], 3);
+  EXPECT_EQ(j["file_bytes"], std::filesystem::file_size(model));
+  ASSERT_EQ(j["branches"].size(), 3u);
+  ASSERT_EQ(j["decoders"].size(), 3u);
+
+  // Recomputed: teacher-forced on the float file's greedy body tokens, positions < 16.
+  gpt::testing::LoadedModel f(read_file(fp32)), q(read_file(model));
+  ASSERT_TRUE(f.ok() && q.ok());
+  const std::vector<std::string> prompts = benchmark_prompts(3);
+  std::vector<int> positions(3, 0), agree(3, 0);
+  for (const std::string& prompt : prompts) {
+    auto fs = gpt::GptSession::create(f.gpt(), nullptr);
+    auto qs = gpt::GptSession::create(q.gpt(), nullptr);
+    ASSERT_TRUE(fs->begin(prompt, nullptr).is_ok() && qs->begin(prompt, nullptr).is_ok());
+    int input = -1;
+    for (int t = 0; t < 16 && t < f.gpt().max_tokens(); ++t) {
+      gpt::StepLogits fl, ql;
+      ASSERT_TRUE(fs->step(input, &fl).is_ok() && qs->step(input, &ql).is_ok());
+      for (int b = 0; b < 3; ++b) {
+        ++positions[b];
+        agree[b] += argmax(fl.branch[b], fl.count) == argmax(ql.branch[b], ql.count);
+      }
+      input = argmax(fl.branch[0], fl.count);
+      if (input == f.gpt().end_token()) break;
+    }
+  }
+  for (int b = 0; b < 3; ++b) {
+    const nlohmann::json& branch = j["branches"][b];
+    EXPECT_EQ(branch["positions_first_16"], positions[b]) << branch;
+    EXPECT_DOUBLE_EQ(branch["greedy_agreement_first_16"].get<double>(),
+                     static_cast<double>(agree[b]) / positions[b])
+        << branch;
+    EXPECT_GE(branch["kl_whole"].get<double>(), 0.0);
+  }
+  for (const nlohmann::json& d : j["decoders"]) EXPECT_GT(d["frames"].get<int>(), 0) << d;
+}
+
+TEST_F(AccuracyReportTest, AFloatFileAgainstItselfAgreesEverywhereWithNoError) {
+  const std::string fp32 = test_support::scratch_path("self_fp32.t2mx");
+  ASSERT_EQ(convert("--run " + *run_ + " -o " + fp32 + " --fp32").exit_code, 0);
+  gpt::testing::LoadedModel f(read_file(fp32));
+  ASSERT_TRUE(f.ok());
+  AccuracyOptions options;
+  options.prompts = benchmark_prompts(2);
+  auto report = measure_accuracy(f.model(), f.model(), options);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  for (const BranchAccuracy& b : report->branches) {
+    EXPECT_GT(b.positions_all, 0);
+    EXPECT_EQ(b.agree_all, b.positions_all) << b.name;
+    EXPECT_EQ(b.kl_all, 0.0) << b.name;
+  }
+  EXPECT_EQ(report->branches[0].sequences_equal, 2);
+  ASSERT_EQ(report->decoders.size(), 3u);
+  for (const DecoderAccuracy& d : report->decoders) {
+    EXPECT_GT(d.frames, 0) << d.modality;
+    EXPECT_LE(d.mpjpe_mm, 0.0) << d.modality;  // 0, or -1 (not applicable) for the face
+    EXPECT_EQ(d.rotation_deg, 0.0) << d.modality;
+  }
+}
+
+TEST(AccuracyReport, BenchmarkPromptsAreDeterministicAndNameThreePartsEach) {
+  const std::vector<std::string> a = benchmark_prompts(120), b = benchmark_prompts(120);
+  ASSERT_EQ(a.size(), 120u);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a[0], "a person walks forward, opens the left hand and looks angry");
+}
+
+TEST_F(AccuracyReportTest, BadReportOptionsAreUsageErrorsAndWriteNothing) {
+  const std::string model = test_support::scratch_path("bad_report.t2mx");
+  EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --report").exit_code, 2);
+  EXPECT_EQ(
+      convert("--run " + *run_ + " -o " + model + " --report r.json --report-prompts 0").exit_code,
+      2);
+  EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --report " + model).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(model));
+}
+
+}  // namespace
+}  // namespace t2mx::converter

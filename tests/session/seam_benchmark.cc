@@ -1,0 +1,209 @@
+// How visible is the seam where continue_with() joins the next sentence? For 20 sentence pairs
+// in the synthetic benchmark's phrasing, sentence A is generated, then B continues it; the
+// peak joint acceleration at the seam (the second differences touching its two frames) is
+// compared with the 95th percentile of the clips' own per-frame peak accelerations. Goal
+// (issue "The streaming session"): seam <= own p95 in >= 18 of 20 pairs, on a converted
+// trained model (random weights say nothing about seams): set T2MX_SEAM_MODEL=model.t2mx.
+// Two joins: after A ended (the harder: A's decoders flushed) and while A runs (after its
+// first second of frames).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "runtime/model/model.h"
+#include "runtime/motion/forward_kinematics.h"
+#include "runtime/rig/rig.h"
+#include "runtime/session/motion_session.h"
+
+namespace t2mx::session {
+namespace {
+
+constexpr const char* kPairs[20][2] = {
+    {"a person walks forward", "then the person turns left"},
+    {"a person waves the right arm and smiles", "then the person sits down"},
+    {"someone jumps up", "then the person squats down"},
+    {"a person runs forward", "then the person stops and claps"},
+    {"a person turns around", "then the person walks backward"},
+    {"a person squats", "then the person stands up and looks happy"},
+    {"a person sits down and looks sad", "then the person stands up"},
+    {"a person kicks with the left leg", "then the person bows"},
+    {"a person raises the left arm", "then the person waves the right arm"},
+    {"a person picks something up with the right arm", "then the person throws it"},
+    {"a person stretches upwards", "then the person dances in place"},
+    {"a person cheers with joy", "then the person walks forward"},
+    {"a person flinches and looks scared", "then the person turns right"},
+    {"a person walks in a circle", "then the person jumps"},
+    {"a person claps and smiles", "then the person bows politely"},
+    {"a person makes a fist with the left hand", "then the person points with the right hand"},
+    {"a person gives a thumbs up with the right hand", "then the person opens the left hand"},
+    {"a person talks and waves the left arm", "then the person looks surprised"},
+    {"a person dances", "then the person sits down"},
+    {"a person bows", "then the person walks forward and grins"},
+};
+
+struct Loaded {
+  std::optional<model::Model> file;
+  std::unique_ptr<MotionModel> motion;
+  motion::Skeleton skeleton{};
+};
+
+// The model named by T2MX_SEAM_MODEL (its canonical skeleton, else the stand-in rig's), or null
+// with the reason in `why`.
+const Loaded* load(const char** why) {
+  static Loaded loaded;
+  static const char* error = nullptr;
+  static bool tried = false;
+  if (!tried) {
+    tried = true;
+    const char* path = std::getenv("T2MX_SEAM_MODEL");
+    static char message[512];
+    if (path == nullptr) {
+      error = "set T2MX_SEAM_MODEL to a converted trained model (random weights say nothing)";
+    } else if (auto m = model::Model::load(path); !m.ok()) {
+      std::snprintf(message, sizeof message, "%s: %s", path, m.status().message());
+      error = message;
+    } else {
+      loaded.file.emplace(std::move(m).value());
+      auto rig = rig::Rig::open(T2MX_STANDIN_RIG);
+      if (rig.ok()) loaded.skeleton = rig->rest_skeleton();
+      auto prepared = MotionModel::prepare(*loaded.file, rig.ok() ? &loaded.skeleton : nullptr);
+      if (!prepared.ok()) {
+        std::snprintf(message, sizeof message, "%s: %s", path, prepared.status().message());
+        error = message;
+      } else {
+        loaded.motion = std::move(prepared).value();
+        loaded.skeleton = loaded.motion->skeleton();
+      }
+    }
+  }
+  *why = error;
+  return error == nullptr ? &loaded : nullptr;
+}
+
+// Steps until the motion ends (or, when `frames_wanted` > 0, until that many frames are out),
+// appending the frames.
+bool run(MotionSession* session, std::size_t frames_wanted,
+         std::vector<motion::SmplxFrame>* frames) {
+  std::vector<motion::SmplxFrame> buffer(static_cast<std::size_t>(session->queue_capacity()));
+  while (frames_wanted == 0 || frames->size() < frames_wanted) {
+    StepResult step;
+    if (!session->step(&step).is_ok()) return false;
+    const int n = session->take_frames(buffer.data(), static_cast<int>(buffer.size()));
+    frames->insert(frames->end(), buffer.begin(), buffer.begin() + n);
+    if (step.motion_ended) break;
+  }
+  return true;
+}
+
+// Per frame t (1 .. n-2): the largest joint acceleration |p[t+1] - 2 p[t] + p[t-1]| fps^2.
+std::vector<double> peak_accelerations(const motion::Skeleton& skeleton,
+                                       const std::vector<motion::SmplxFrame>& frames, int fps) {
+  std::vector<std::array<std::array<float, 3>, motion::kNumJoints>> p(frames.size());
+  for (std::size_t t = 0; t < frames.size(); ++t) {
+    float pose[motion::kNumJoints][3], local[motion::kNumJoints][9], world[motion::kNumJoints][9];
+    float positions[motion::kNumJoints][3];
+    motion::frame_to_full_pose(frames[t], pose);
+    motion::pose_to_local_rotations(pose, local);
+    motion::forward_kinematics(skeleton, local, frames[t].translation, world, positions);
+    for (int j = 0; j < motion::kNumJoints; ++j) {
+      for (int i = 0; i < 3; ++i)
+        p[t][static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = positions[j][i];
+    }
+  }
+  std::vector<double> peak(frames.size(), 0.0);
+  for (std::size_t t = 1; t + 1 < frames.size(); ++t) {
+    for (int j = 0; j < motion::kNumJoints; ++j) {
+      double a2 = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const auto J = static_cast<std::size_t>(j);
+        const auto I = static_cast<std::size_t>(i);
+        const double a = double(p[t + 1][J][I]) - 2.0 * p[t][J][I] + p[t - 1][J][I];
+        a2 += a * a;
+      }
+      peak[t] = std::max(peak[t], std::sqrt(a2) * fps * fps);
+    }
+  }
+  return peak;
+}
+
+// One pair: A, then B continued (after A's end, or after half of A's steps); the seam's peak
+// acceleration over the clips' own 95th percentile (<= 1 passes). NaN when generation failed.
+double seam_ratio(const Loaded& m, int pair, bool after_end) {
+  auto session = MotionSession::create(*m.motion, nullptr);
+  if (!session.ok()) return NAN;
+  SessionOptions options;
+  options.seed = static_cast<std::uint64_t>(pair) + 1;
+  options.sampling.top_k = 0;
+  std::vector<motion::SmplxFrame> frames;
+  if (!session->begin(kPairs[pair][0], options).is_ok()) return NAN;
+  // While running: a second of A is out (the frames released so far are final: B's tokens
+  // can change only later ones), then B joins.
+  if (!run(&*session, after_end ? 0 : static_cast<std::size_t>(m.motion->fps()), &frames)) {
+    return NAN;
+  }
+  const std::size_t seam = frames.size();
+  if (!session->continue_with(kPairs[pair][1], options).is_ok()) return NAN;
+  if (!run(&*session, 0, &frames)) return NAN;
+  if (seam < 4 || frames.size() < seam + 4) return NAN;
+  const std::vector<double> peak = peak_accelerations(m.skeleton, frames, m.motion->fps());
+  double at_seam = 0.0;
+  std::vector<double> own;
+  for (std::size_t t = 1; t + 1 < frames.size(); ++t) {
+    // Second differences touching frame seam - 1 or seam: t in [seam - 2, seam + 1].
+    if (t + 2 >= seam && t <= seam + 1) {
+      at_seam = std::max(at_seam, peak[t]);
+    } else {
+      own.push_back(peak[t]);
+    }
+  }
+  std::sort(own.begin(), own.end());
+  const double p95 = own[static_cast<std::size_t>(0.95 * static_cast<double>(own.size() - 1))];
+  return at_seam / std::max(p95, 1e-9);
+}
+
+void BM_ContinueSeam(benchmark::State& state) {
+  const char* why = nullptr;
+  const Loaded* m = load(&why);
+  if (m == nullptr) {
+    state.SkipWithError(why);
+    return;
+  }
+  const bool after_end = state.range(0) == 1;
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    ratios.clear();
+    for (int pair = 0; pair < 20; ++pair) ratios.push_back(seam_ratio(*m, pair, after_end));
+  }
+  int passing = 0, failed = 0;
+  for (double r : ratios) {
+    if (std::isnan(r))
+      ++failed;
+    else if (r <= 1.0)
+      ++passing;
+  }
+  std::vector<double> sorted = ratios;
+  std::sort(sorted.begin(), sorted.end());
+  state.counters["pairs_passing"] = passing;
+  state.counters["pairs_failed_to_generate"] = failed;
+  state.counters["median_seam_over_p95"] = sorted[sorted.size() / 2];
+  state.counters["worst_seam_over_p95"] = sorted.back();
+  state.SetLabel(after_end ? "continue after the end" : "continue while running");
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    std::printf("%s pair %2zu: seam / own p95 = %.3f  (%s | %s)\n",
+                after_end ? "after-end" : "running  ", i, ratios[i], kPairs[i][0], kPairs[i][1]);
+  }
+}
+
+BENCHMARK(BM_ContinueSeam)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace t2mx::session
+
+BENCHMARK_MAIN();
