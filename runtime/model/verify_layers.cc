@@ -392,6 +392,41 @@ Status check_layer_norm(VerifyContext& ctx, const fb::LayerNorm* ln, std::uint32
   return Status::success();
 }
 
+// One tensor, one quantization: the int8 layers among `layers` read the same tensor (an
+// attention block's query, key and value read ln1's output), so they must quantize it the same
+// way (kind, scale, zero point); the runtime then quantizes it once for all of them
+// (gpt/dense_layer.h). Float layers read the fp32 tensor itself.
+static Status check_one_input_quantization(VerifyContext& ctx,
+                                           const std::pair<const char*, const fb::Linear*>* layers,
+                                           int count) {
+  const char* first_name = nullptr;
+  const fb::ActivationQuant* first = nullptr;
+  for (int i = 0; i < count; ++i) {
+    const auto& [name, layer] = layers[i];
+    if (layer->weight()->dtype() != fb::DType::INT8) continue;
+    const fb::ActivationQuant* q = layer->input_quant();
+    if (first_name == nullptr) {
+      first_name = name;
+      first = q;
+      continue;
+    }
+    const bool same = kind_of(q) == kind_of(first) &&
+                      (kind_of(q) != fb::ActivationQuantKind::STATIC_PER_TENSOR ||
+                       (q->scale() == first->scale() && q->zero_point() == first->zero_point()));
+    if (!same) {
+      auto scope = ctx.path.field(name);
+      auto inner = ctx.path.field("input_quant");
+      return ctx.fail(
+          "%s (scale %g, zero point %d), but %s reads the same input as %s (scale %g, zero "
+          "point %d): a tensor has one quantization",
+          quant_kind_name(kind_of(q)), q ? static_cast<double>(q->scale()) : 0.0,
+          q ? q->zero_point() : 0, first_name, quant_kind_name(kind_of(first)),
+          first ? static_cast<double>(first->scale()) : 0.0, first ? first->zero_point() : 0);
+    }
+  }
+  return Status::success();
+}
+
 Status check_transformer_block(VerifyContext& ctx, const fb::TransformerBlock* block,
                                std::uint32_t width, std::uint32_t ff_dim) {
   {
@@ -409,6 +444,7 @@ Status check_transformer_block(VerifyContext& ctx, const fb::TransformerBlock* b
       auto inner = ctx.path.field(name);
       T2MX_RETURN_IF_ERROR(check_linear(ctx, layer, width, width, BiasRule::kOptional));
     }
+    T2MX_RETURN_IF_ERROR(check_one_input_quantization(ctx, projections, 3));
   }
   {
     auto scope = ctx.path.field("ln2");

@@ -114,6 +114,33 @@ const Corruption kCorruptions[] = {
        q.scale = -1.0f;
      },
      nullptr, StatusCode::kInvalidFile, "gpt.base_blocks[1].attn.key.input_quant: scale -1"},
+    // One tensor, one quantization: query, key and value quantize ln1's output alike.
+    {"AttentionInputQuantizedTwoWays",
+     [](fb::ModelT& m) {
+       auto& key = *m.gpt->base_blocks[1]->attn->key;
+       key.input_quant->kind = fb::ActivationQuantKind::STATIC_PER_TENSOR;
+       key.input_quant->scale = 0.05f;
+       key.bias.reset();  // a static input takes an int32 bias or none
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "gpt.base_blocks[1].attn.key.input_quant: STATIC_PER_TENSOR (scale 0.05, zero point 0), but "
+     "query reads the same input as DYNAMIC_PER_ROW (scale 0, zero point 0): a tensor has one "
+     "quantization"},
+    {"TextAttentionStaticScalesThatDisagree",
+     [](fb::ModelT& m) {
+       for (auto* layer : {m.text_encoder->blocks[0]->attn->query.get(),
+                           m.text_encoder->blocks[0]->attn->key.get(),
+                           m.text_encoder->blocks[0]->attn->value.get()}) {
+         layer->input_quant->kind = fb::ActivationQuantKind::STATIC_PER_TENSOR;
+         layer->input_quant->scale = 0.05f;
+         layer->bias.reset();
+       }
+       m.text_encoder->blocks[0]->attn->value->input_quant->scale = 0.06f;
+     },
+     nullptr, StatusCode::kInvalidFile,
+     "text_encoder.blocks[0].attn.value.input_quant: STATIC_PER_TENSOR (scale 0.06, zero point "
+     "0), but query reads the same input as STATIC_PER_TENSOR (scale 0.05, zero point 0): a "
+     "tensor has one quantization"},
     // Schema 2.0's rules: packed int8 layer weights, feature layouts, the tokenizer's hash.
     {"Int8LayerWeightNotPacked",
      [](fb::ModelT& m) {
