@@ -50,4 +50,14 @@ t2mx_status_code report_error(t2mx_error* error, StatusCode code, const char* fo
 t2mx_status_code refuse_while_in_use(const std::atomic<int>& sessions, const char* what,
                                      t2mx_error* error);
 
+// Deletes a model, rig or pool handle (null allowed), unless sessions still use it.
+template <typename Handle>
+t2mx_status_code close_unless_in_use(Handle* handle, const char* what, t2mx_error* error) {
+  if (handle != nullptr && handle->sessions.load() > 0) {
+    return refuse_while_in_use(handle->sessions, what, error);
+  }
+  delete handle;
+  return report_ok(error);
+}
+
 }  // namespace t2mx::capi

@@ -77,11 +77,7 @@ t2mx_status_code t2mx_model_open_bytes(const void* data, size_t size, t2mx_model
 }
 
 t2mx_status_code t2mx_model_close(t2mx_model* model, t2mx_error* error) {
-  if (model != nullptr && model->sessions.load() > 0) {
-    return t2mx::capi::refuse_while_in_use(model->sessions, "model", error);
-  }
-  delete model;
-  return t2mx::capi::report_ok(error);
+  return t2mx::capi::close_unless_in_use(model, "model", error);
 }
 
 uint32_t t2mx_model_fps(const t2mx_model* model) {

@@ -23,11 +23,7 @@ t2mx_status_code t2mx_rig_open(const char* path, t2mx_rig** rig, t2mx_error* err
 }
 
 t2mx_status_code t2mx_rig_close(t2mx_rig* rig, t2mx_error* error) {
-  if (rig != nullptr && rig->sessions.load() > 0) {
-    return t2mx::capi::refuse_while_in_use(rig->sessions, "rig", error);
-  }
-  delete rig;
-  return t2mx::capi::report_ok(error);
+  return t2mx::capi::close_unless_in_use(rig, "rig", error);
 }
 
 uint32_t t2mx_rig_num_vertices(const t2mx_rig* rig) {

@@ -26,11 +26,7 @@ t2mx_status_code t2mx_thread_pool_create(uint32_t num_threads, t2mx_thread_pool*
 }
 
 t2mx_status_code t2mx_thread_pool_destroy(t2mx_thread_pool* pool, t2mx_error* error) {
-  if (pool != nullptr && pool->sessions.load() > 0) {
-    return t2mx::capi::refuse_while_in_use(pool->sessions, "pool", error);
-  }
-  delete pool;
-  return t2mx::capi::report_ok(error);
+  return t2mx::capi::close_unless_in_use(pool, "pool", error);
 }
 
 uint32_t t2mx_thread_pool_num_threads(const t2mx_thread_pool* pool) {

@@ -34,6 +34,15 @@ struct ModelBytes {
   std::size_t size = 0;
 };
 
+t2mx_generation_options options(std::uint64_t seed) {
+  t2mx_generation_options o;
+  t2mx_generation_options_init(&o);
+  o.seed = seed;
+  o.min_tokens = 6;
+  o.max_tokens = 14;
+  return o;
+}
+
 class SessionCapi : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -47,15 +56,6 @@ class SessionCapi : public ::testing::Test {
     t2mx_error error;
     EXPECT_EQ(t2mx_rig_close(rig_, &error), T2MX_OK) << error.message;
     EXPECT_EQ(t2mx_model_close(model_, &error), T2MX_OK) << error.message;
-  }
-
-  static t2mx_generation_options options(std::uint64_t seed) {
-    t2mx_generation_options o;
-    t2mx_generation_options_init(&o);
-    o.seed = seed;
-    o.min_tokens = 6;
-    o.max_tokens = 14;
-    return o;
   }
 
   t2mx_session* create(const t2mx_session_config& config) {
@@ -91,11 +91,7 @@ void run_to_end(t2mx_session* session, std::vector<t2mx_frame>* frames) {
 
 std::vector<t2mx_frame> generate(t2mx_session* session, std::uint64_t seed) {
   std::vector<t2mx_frame> frames;
-  t2mx_generation_options o;
-  t2mx_generation_options_init(&o);
-  o.seed = seed;
-  o.min_tokens = 6;
-  o.max_tokens = 14;
+  const t2mx_generation_options o = options(seed);
   t2mx_error error;
   EXPECT_EQ(t2mx_session_begin(session, kSentence, &o, &error), T2MX_OK) << error.message;
   run_to_end(session, &frames);

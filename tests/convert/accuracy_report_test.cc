@@ -39,21 +39,10 @@ int argmax(const float* v, int n) {
   return best;
 }
 
-class AccuracyReportTest : public train::TinyRunTest {
- public:
-  static void SetUpTestSuite() {
-    train::TinyRunTest::SetUpTestSuite();
-    run_ = new std::string(run_dir("run"));
-    const Status trained = train::run_all(tiny_run_options(*run_, 2, 5));
-    ASSERT_TRUE(trained.is_ok()) << trained.message();
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    train::TinyRunTest::TearDownTestSuite();
-  }
-  static std::string* run_;
+class AccuracyReportTest : public train::TrainedTinyRunTest<2, 5> {
+ protected:
+  const std::string* run_ = &run_path();
 };
-std::string* AccuracyReportTest::run_ = nullptr;
 
 TEST_F(AccuracyReportTest, ItsCountsAreWhatTheRuntimesSessionsGiveOnTheSamePrompts) {
   const std::string model = test_support::scratch_path("report.t2mx");

@@ -104,21 +104,10 @@ float file_int8_value(const fb::Tensor* tensor, std::size_t index) {
   return static_cast<float>(v.as<std::int8_t>()[at]) * v.scales[row];
 }
 
-class ConvertRunTest : public train::TinyRunTest {
- public:
-  static void SetUpTestSuite() {
-    train::TinyRunTest::SetUpTestSuite();
-    run_ = new std::string(run_dir("run"));
-    const Status trained = train::run_all(tiny_run_options(*run_, 2, 1));
-    ASSERT_TRUE(trained.is_ok()) << trained.message();
-  }
-  static void TearDownTestSuite() {
-    delete run_;
-    train::TinyRunTest::TearDownTestSuite();
-  }
-  static std::string* run_;
+class ConvertRunTest : public train::TrainedTinyRunTest<2, 1> {
+ protected:
+  const std::string* run_ = &run_path();
 };
-std::string* ConvertRunTest::run_ = nullptr;
 
 TEST_F(ConvertRunTest, Fp32FileHoldsTheCheckpointsValuesExactly) {
   const std::string out = test_support::scratch_path("fp32.t2mx");

@@ -120,13 +120,11 @@ Agreement compare(const GptModel& model, models::MultiIndexGpt& gpt, const torch
   return a;
 }
 
-class GptEquivalenceTest : public train::TinyRunTest {
+class GptEquivalenceTest : public train::TrainedTinyRunTest<3, 1> {
  public:
   static void SetUpTestSuite() {
-    train::TinyRunTest::SetUpTestSuite();
-    run_ = new std::string(run_dir("run"));
-    const Status trained = train::run_all(tiny_run_options(*run_, 3, 1));
-    ASSERT_TRUE(trained.is_ok()) << trained.message();
+    TrainedTinyRunTest::SetUpTestSuite();
+    run_ = &run_path();
     // The same with causal decoders (right padding 1 frame at each layer's rate).
     models::ModelConfig causal = train::tiny_config();
     for (models::Modality m :
@@ -143,15 +141,12 @@ class GptEquivalenceTest : public train::TinyRunTest {
     ASSERT_TRUE(causal_trained.is_ok()) << causal_trained.message();
   }
   static void TearDownTestSuite() {
-    delete run_;
     delete causal_run_;
-    train::TinyRunTest::TearDownTestSuite();
+    TrainedTinyRunTest::TearDownTestSuite();
   }
-  static std::string* run_;
-  static std::string* causal_run_;
+  static inline const std::string* run_ = nullptr;
+  static inline std::string* causal_run_ = nullptr;
 };
-std::string* GptEquivalenceTest::run_ = nullptr;
-std::string* GptEquivalenceTest::causal_run_ = nullptr;
 
 void collect_frames(void* context, const float* frames, int count);
 struct Released {

@@ -113,4 +113,26 @@ class TinyRunTest : public testing::Test {
 
 inline std::string* TinyRunTest::folder_ = nullptr;
 
+// A suite that shares one tiny run, trained once per test process (`Steps` steps of every
+// stage, seed `Seed`) into run_dir("run"): run_path() names it.
+template <std::int64_t Steps, std::uint64_t Seed>
+class TrainedTinyRunTest : public TinyRunTest {
+ public:
+  static void SetUpTestSuite() {
+    TinyRunTest::SetUpTestSuite();
+    run_ = new std::string(run_dir("run"));
+    const Status trained = run_all(tiny_run_options(*run_, Steps, Seed));
+    ASSERT_TRUE(trained.is_ok()) << trained.message();
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    run_ = nullptr;
+    TinyRunTest::TearDownTestSuite();
+  }
+  static const std::string& run_path() { return *run_; }
+
+ private:
+  static inline std::string* run_ = nullptr;
+};
+
 }  // namespace t2mx::train
