@@ -51,6 +51,88 @@ int argmax(const float* v, int n) {
   return best;
 }
 
+// Per-layer SQNR: every dense layer the float session runs is run again by its int8 counterpart
+// on the same input, and the two outputs compared.
+class SqnrObserver : public gpt::LayerObserver {
+ public:
+  SqnrObserver(const gpt::GptModel& f, const gpt::GptModel& q) {
+    const gpt::TextEncoderLayers& ft = f.text();
+    const gpt::TextEncoderLayers& qt = q.text();
+    for (std::size_t i = 0; i < ft.blocks.size(); ++i) {
+      add_block(ft.blocks[i], qt.blocks[i], "text_encoder.blocks." + std::to_string(i));
+    }
+    add(ft.projection, qt.projection, "text_encoder.text_projection");
+    add(f.cond_projection(), q.cond_projection(), "gpt.cond_projection");
+    for (std::size_t i = 0; i < f.base_blocks().size(); ++i) {
+      add_block(f.base_blocks()[i], q.base_blocks()[i], "gpt.base_blocks." + std::to_string(i));
+    }
+    for (std::size_t b = 0; b < f.branches().size(); ++b) {
+      const gpt::BranchLayers& fb = f.branches()[b];
+      const gpt::BranchLayers& qb = q.branches()[b];
+      const std::string path = "gpt.branches." + fb.name;
+      for (std::size_t i = 0; i < fb.blocks.size(); ++i) {
+        add_block(fb.blocks[i], qb.blocks[i], path + ".blocks." + std::to_string(i));
+      }
+      add(fb.head, qb.head, path + ".head");
+    }
+  }
+
+  void on_layer(const gpt::DenseLayer& layer, const float* x, int rows, const float* y) override {
+    for (Entry& e : entries_) {
+      if (e.float_layer != &layer) continue;
+      if (!e.int8_layer->int8()) return;
+      const std::size_t n = static_cast<std::size_t>(rows) * layer.out();
+      y_.resize(n);
+      q8_.resize(gpt::DenseLayer::quantized_bytes(rows, layer.in()));
+      scales_.resize(static_cast<std::size_t>(rows));
+      e.int8_layer->run(x, rows, {q8_.data(), scales_.data()}, y_.data(), nullptr);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double d = double(y[i]) - y_[i];
+        e.signal += double(y[i]) * y[i];
+        e.noise += d * d;
+      }
+      e.values += static_cast<long long>(n);
+      return;
+    }
+  }
+
+  std::vector<LayerSqnr> results() const {
+    std::vector<LayerSqnr> out;
+    for (const Entry& e : entries_) {
+      LayerSqnr l;
+      l.path = e.path;
+      l.int8 = e.int8_layer->int8();
+      l.values = e.values;
+      l.sqnr_db = e.noise > 0.0 ? 10.0 * std::log10(e.signal / e.noise) : INFINITY;
+      out.push_back(l);
+    }
+    return out;
+  }
+
+ private:
+  struct Entry {
+    const gpt::DenseLayer* float_layer;
+    const gpt::DenseLayer* int8_layer;
+    std::string path;
+    double signal = 0.0, noise = 0.0;
+    long long values = 0;
+  };
+  void add(const gpt::DenseLayer& f, const gpt::DenseLayer& q, const std::string& path) {
+    entries_.push_back(Entry{&f, &q, path});
+  }
+  void add_block(const gpt::BlockLayers& f, const gpt::BlockLayers& q, const std::string& path) {
+    add(f.query, q.query, path + ".attn.query");
+    add(f.key, q.key, path + ".attn.key");
+    add(f.value, q.value, path + ".attn.value");
+    add(f.out, q.out, path + ".attn.out");
+    add(f.fc, q.fc, path + ".mlp.fc");
+    add(f.proj, q.proj, path + ".mlp.proj");
+  }
+  std::vector<Entry> entries_;
+  std::vector<float> y_, scales_;
+  std::vector<std::int8_t> q8_;
+};
+
 // The float model's greedy motion for one prompt: body tokens (END excluded) and, per branch,
 // the code each position picks.
 struct Greedy {
@@ -58,12 +140,13 @@ struct Greedy {
 };
 
 Status compare_prompt(const gpt::GptModel& float_gpt, const gpt::GptModel& int8_gpt,
-                      const std::string& prompt, int first_steps, AccuracyReport* report,
-                      Greedy* greedy) {
+                      const std::string& prompt, int first_steps, SqnrObserver* sqnr,
+                      AccuracyReport* report, Greedy* greedy) {
   auto f = gpt::GptSession::create(float_gpt, nullptr);
   auto q = gpt::GptSession::create(int8_gpt, nullptr);
   if (!f.ok()) return f.status();
   if (!q.ok()) return q.status();
+  f->set_layer_observer(sqnr);
   T2MX_RETURN_IF_ERROR(f->begin(prompt, nullptr));
   T2MX_RETURN_IF_ERROR(q->begin(prompt, nullptr));
   const int end = float_gpt.end_token();
@@ -265,13 +348,14 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
   for (const gpt::BranchLayers& b : float_motion->gpt().branches()) {
     report.branches.push_back(BranchAccuracy{b.name});
   }
+  SqnrObserver sqnr(float_motion->gpt(), int8_motion->gpt());
   Sums sums[session::kParts];
   const bool posable = float_motion->has_skeleton();
   if (!posable) report.decoder_note = "the model records no canonical skeleton";
   for (const std::string& prompt : options.prompts) {
     Greedy greedy;
     T2MX_RETURN_IF_ERROR(compare_prompt(float_motion->gpt(), int8_motion->gpt(), prompt,
-                                        options.first_steps, &report, &greedy)
+                                        options.first_steps, &sqnr, &report, &greedy)
                              .with_context("prompt '%s'", prompt.c_str()));
     ++report.prompts;
     if (!posable || greedy.tokens[0].empty()) continue;
@@ -284,6 +368,7 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
       accumulate(pf, pq, f[t], q[t], sums);
     }
   }
+  report.layers = sqnr.results();
   for (BranchAccuracy& b : report.branches) {
     if (b.positions_first > 0) b.kl_first /= b.positions_first;
     if (b.positions_all > 0) b.kl_all /= b.positions_all;
@@ -346,8 +431,24 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
                 (d.expression_rms < 0 ? std::string("null") : number(d.expression_rms)) + "}";
   }
   decoders += "]";
+  std::string layers = "[";
+  for (const LayerSqnr& l : r.layers) {
+    if (layers.size() > 1) layers += ",";
+    const bool kept =
+        std::find(r.kept_float.begin(), r.kept_float.end(), l.path) != r.kept_float.end();
+    layers += "{\"path\":" + json_string(l.path) + ",\"int8\":" + (l.int8 ? "true" : "false") +
+              ",\"sqnr_db\":" + (l.int8 && std::isfinite(l.sqnr_db) ? number(l.sqnr_db) : "null") +
+              ",\"values\":" + std::to_string(l.values) +
+              ",\"kept_float\":" + (kept ? "true" : "false") + "}";
+  }
+  layers += "]";
+  std::string kept = "[";
+  for (const std::string& k : r.kept_float) kept += (kept.size() > 1 ? "," : "") + json_string(k);
+  kept += "]";
   return "{\"float_side\":\"the same run converted --fp32, run by the runtime\",\"prompts\":" +
-         std::to_string(r.prompts) + ",\"branches\":" + branches + ",\"decoders\":" + decoders +
+         std::to_string(r.prompts) + ",\"branches\":" + branches +
+         ",\"min_sqnr_db\":" + number(r.min_sqnr_db) + ",\"kept_float\":" + kept +
+         ",\"layers\":" + layers + ",\"decoders\":" + decoders +
          ",\"decoder_note\":" + json_string(r.decoder_note) +
          ",\"file_bytes\":" + std::to_string(file_bytes) +
          ",\"conversion_seconds\":" + number(conversion_seconds, "%.3f") +
@@ -370,6 +471,27 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
                   100.0 * share(b.agree_all, b.positions_all), b.kl_first, b.kl_all, same.c_str());
     out += line;
   }
+  // The layers int8 costs most: the five lowest SQNRs.
+  std::vector<const LayerSqnr*> measured;
+  for (const LayerSqnr& l : r.layers) {
+    if (l.int8 && l.values > 0) measured.push_back(&l);
+  }
+  std::sort(measured.begin(), measured.end(),
+            [](const LayerSqnr* a, const LayerSqnr* b) { return a->sqnr_db < b->sqnr_db; });
+  if (!measured.empty()) {
+    std::snprintf(line, sizeof line, "lowest per-layer SQNR (of %zu int8 layers):\n",
+                  measured.size());
+    out += line;
+  }
+  for (std::size_t i = 0; i < measured.size() && i < 5; ++i) {
+    std::snprintf(line, sizeof line, "  %-44s %8.1f dB\n", measured[i]->path.c_str(),
+                  measured[i]->sqnr_db);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "kept float (SQNR < %.1f dB): %zu layer(s)\n", r.min_sqnr_db,
+                r.kept_float.size());
+  out += line;
+  for (const std::string& k : r.kept_float) out += "  " + k + "\n";
   if (!r.decoders.empty()) {
     std::snprintf(line, sizeof line, "%-8s %8s %12s %14s %14s\n", "decoder", "frames", "MPJPE mm",
                   "rotation deg", "expression rms");

@@ -8,6 +8,9 @@
 // the share of positions where int8 and float pick the same token (the first 16 steps, and the
 // whole sequences) and the mean KL(float || int8) of their softmaxes; free-running, the share of
 // prompts whose int8 greedy motion is the float one token for token.
+// Per layer (the text encoder's and the GPT's dense layers): the SQNR of the int8 layer's
+// output against the float layer's, both fed the float model's own activations on the prompts
+// (each layer alone, so one layer's figure does not depend on the others').
 // Decoders, per modality: the float model's greedy tokens of every prompt decoded by both
 // files, assembled and posed on the model's canonical skeleton: MPJPE (body: world joints
 // 0..21; hands: finger joints relative to their wrist) and the mean geodesic error of the
@@ -35,6 +38,13 @@ struct BranchAccuracy {
   int sequences = 0, sequences_equal = 0;    // free-running greedy motions (body branch only)
 };
 
+struct LayerSqnr {
+  std::string path;      // the converter's layer path, e.g. "gpt.base_blocks.0.attn.query"
+  bool int8 = false;     // false: the layer is float in the int8 file (nothing to measure)
+  double sqnr_db = 0;    // 10 log10(signal / noise); +inf when the outputs are equal
+  long long values = 0;  // output values compared
+};
+
 struct DecoderAccuracy {
   std::string modality;
   int frames = 0;
@@ -46,6 +56,9 @@ struct DecoderAccuracy {
 struct AccuracyReport {
   int prompts = 0;
   std::vector<BranchAccuracy> branches;
+  std::vector<LayerSqnr> layers;        // in the model's order
+  std::vector<std::string> kept_float;  // layers the converter kept float for --min-sqnr
+  double min_sqnr_db = 0.0;
   std::vector<DecoderAccuracy> decoders;
   std::string decoder_note;  // why decoders were not measured, when they were not
   double seconds = 0.0;

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,8 @@ void print_help() {
       "                          FILE (JSON) and prints a table\n"
       "  --report-prompts N      prompts the report runs, in the synthetic benchmark's\n"
       "                          phrasing (default 120)\n"
+      "  --min-sqnr DB           with --report: int8 layers whose output SQNR is below DB\n"
+      "                          (default 30) are kept fp16, and named in the report\n"
       "  --json                  print a JSON summary on stdout\n"
       "Exit status: 0 written, 1 conversion failed (nothing written), 2 usage error (also\n"
       "when the run needs an option: --clip for a frozen-CLIP run).\n");
@@ -140,6 +144,8 @@ int run_model(int argc, char** argv) {
   std::string output;
   std::string report_path;
   int report_prompts = 120;
+  double min_sqnr = 30.0;
+  bool min_sqnr_given = false;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -188,6 +194,14 @@ int run_model(int argc, char** argv) {
       if (end == v.c_str() || *end != '\0' || n < 1 || n > 100000)
         return usage_error("--report-prompts '" + v + "' is not a number in 1..100000");
       report_prompts = static_cast<int>(n);
+    } else if (arg == "--min-sqnr") {
+      char* end = nullptr;
+      if (!value(&v)) return usage_error("--min-sqnr needs a number of dB");
+      min_sqnr = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !std::isfinite(min_sqnr) || min_sqnr < 0.0 ||
+          min_sqnr > 1000.0)
+        return usage_error("--min-sqnr '" + v + "' is not a number of dB in 0..1000");
+      min_sqnr_given = true;
     } else if (arg == "--threads") {
       char* end = nullptr;
       if (!value(&v)) return usage_error("--threads needs a number");
@@ -205,6 +219,9 @@ int run_model(int argc, char** argv) {
     return usage_error("--fp32 keeps everything float already; drop --keep-float");
   if (!report_path.empty() && report_path == output)
     return usage_error("--report and -o name the same file");
+  if (min_sqnr_given && report_path.empty())
+    return usage_error("--min-sqnr needs --report (the SQNR is measured by the report)");
+  if (min_sqnr_given && write.fp32) return usage_error("--min-sqnr with --fp32: nothing is int8");
 
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
@@ -220,17 +237,18 @@ int run_model(int argc, char** argv) {
     return source.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
   }
   if (terminal) std::fprintf(stderr, "t2mx-convert model: quantizing and packing\n");
-  Result<BuiltModel> built = build_model_file(*source, write);
-  if (!built.ok()) {
-    std::fprintf(stderr, "t2mx-convert model: %s\n", built.status().message());
+  Result<BuiltModel> first_build = build_model_file(*source, write);
+  if (!first_build.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s\n", first_build.status().message());
     return 1;
   }
-  const std::vector<std::uint8_t> bytes = serialize_model(*built->model);
+  auto built = std::make_unique<BuiltModel>(std::move(first_build).value());
+  std::vector<std::uint8_t> bytes = serialize_model(*built->model);
   // The runtime's loader judges the bytes before anything reaches the disk.
-  VerifiedCopy converted(bytes);
-  if (!converted.model.ok()) {
+  auto converted = std::make_unique<VerifiedCopy>(bytes);
+  if (!converted->model.ok()) {
     std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
-                 converted.model.status().message());
+                 converted->model.status().message());
     return 1;
   }
   const double seconds =
@@ -254,11 +272,48 @@ int run_model(int argc, char** argv) {
     }
     AccuracyOptions accuracy;
     accuracy.prompts = benchmark_prompts(report_prompts);
-    Result<AccuracyReport> report = measure_accuracy(*float_copy.model, *converted.model, accuracy);
+    Result<AccuracyReport> report =
+        measure_accuracy(*float_copy.model, *converted->model, accuracy);
     if (!report.ok()) {
       std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());
       return 1;
     }
+    // Layers int8 costs too much stay fp16: convert again with them kept, and measure that file.
+    std::vector<std::string> kept;
+    for (const LayerSqnr& l : report->layers) {
+      if (l.int8 && l.values > 0 && l.sqnr_db < min_sqnr) kept.push_back(l.path);
+    }
+    if (!kept.empty()) {
+      if (terminal) {
+        std::fprintf(stderr, "t2mx-convert model: keeping %zu layer(s) under %.1f dB in fp16\n",
+                     kept.size(), min_sqnr);
+      }
+      for (const std::string& path : kept) write.keep_float.push_back({path, fb::DType::FP16});
+      Result<BuiltModel> rebuilt = build_model_file(*source, write);
+      if (!rebuilt.ok()) {
+        std::fprintf(stderr, "t2mx-convert model: %s\n", rebuilt.status().message());
+        return 1;
+      }
+      built = std::make_unique<BuiltModel>(std::move(rebuilt).value());
+      bytes = serialize_model(*built->model);
+      converted = std::make_unique<VerifiedCopy>(bytes);
+      if (!converted->model.ok()) {
+        std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
+                     converted->model.status().message());
+        return 1;
+      }
+      Result<AccuracyReport> final_report =
+          measure_accuracy(*float_copy.model, *converted->model, accuracy);
+      if (!final_report.ok()) {
+        std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n",
+                     final_report.status().message());
+        return 1;
+      }
+      final_report->layers = report->layers;  // each layer's SQNR as int8: why it was kept
+      *report = std::move(final_report).value();
+    }
+    report->kept_float = kept;
+    report->min_sqnr_db = min_sqnr;
     report_json = accuracy_json(*report, bytes.size(), seconds);
     if (!json) std::fputs(accuracy_table(*report, bytes.size(), seconds).c_str(), stdout);
   }

@@ -34,10 +34,24 @@ Product product_of(const DenseLayer& layer, const float* x, int rows, QuantizedR
   return Product{&layer, x, scratch, y};
 }
 
+}  // namespace
+
+void GptSession::run_batch(const Product* batch, int n, int rows) {
+  run_products(batch, n, rows, pool_);
+  if (observer_ == nullptr) return;
+  for (int i = 0; i < n; ++i) observer_->on_layer(*batch[i].layer, batch[i].x, rows, batch[i].y);
+}
+
+void GptSession::run_layer(const DenseLayer& layer, const float* x, int rows, QuantizedRows scratch,
+                           float* y) {
+  layer.run(x, rows, scratch, y, pool_);
+  if (observer_ != nullptr) observer_->on_layer(layer, x, rows, y);
+}
+
 // Query, key and value of `h` as three products (appended to `batch`), quantizing h once when
-// they can share it; otherwise (mixed or static quantizations) they run one after another.
-void add_qkv(const BlockLayers& b, const float* h, int rows, QuantizedRows scratch, float* q,
-             float* k, float* v, Product* batch, int* n, platform::ThreadPool* pool) {
+// they can share it; otherwise (some kept float) they run one after another.
+void GptSession::add_qkv(const BlockLayers& b, const float* h, int rows, QuantizedRows scratch,
+                         float* q, float* k, float* v, Product* batch, int* n) {
   if (shares_input(b)) {
     b.query.quantize_input(h, rows, scratch);
     batch[(*n)++] = Product{&b.query, h, scratch, q};
@@ -45,12 +59,10 @@ void add_qkv(const BlockLayers& b, const float* h, int rows, QuantizedRows scrat
     batch[(*n)++] = Product{&b.value, h, scratch, v};
     return;
   }
-  b.query.run(h, rows, scratch, q, pool);
-  b.key.run(h, rows, scratch, k, pool);
-  b.value.run(h, rows, scratch, v, pool);
+  run_layer(b.query, h, rows, scratch, q);
+  run_layer(b.key, h, rows, scratch, k);
+  run_layer(b.value, h, rows, scratch, v);
 }
-
-}  // namespace
 
 std::size_t GptSession::required_bytes(const GptModel& model) {
   return model.layout().required_bytes();
@@ -178,8 +190,8 @@ void GptSession::encode_text(int rows) {
     layer_norm(b.ln1, tx_, rows, t.width, th_);
     Product batch[3];
     int products = 0;
-    add_qkv(b, th_, rows, scratch, tq_, tk_, tv_, batch, &products, pool_);
-    run_products(batch, products, rows, pool_);
+    add_qkv(b, th_, rows, scratch, tq_, tk_, tv_, batch, &products);
+    run_batch(batch, products, rows);
     const int head_dim = t.width / t.heads;
     const auto attend = [&](std::size_t r0, std::size_t r1) {
       // Each row has its own scores scratch (row r's at r * rows): rows run on any thread.
@@ -193,10 +205,10 @@ void GptSession::encode_text(int rows) {
     } else {
       pool_->parallel_for(static_cast<std::size_t>(rows), 1, attend);
     }
-    b.out.run(ta_, rows, scratch, tq_, pool_);
+    run_layer(b.out, ta_, rows, scratch, tq_);
     add_into(tx_, tq_, n);
     layer_norm(b.ln2, tx_, rows, t.width, th_);
-    b.fc.run(th_, rows, scratch, tm_, pool_);
+    run_layer(b.fc, th_, rows, scratch, tm_);
     // The text encoder's activation is the file's text_encoder.activation (CLIP: QuickGELU).
     const fb::Activation act = model_->model().text_encoder().activation();
     const std::size_t hidden = static_cast<std::size_t>(rows) * t.ff;
@@ -207,13 +219,13 @@ void GptSession::encode_text(int rows) {
     } else {
       for (std::size_t i = 0; i < hidden; ++i) tm_[i] = tm_[i] > 0.0f ? tm_[i] : 0.0f;
     }
-    b.proj.run(tm_, rows, scratch, tq_, pool_);
+    run_layer(b.proj, tm_, rows, scratch, tq_);
     add_into(tx_, tq_, n);
   }
   // The feature at <|endoftext|> (the last row), through ln_final and the projection.
   const float* eot = tx_ + static_cast<std::size_t>(rows - 1) * w;
   k.layer_norm(eot, 1, t.width, t.ln_final.gamma, t.ln_final.beta, t.ln_final.eps, th_);
-  t.projection.run(th_, 1, scratch, condition_, pool_);
+  run_layer(t.projection, th_, 1, scratch, condition_);
 }
 
 GptSession::Slot GptSession::slot(int i) const {
@@ -243,9 +255,9 @@ void GptSession::blocks_step(const Lane* lanes, int count) {
     const BlockLayers& b = *l.block;
     k.layer_norm(l.slot.x, 1, e, b.ln1.gamma, b.ln1.beta, b.ln1.eps, l.slot.h);
     add_qkv(b, l.slot.h, 1, {l.slot.q8, l.slot.scales}, l.slot.q, l.slot.kv, l.slot.kv + e, batch,
-            &n, pool_);
+            &n);
   }
-  run_products(batch, n, 1, pool_);
+  run_batch(batch, n, 1);
   n = 0;
   for (int i = 0; i < count; ++i) {
     const Lane& l = lanes[i];
@@ -261,7 +273,7 @@ void GptSession::blocks_step(const Lane* lanes, int count) {
     k.attention_step(shape, l.slot.q, k_cache, v_cache, l.slot.scores, l.slot.a);
     batch[n++] = product_of(l.block->out, l.slot.a, 1, {l.slot.q8, l.slot.scales}, l.slot.q);
   }
-  run_products(batch, n, 1, pool_);
+  run_batch(batch, n, 1);
   // x += proj(act(fc(ln2(x)))).
   n = 0;
   for (int i = 0; i < count; ++i) {
@@ -270,14 +282,14 @@ void GptSession::blocks_step(const Lane* lanes, int count) {
     k.layer_norm(l.slot.x, 1, e, l.block->ln2.gamma, l.block->ln2.beta, l.block->ln2.eps, l.slot.h);
     batch[n++] = product_of(l.block->fc, l.slot.h, 1, {l.slot.q8, l.slot.scales}, l.slot.m);
   }
-  run_products(batch, n, 1, pool_);
+  run_batch(batch, n, 1);
   n = 0;
   for (int i = 0; i < count; ++i) {
     const Lane& l = lanes[i];
     activate(l.slot.m, model_->ff_dim());
     batch[n++] = product_of(l.block->proj, l.slot.m, 1, {l.slot.q8, l.slot.scales}, l.slot.q);
   }
-  run_products(batch, n, 1, pool_);
+  run_batch(batch, n, 1);
   for (int i = 0; i < count; ++i) {
     add_into(lanes[i].slot.x, lanes[i].slot.q, static_cast<std::size_t>(e));
   }
@@ -306,7 +318,7 @@ Status GptSession::step(int input_token, StepLogits* logits) {
   const Slot base = slot(branches);
   // The position's input: the condition (position 0) or the previous body token.
   if (position_ == 0) {
-    model_->cond_projection().run(condition_, 1, {base.q8, base.scales}, base.x, pool_);
+    run_layer(model_->cond_projection(), condition_, 1, {base.q8, base.scales}, base.x);
   } else {
     model_->token_table().row(input_token, base.x);
   }
@@ -350,7 +362,7 @@ Status GptSession::step(int input_token, StepLogits* logits) {
     heads[b] = product_of(branch.head, s.h, 1, {s.q8, s.scales}, out);
     logits->branch[b] = out;
   }
-  run_products(heads, branches, 1, pool_);
+  run_batch(heads, branches, 1);
   ++position_;
   return Status::success();
 }

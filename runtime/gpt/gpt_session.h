@@ -39,6 +39,14 @@ struct StepLogits {
   int count = 0;
 };
 
+// Sees every dense layer the session runs: its fp32 input rows and its output, right after the
+// layer ran (for the converter's per-layer accuracy report). Called on the session's thread.
+class LayerObserver {
+ public:
+  virtual ~LayerObserver() = default;
+  virtual void on_layer(const DenseLayer& layer, const float* x, int rows, const float* y) = 0;
+};
+
 class GptSession {
  public:
   // Bytes (and base alignment) of the buffer a session needs.
@@ -73,6 +81,10 @@ class GptSession {
   const GptModel& model() const { return *model_; }
   std::size_t arena_bytes() const { return arena_.capacity(); }
 
+  // Null (the default) or an observer of every dense layer from now on; not owned. With none,
+  // a step pays one test per batch of products.
+  void set_layer_observer(LayerObserver* observer) { observer_ = observer; }
+
  private:
   GptSession() = default;
   static Result<GptSession> bind(const GptModel& model, arena::Arena arena,
@@ -91,12 +103,19 @@ class GptSession {
   static constexpr int kMaxLanes = 8;  // branches (StepLogits::branch)
   void encode_text(int rows);
   void blocks_step(const Lane* lanes, int count);
+  // The session's ways of running layers (each tells the observer, if any).
+  void run_batch(const Product* batch, int n, int rows);
+  void run_layer(const DenseLayer& layer, const float* x, int rows, QuantizedRows scratch,
+                 float* y);
+  void add_qkv(const BlockLayers& b, const float* h, int rows, QuantizedRows scratch, float* q,
+               float* k, float* v, Product* batch, int* n);
   void layer_norm(const LayerNormParams& ln, const float* x, int rows, int cols, float* y) const;
   void activate(float* x, int count) const;
   Slot slot(int i) const;
 
   const GptModel* model_ = nullptr;
   platform::ThreadPool* pool_ = nullptr;
+  LayerObserver* observer_ = nullptr;
   arena::Arena arena_;
   std::optional<text::EncodeWorkspace> workspace_;
   int position_ = 0;

@@ -124,6 +124,47 @@ TEST(AccuracyReport, BenchmarkPromptsAreDeterministicAndNameThreePartsEach) {
   EXPECT_EQ(a[0], "a person walks forward, opens the left hand and looks angry");
 }
 
+TEST_F(AccuracyReportTest, LayersBelowMinSqnrAreKeptFp16AndNamed) {
+  const std::string model = test_support::scratch_path("kept.t2mx");
+  const std::string report = test_support::scratch_path("kept.json");
+  // No int8 layer reaches 1000 dB: every measured one is kept, and named.
+  const CommandResult run = convert("--run " + *run_ + " -o " + model + " --report " + report +
+                                    " --report-prompts 2 --min-sqnr 1000");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  std::vector<std::string> measured;
+  for (const nlohmann::json& l : j["layers"]) {
+    if (l["int8"].get<bool>() && l["values"].get<long long>() > 0) {
+      measured.push_back(l["path"]);
+      EXPECT_TRUE(l["kept_float"].get<bool>()) << l;
+      EXPECT_LT(l["sqnr_db"].get<double>(), 1000.0) << l;
+    }
+  }
+  ASSERT_GT(measured.size(), 10u);
+  EXPECT_EQ(j["kept_float"].get<std::vector<std::string>>(), measured);
+  EXPECT_NE(run.output.find("gpt.cond_projection"), std::string::npos) << run.output;
+  gpt::testing::LoadedModel kept(read_file(model));
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept.model().gpt().cond_projection()->weight()->dtype(), fb::DType::FP16);
+  EXPECT_EQ(kept.model().gpt().base_blocks()->Get(0)->attn()->query()->weight()->dtype(),
+            fb::DType::FP16);
+  // Every int8 layer of the default conversion is measured, and at 0 dB none is kept.
+  const std::string none = test_support::scratch_path("none.json");
+  ASSERT_EQ(convert("--run " + *run_ + " -o " + model + " --report " + none +
+                    " --report-prompts 2 --min-sqnr 0")
+                .exit_code,
+            0);
+  std::ifstream in2(none);
+  const nlohmann::json j2 = nlohmann::json::parse(in2, nullptr, false);
+  EXPECT_TRUE(j2["kept_float"].empty());
+  for (const nlohmann::json& l : j2["layers"]) {
+    EXPECT_TRUE(l["int8"].get<bool>()) << l;
+    EXPECT_GT(l["values"].get<long long>(), 0) << l;  // the observer saw every layer
+  }
+}
+
 TEST_F(AccuracyReportTest, BadReportOptionsAreUsageErrorsAndWriteNothing) {
   const std::string model = test_support::scratch_path("bad_report.t2mx");
   EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --report").exit_code, 2);
@@ -131,6 +172,9 @@ TEST_F(AccuracyReportTest, BadReportOptionsAreUsageErrorsAndWriteNothing) {
       convert("--run " + *run_ + " -o " + model + " --report r.json --report-prompts 0").exit_code,
       2);
   EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --report " + model).exit_code, 2);
+  EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --min-sqnr 20").exit_code, 2);
+  EXPECT_EQ(convert("--run " + *run_ + " -o " + model + " --report r.json --min-sqnr -3").exit_code,
+            2);
   EXPECT_FALSE(std::filesystem::exists(model));
 }
 
