@@ -186,6 +186,36 @@ TEST_F(SessionCapi, ACallersBufferGivesWhatOneAllocationGives) {
   t2mx_session_destroy(session);
 }
 
+TEST_F(SessionCapi, CreateAllocatesNothingInACallersBufferAndOnceWithout) {
+  t2mx_session_config config = config_;
+  config.skin_vertices = 1;
+  const std::size_t bytes = t2mx_session_required_bytes(model_, &config);
+  void* buffer = std::aligned_alloc(T2MX_SESSION_ALIGNMENT, bytes);
+  t2mx_session* in_buffer = nullptr;
+  t2mx_session* own = nullptr;
+  t2mx_status_code a = T2MX_INTERNAL, b = T2MX_INTERNAL;
+  std::size_t buffer_allocations = 0, own_allocations = 0, own_bytes = 0;
+  {
+    t2mx::test_support::AllocationCounter counter(t2mx::test_support::CountScope::kAllThreads);
+    a = t2mx_session_create(model_, &config, buffer, bytes, &in_buffer, nullptr);
+    buffer_allocations = counter.allocations();
+  }
+  {
+    t2mx::test_support::AllocationCounter counter(t2mx::test_support::CountScope::kAllThreads);
+    b = t2mx_session_create(model_, &config, nullptr, 0, &own, nullptr);
+    own_allocations = counter.allocations();
+    own_bytes = counter.bytes();
+  }
+  EXPECT_EQ(a, T2MX_OK);
+  EXPECT_EQ(b, T2MX_OK);
+  EXPECT_EQ(buffer_allocations, 0u);
+  EXPECT_EQ(own_allocations, 1u);
+  EXPECT_EQ(own_bytes, bytes);
+  t2mx_session_destroy(in_buffer);
+  t2mx_session_destroy(own);
+  std::free(buffer);
+}
+
 TEST_F(SessionCapi, NothingIsAllocatedAfterCreateOnAnyThread) {
   t2mx_thread_pool* pool = nullptr;
   t2mx_error error;
