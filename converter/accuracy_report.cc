@@ -275,7 +275,7 @@ double distance_mm(const float a[3], const float b[3]) {
 }
 
 struct Sums {
-  double position = 0.0, rotation = 0.0, expression = 0.0;
+  double position = 0.0, rotation = 0.0, expression = 0.0, root = 0.0;
   long long positions = 0, rotations = 0, expressions = 0;
   int frames = 0;
 };
@@ -284,11 +284,20 @@ constexpr int kLeftWrist = 20, kRightWrist = 21, kJaw = 22, kFirstHandJoint = 25
 
 void accumulate(const Posed& f, const Posed& q, const motion::SmplxFrame& ff,
                 const motion::SmplxFrame& qf, Sums (&sums)[session::kParts]) {
+  // The body: joints 1..21 relative to the pelvis (the pose), and the pelvis itself apart (the
+  // root's path integrates per-frame velocities, so its error grows along the motion).
   for (int j = 0; j < 22; ++j) {
-    sums[0].position += distance_mm(f.positions[j], q.positions[j]);
     sums[0].rotation += geodesic_deg(f.local[j], q.local[j]);
+    if (j == 0) continue;
+    float fr[3], qr[3];
+    for (int i = 0; i < 3; ++i) {
+      fr[i] = f.positions[j][i] - f.positions[0][i];
+      qr[i] = q.positions[j][i] - q.positions[0][i];
+    }
+    sums[0].position += distance_mm(fr, qr);
   }
-  sums[0].positions += 22;
+  sums[0].root += distance_mm(f.positions[0], q.positions[0]);
+  sums[0].positions += 21;
   sums[0].rotations += 22;
   for (int j = kFirstHandJoint; j < motion::kNumJoints; ++j) {
     const int wrist = j < kFirstHandJoint + 15 ? kLeftWrist : kRightWrist;
@@ -381,6 +390,7 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
     d.modality = names[p];
     d.frames = s.frames;
     if (p < 2 && s.positions > 0) d.mpjpe_mm = s.position / static_cast<double>(s.positions);
+    if (p == 0 && s.frames > 0) d.root_error_mm = s.root / s.frames;
     if (s.rotations > 0) d.rotation_deg = s.rotation / static_cast<double>(s.rotations);
     if (p == 2 && s.expressions > 0) {
       d.expression_rms = std::sqrt(s.expression / static_cast<double>(s.expressions));
@@ -427,6 +437,8 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
     decoders += "{\"modality\":" + json_string(d.modality) +
                 ",\"frames\":" + std::to_string(d.frames) +
                 ",\"mpjpe_mm\":" + (d.mpjpe_mm < 0 ? std::string("null") : number(d.mpjpe_mm)) +
+                ",\"root_error_mm\":" +
+                (d.root_error_mm < 0 ? std::string("null") : number(d.root_error_mm)) +
                 ",\"rotation_error_deg\":" + number(d.rotation_deg) + ",\"expression_rms\":" +
                 (d.expression_rms < 0 ? std::string("null") : number(d.expression_rms)) + "}";
   }
@@ -493,15 +505,16 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
   out += line;
   for (const std::string& k : r.kept_float) out += "  " + k + "\n";
   if (!r.decoders.empty()) {
-    std::snprintf(line, sizeof line, "%-8s %8s %12s %14s %14s\n", "decoder", "frames", "MPJPE mm",
-                  "rotation deg", "expression rms");
+    std::snprintf(line, sizeof line, "%-8s %8s %12s %14s %14s %14s\n", "decoder", "frames",
+                  "MPJPE mm", "root mm", "rotation deg", "expression rms");
     out += line;
   }
   for (const DecoderAccuracy& d : r.decoders) {
     const std::string mpjpe = d.mpjpe_mm < 0 ? "-" : number(d.mpjpe_mm, "%.3f");
     const std::string expression = d.expression_rms < 0 ? "-" : number(d.expression_rms, "%.4f");
-    std::snprintf(line, sizeof line, "%-8s %8d %12s %14.3f %14s\n", d.modality.c_str(), d.frames,
-                  mpjpe.c_str(), d.rotation_deg, expression.c_str());
+    const std::string root = d.root_error_mm < 0 ? "-" : number(d.root_error_mm, "%.3f");
+    std::snprintf(line, sizeof line, "%-8s %8d %12s %14s %14.3f %14s\n", d.modality.c_str(),
+                  d.frames, mpjpe.c_str(), root.c_str(), d.rotation_deg, expression.c_str());
     out += line;
   }
   if (!r.decoder_note.empty()) out += "decoders not measured: " + r.decoder_note + "\n";

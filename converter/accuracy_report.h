@@ -12,9 +12,10 @@
 // output against the float layer's, both fed the float model's own activations on the prompts
 // (each layer alone, so one layer's figure does not depend on the others').
 // Decoders, per modality: the float model's greedy tokens of every prompt decoded by both
-// files, assembled and posed on the model's canonical skeleton: MPJPE (body: world joints
-// 0..21; hands: finger joints relative to their wrist) and the mean geodesic error of the
-// local joint rotations; for the face the jaw's rotation error and the expression RMS.
+// files, assembled and posed on the model's canonical skeleton: MPJPE (body: joints 1..21
+// relative to the pelvis, and the pelvis's own world error apart, since the root integrates
+// per-frame velocities; hands: finger joints relative to their wrist) and the mean geodesic error
+// of the local joint rotations; for the face the jaw's rotation error and the expression RMS.
 #pragma once
 
 #include <string>
@@ -48,7 +49,8 @@ struct LayerSqnr {
 struct DecoderAccuracy {
   std::string modality;
   int frames = 0;
-  double mpjpe_mm = -1.0;        // -1: not applicable (face)
+  double mpjpe_mm = -1.0;        // -1: not applicable (face); the body's is pelvis-relative
+  double root_error_mm = -1.0;   // body only: the pelvis's world position error
   double rotation_deg = 0.0;     // mean geodesic error of the modality's local rotations
   double expression_rms = -1.0;  // face only
 };

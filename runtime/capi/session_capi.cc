@@ -99,7 +99,8 @@ t2mx_status_code to_session_options(const t2mx_generation_options* in,
   } counts[] = {{"top_k", o.top_k},
                 {"min_tokens", o.min_tokens},
                 {"max_tokens", o.max_tokens},
-                {"history_tokens", o.history_tokens}};
+                {"history_tokens", o.history_tokens},
+                {"seam_blend_frames", o.seam_blend_frames}};
   for (const auto& c : counts) {
     if (c.value > static_cast<uint32_t>(INT_MAX)) {
       return report_error(error, StatusCode::kInvalidArgument, "%s = %u is out of range", c.name,
@@ -115,6 +116,7 @@ t2mx_status_code to_session_options(const t2mx_generation_options* in,
   out->sampling.max_tokens = static_cast<int>(o.max_tokens);
   out->target_seconds = o.target_seconds;
   out->history_tokens = static_cast<int>(o.history_tokens);
+  out->seam_blend_frames = static_cast<int>(o.seam_blend_frames);
   return report(t2mx::session::validate_session_options(*out), error);
 }
 
@@ -156,6 +158,7 @@ void t2mx_generation_options_init(t2mx_generation_options* options) {
   options->min_tokens = static_cast<uint32_t>(d.sampling.min_tokens);
   options->max_tokens = static_cast<uint32_t>(d.sampling.max_tokens);
   options->history_tokens = static_cast<uint32_t>(d.history_tokens);
+  options->seam_blend_frames = static_cast<uint32_t>(d.seam_blend_frames);
 }
 
 size_t t2mx_session_required_bytes(const t2mx_model* model, const t2mx_session_config* config) {

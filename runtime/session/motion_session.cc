@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "runtime/motion/feature_layout.h"
+#include "runtime/motion/resample.h"
 
 namespace t2mx::session {
 namespace {
@@ -12,6 +13,9 @@ namespace {
 constexpr std::size_t align64(std::size_t n) {
   return (n + 63) / 64 * 64;
 }
+
+// The old motion's velocity is carried into a seam blend decaying by this per frame.
+constexpr float kSeamVelocityDecay = 0.8f;
 
 // The most body tokens a continuation can feed back (the history ring's size).
 constexpr int kMaxHistoryTokens = 64;
@@ -147,6 +151,10 @@ Status validate_session_options(const SessionOptions& options) {
                          "target_seconds = %g, expected a finite value >= 0 (0: no target)",
                          static_cast<double>(options.target_seconds));
   }
+  if (options.seam_blend_frames < 0 || options.seam_blend_frames > 60) {
+    return Status::error(StatusCode::kInvalidArgument, "seam_blend_frames = %d, expected 0..60",
+                         options.seam_blend_frames);
+  }
   if (options.history_tokens < 0 || options.history_tokens > kMaxHistoryTokens) {
     return Status::error(StatusCode::kInvalidArgument, "history_tokens = %d, expected 0..%d",
                          options.history_tokens, kMaxHistoryTokens);
@@ -247,6 +255,12 @@ MotionSession& MotionSession::operator=(MotionSession&& other) noexcept {
   history_capacity_ = other.history_capacity_;
   motion_tokens_ = other.motion_tokens_;
   frames_made_ = other.frames_made_;
+  last_frame_ = other.last_frame_;
+  before_last_frame_ = other.before_last_frame_;
+  seam_frame_ = other.seam_frame_;
+  seam_previous_ = other.seam_previous_;
+  blend_total_ = other.blend_total_;
+  blend_done_ = other.blend_done_;
   // A moved session's generator state does not survive the move: it restarts idle.
   running_ = false;
   begun_ = other.begun_ && !other.running_;
@@ -268,6 +282,7 @@ void MotionSession::reset() {
   }
   if (assembler_) assembler_->reset();
   assembled_ = 0;
+  blend_total_ = blend_done_ = 0;
   queue_head_ = queued_ = 0;
   motion_tokens_ = frames_made_ = 0;
 }
@@ -343,6 +358,12 @@ Status MotionSession::start(std::string_view text, const SessionOptions& options
     }
     PartState& body = parts_[0];
     body.skip = static_cast<long long>(count) * model_->frames_per_token();
+    if (assembled_ > 0) {
+      seam_frame_ = last_frame_;
+      seam_previous_ = assembled_ > 1 ? before_last_frame_ : last_frame_;
+      blend_total_ = options.seam_blend_frames;
+      blend_done_ = 0;
+    }
     sink_part_ = &body;
     for (int i = 0; i < count; ++i) {
       T2MX_RETURN_IF_ERROR(body.stream->push(history[i], &MotionSession::on_frames, this));
@@ -412,6 +433,20 @@ Status MotionSession::assemble_ready() {
     motion::SmplxFrame* out = &queue_[(queue_head_ + queued_) % queue_capacity_];
     T2MX_RETURN_IF_ERROR(
         assembler_->assemble_frame(row(parts_[0]), row(parts_[1]), row(parts_[2]), out));
+    if (blend_done_ < blend_total_) {
+      // The old motion carried on at its last velocity, damped (at most 4 frames' worth of
+      // travel), then smoothstep from it to the new motion.
+      float carried = 0.0f, v = 1.0f;
+      for (int i = 0; i <= blend_done_; ++i) carried += (v *= kSeamVelocityDecay);
+      motion::SmplxFrame old_motion, eased;
+      motion::interpolate_frame(seam_previous_, seam_frame_, 1.0f + carried, &old_motion);
+      const float x = static_cast<float>(blend_done_ + 1) / static_cast<float>(blend_total_ + 1);
+      motion::interpolate_frame(old_motion, *out, x * x * (3.0f - 2.0f * x), &eased);
+      *out = eased;
+      ++blend_done_;
+    }
+    before_last_frame_ = last_frame_;
+    last_frame_ = *out;
     ++assembled_;
     ++queued_;
     ++frames_made_;

@@ -93,6 +93,11 @@ struct SessionOptions {
   // Body tokens of the current motion that continue_with() feeds back (at most this many,
   // the most recent; capped so the next sentence keeps at least one token of room).
   int history_tokens = 8;
+  // continue_with() after the motion ended: the first this-many frames of the next sentence
+  // ease (smoothstep) from the old motion carried on at its last velocity, damped, into the
+  // new one (the decoders flushed the old motion's tail as if nothing followed, so the new
+  // frames would otherwise jump). 0..60; 0: no easing.
+  int seam_blend_frames = 10;
   motion::AssemblerOptions assembler;
 };
 
@@ -206,6 +211,10 @@ class MotionSession {
   int motion_tokens_ = 0, frames_made_ = 0;
   bool running_ = false, begun_ = false;
   Status sink_status_;
+  // The seam of a continuation after the end (SessionOptions::seam_blend_frames).
+  motion::SmplxFrame last_frame_{}, before_last_frame_{};  // the last two frames assembled
+  motion::SmplxFrame seam_frame_{}, seam_previous_{};      // where the next sentence eases from
+  int blend_total_ = 0, blend_done_ = 0;
 };
 
 }  // namespace t2mx::session

@@ -42,9 +42,11 @@ TEST(ModelConfig, PaperConfigurationHasThePapersSizes) {
 
 TEST(ModelConfig, EachStageKeepsItsOwnOptimiserSettings) {
   const ModelConfig c = small_config();
-  EXPECT_FLOAT_EQ(c.optim.vq.beta1, 0.9f);
-  EXPECT_FLOAT_EQ(c.optim.text.beta1, 0.9f);
+  // The short schedule's measured choice: beta1 0.5 for the experts and text too (README).
+  EXPECT_FLOAT_EQ(c.optim.vq.beta1, 0.5f);
+  EXPECT_FLOAT_EQ(c.optim.text.beta1, 0.5f);
   EXPECT_FLOAT_EQ(c.optim.gpt.beta1, 0.5f);
+  EXPECT_FLOAT_EQ(paper_config().optim.vq.beta1, 0.9f);
   EXPECT_EQ(c.optim.vq.steps, 2000);
   EXPECT_EQ(c.optim.text.steps, 600);
   EXPECT_EQ(c.optim.gpt.steps, 3500);

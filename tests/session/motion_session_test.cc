@@ -202,6 +202,33 @@ TEST(MotionSession, ASentenceContinuedAfterTheEndGoesOnFromWhereTheMotionStopped
   }
 }
 
+TEST(MotionSession, AContinuationAfterTheEndEasesOnlyItsFirstFrames) {
+  const MotionModel& model = motion_model();
+  Generated eased[2];
+  for (int blend : {0, 10}) {
+    auto session = MotionSession::create(model, nullptr);
+    ASSERT_TRUE(session.ok());
+    ASSERT_TRUE(session->begin(kSentence, options(8)).is_ok());
+    Generated first;
+    run_to_end(&*session, &first);
+    SessionOptions next = options(9);
+    next.seam_blend_frames = blend;
+    ASSERT_TRUE(session->continue_with(kNextSentence, next).is_ok());
+    run_to_end(&*session, &eased[blend == 0 ? 0 : 1]);
+  }
+  const std::vector<motion::SmplxFrame>& plain = eased[0].frames;
+  const std::vector<motion::SmplxFrame>& blended = eased[1].frames;
+  ASSERT_EQ(plain.size(), blended.size());
+  ASSERT_GT(plain.size(), 10u);
+  for (std::size_t f = 0; f < plain.size(); ++f) {
+    const bool same = std::memcmp(&plain[f], &blended[f], sizeof plain[f]) == 0;
+    EXPECT_EQ(same, f >= 10) << "frame " << f;
+  }
+  SessionOptions bad = options(1);
+  bad.seam_blend_frames = 61;
+  EXPECT_EQ(validate_session_options(bad).code(), StatusCode::kInvalidArgument);
+}
+
 TEST(MotionSession, ACallersBufferGivesTheSameFramesAsOneAllocation) {
   const MotionModel& model = motion_model();
   const std::size_t bytes = MotionSession::required_bytes(model);

@@ -334,8 +334,7 @@ ModelConfig small_config() {
   c.consistency.bidirectional = false;
   c.optim.batch_size = 32;
   // The ~30-minute budget on 2 cores (see the top README for the measured run): a higher lr and
-  // a short schedule for every stage; each stage keeps its own betas (VQ and text 0.9/0.99 as
-  // T2M-GPT's VQ-VAE, GPT 0.5/0.99 as the paper's GPT).
+  // a short schedule for every stage (betas below).
   for (StageOptimConfig* s : {&c.optim.vq, &c.optim.text, &c.optim.gpt}) {
     s->learning_rate = 5e-4f;
     s->warmup_steps = 200;
@@ -345,6 +344,12 @@ ModelConfig small_config() {
   c.optim.vq.steps = 2000;
   c.optim.text.steps = 600;
   c.optim.gpt.steps = 3500;
+  // Measured (README, "Training the small model"): with this short schedule the experts' and the
+  // text encoder's T2M-GPT momentum (beta1 0.9) cost the generated motion most of its body and
+  // hand accuracy (0.119 / 0.194 against 0.409 / 0.408 with 0.5, everything else equal), so the
+  // small config keeps 0.5 for them; the paper config keeps T2M-GPT's 0.9 for its 300k steps.
+  c.optim.vq.beta1 = 0.5f;
+  c.optim.text.beta1 = 0.5f;
   return c;
 }
 

@@ -178,6 +178,9 @@ typedef struct t2mx_generation_options {
   uint32_t min_tokens;     /* [1] END is not drawn before this many tokens (4 frames each) */
   uint32_t max_tokens;     /* [0] > 0: the motion ends after this many tokens (0: the model's) */
   uint32_t history_tokens; /* [8] tokens of the current motion t2mx_session_continue feeds back */
+  /* [10] t2mx_session_continue after the motion ended: frames of the next sentence that ease
+   * from the old motion into the new (0..60; 0: none) */
+  uint32_t seam_blend_frames;
 } t2mx_generation_options;
 
 void t2mx_generation_options_init(t2mx_generation_options* options);
