@@ -133,39 +133,50 @@ std::vector<double> peak_accelerations(const motion::Skeleton& skeleton,
   return peak;
 }
 
-// One pair: A, then B continued (after A's end, or after half of A's steps); the seam's peak
-// acceleration over the clips' own 95th percentile (<= 1 passes). NaN when generation failed.
-double seam_ratio(const Loaded& m, int pair, bool after_end) {
-  auto session = MotionSession::create(*m.motion, nullptr);
-  if (!session.ok()) return NAN;
-  SessionOptions options;
-  options.seed = static_cast<std::uint64_t>(pair) + 1;
-  options.sampling.top_k = 0;
-  std::vector<motion::SmplxFrame> frames;
-  if (!session->begin(kPairs[pair][0], options).is_ok()) return NAN;
-  // While running: a second of A is out (the frames released so far are final: B's tokens
-  // can change only later ones), then B joins.
-  if (!run(&*session, after_end ? 0 : static_cast<std::size_t>(m.motion->fps()), &frames)) {
-    return NAN;
-  }
-  const std::size_t seam = frames.size();
-  if (!session->continue_with(kPairs[pair][1], options).is_ok()) return NAN;
-  if (!run(&*session, 0, &frames)) return NAN;
-  if (seam < 4 || frames.size() < seam + 4) return NAN;
-  const std::vector<double> peak = peak_accelerations(m.skeleton, frames, m.motion->fps());
-  double at_seam = 0.0;
+// The peak acceleration of the four second differences touching frames `at` - 1 and `at`,
+// over the 95th percentile of every other frame's peak (<= 1: no worse than the clip itself).
+double window_ratio(const std::vector<double>& peak, std::size_t at) {
+  double in_window = 0.0;
   std::vector<double> own;
-  for (std::size_t t = 1; t + 1 < frames.size(); ++t) {
-    // Second differences touching frame seam - 1 or seam: t in [seam - 2, seam + 1].
-    if (t + 2 >= seam && t <= seam + 1) {
-      at_seam = std::max(at_seam, peak[t]);
+  for (std::size_t t = 1; t + 1 < peak.size(); ++t) {
+    if (t + 2 >= at && t <= at + 1) {
+      in_window = std::max(in_window, peak[t]);
     } else {
       own.push_back(peak[t]);
     }
   }
   std::sort(own.begin(), own.end());
   const double p95 = own[static_cast<std::size_t>(0.95 * static_cast<double>(own.size() - 1))];
-  return at_seam / std::max(p95, 1e-9);
+  return in_window / std::max(p95, 1e-9);
+}
+
+struct PairRatios {
+  double seam = NAN;     // at the join
+  double control = NAN;  // the same measure half-way into A: what a seamless point scores
+};
+
+// One pair: A, then B continued (after A's end, or after A's first second of frames).
+PairRatios seam_ratio(const Loaded& m, int pair, bool after_end) {
+  PairRatios r;
+  auto session = MotionSession::create(*m.motion, nullptr);
+  if (!session.ok()) return r;
+  SessionOptions options;
+  options.seed = static_cast<std::uint64_t>(pair) + 1;
+  std::vector<motion::SmplxFrame> frames;
+  if (!session->begin(kPairs[pair][0], options).is_ok()) return r;
+  // While running: a second of A is out (the frames released so far are final: B's tokens
+  // can change only later ones), then B joins.
+  if (!run(&*session, after_end ? 0 : static_cast<std::size_t>(m.motion->fps()), &frames)) {
+    return r;
+  }
+  const std::size_t seam = frames.size();
+  if (!session->continue_with(kPairs[pair][1], options).is_ok()) return r;
+  if (!run(&*session, 0, &frames)) return r;
+  if (seam < 8 || frames.size() < seam + 4) return r;
+  const std::vector<double> peak = peak_accelerations(m.skeleton, frames, m.motion->fps());
+  r.seam = window_ratio(peak, seam);
+  r.control = window_ratio(peak, seam / 2);
+  return r;
 }
 
 void BM_ContinueSeam(benchmark::State& state) {
@@ -176,28 +187,37 @@ void BM_ContinueSeam(benchmark::State& state) {
     return;
   }
   const bool after_end = state.range(0) == 1;
-  std::vector<double> ratios;
+  std::vector<double> ratios, controls;
   for (auto _ : state) {
     ratios.clear();
-    for (int pair = 0; pair < 20; ++pair) ratios.push_back(seam_ratio(*m, pair, after_end));
+    controls.clear();
+    for (int pair = 0; pair < 20; ++pair) {
+      const PairRatios r = seam_ratio(*m, pair, after_end);
+      ratios.push_back(r.seam);
+      controls.push_back(r.control);
+    }
   }
-  int passing = 0, failed = 0;
+  int passing = 0, failed = 0, controls_passing = 0;
   for (double r : ratios) {
     if (std::isnan(r))
       ++failed;
     else if (r <= 1.0)
       ++passing;
   }
+  for (double c : controls) controls_passing += c <= 1.0;
   std::vector<double> sorted = ratios;
   std::sort(sorted.begin(), sorted.end());
   state.counters["pairs_passing"] = passing;
+  // The same test half-way into A: how often a point with no seam passes.
+  state.counters["controls_passing"] = controls_passing;
   state.counters["pairs_failed_to_generate"] = failed;
   state.counters["median_seam_over_p95"] = sorted[sorted.size() / 2];
   state.counters["worst_seam_over_p95"] = sorted.back();
   state.SetLabel(after_end ? "continue after the end" : "continue while running");
   for (std::size_t i = 0; i < ratios.size(); ++i) {
-    std::printf("%s pair %2zu: seam / own p95 = %.3f  (%s | %s)\n",
-                after_end ? "after-end" : "running  ", i, ratios[i], kPairs[i][0], kPairs[i][1]);
+    std::printf("%s pair %2zu: seam / own p95 = %.3f (control %.3f)  (%s | %s)\n",
+                after_end ? "after-end" : "running  ", i, ratios[i], controls[i], kPairs[i][0],
+                kPairs[i][1]);
   }
 }
 
