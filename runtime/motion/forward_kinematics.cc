@@ -34,6 +34,13 @@ void forward_kinematics(const Skeleton& skeleton, const float local_rotations[kN
                            world_positions);
 }
 
+void pose_frame_joints(const Skeleton& skeleton, const SmplxFrame& frame, PosedJoints* out) {
+  float full_pose[kNumJoints][3];
+  frame_to_full_pose(frame, full_pose);
+  pose_to_local_rotations(full_pose, out->local);
+  forward_kinematics(skeleton, out->local, frame.translation, out->world_rotations, out->positions);
+}
+
 void pose_to_local_rotations(const float full_pose[kNumJoints][3],
                              float local_rotations[kNumJoints][9]) {
   for (int j = 0; j < kNumJoints; ++j) axis_angle_to_matrix(full_pose[j], local_rotations[j]);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "runtime/motion/skeleton.h"
+#include "runtime/motion/smplx_sequence.h"
 
 namespace t2mx::motion {
 
@@ -30,6 +31,15 @@ void forward_kinematics_first(const Skeleton& skeleton, int num_joints,
 // Axis-angle full pose (55 x 3, SMPL-X order == joint order) -> 55 local rotation matrices.
 void pose_to_local_rotations(const float full_pose[kNumJoints][3],
                              float local_rotations[kNumJoints][9]);
+
+// One SMPL-X frame posed on `skeleton`: its local rotations and every joint's world rotation and
+// position (frame_to_full_pose, pose_to_local_rotations, forward_kinematics in one).
+struct PosedJoints {
+  float local[kNumJoints][9];
+  float world_rotations[kNumJoints][9];
+  float positions[kNumJoints][3];
+};
+void pose_frame_joints(const Skeleton& skeleton, const SmplxFrame& frame, PosedJoints* out);
 
 // Skinning transforms, row-major 4x4, last row (0 0 0 1): A_j = [R_j | p_j - R_j rest_j], the
 // transform that takes a rest-pose vertex bound to joint j to its posed world position

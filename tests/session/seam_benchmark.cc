@@ -9,7 +9,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -105,26 +104,17 @@ bool run(MotionSession* session, std::size_t frames_wanted,
 // Per frame t (1 .. n-2): the largest joint acceleration |p[t+1] - 2 p[t] + p[t-1]| fps^2.
 std::vector<double> peak_accelerations(const motion::Skeleton& skeleton,
                                        const std::vector<motion::SmplxFrame>& frames, int fps) {
-  std::vector<std::array<std::array<float, 3>, motion::kNumJoints>> p(frames.size());
+  std::vector<motion::PosedJoints> posed(frames.size());
   for (std::size_t t = 0; t < frames.size(); ++t) {
-    float pose[motion::kNumJoints][3], local[motion::kNumJoints][9], world[motion::kNumJoints][9];
-    float positions[motion::kNumJoints][3];
-    motion::frame_to_full_pose(frames[t], pose);
-    motion::pose_to_local_rotations(pose, local);
-    motion::forward_kinematics(skeleton, local, frames[t].translation, world, positions);
-    for (int j = 0; j < motion::kNumJoints; ++j) {
-      for (int i = 0; i < 3; ++i)
-        p[t][static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = positions[j][i];
-    }
+    motion::pose_frame_joints(skeleton, frames[t], &posed[t]);
   }
   std::vector<double> peak(frames.size(), 0.0);
   for (std::size_t t = 1; t + 1 < frames.size(); ++t) {
     for (int j = 0; j < motion::kNumJoints; ++j) {
       double a2 = 0.0;
       for (int i = 0; i < 3; ++i) {
-        const auto J = static_cast<std::size_t>(j);
-        const auto I = static_cast<std::size_t>(i);
-        const double a = double(p[t + 1][J][I]) - 2.0 * p[t][J][I] + p[t - 1][J][I];
+        const double a = double(posed[t + 1].positions[j][i]) - 2.0 * posed[t].positions[j][i] +
+                         posed[t - 1].positions[j][i];
         a2 += a * a;
       }
       peak[t] = std::max(peak[t], std::sqrt(a2) * fps * fps);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <vector>
 
 #include "runtime/motion/forward_kinematics.h"
@@ -45,14 +46,10 @@ void fft(std::vector<std::complex<double>>& data) {
 std::vector<float> joint_positions(const motion::SmplxSequence& s,
                                    const motion::Skeleton& canonical) {
   std::vector<float> positions(s.frames.size() * kNumJoints * 3);
+  motion::PosedJoints posed;
   for (size_t f = 0; f < s.frames.size(); ++f) {
-    float pose[kNumJoints][3];
-    float local[kNumJoints][9];
-    float world_rotations[kNumJoints][9];
-    motion::frame_to_full_pose(s.frames[f], pose);
-    motion::pose_to_local_rotations(pose, local);
-    motion::forward_kinematics(canonical, local, s.frames[f].translation, world_rotations,
-                               reinterpret_cast<float(*)[3]>(&positions[f * kNumJoints * 3]));
+    motion::pose_frame_joints(canonical, s.frames[f], &posed);
+    std::memcpy(&positions[f * kNumJoints * 3], posed.positions, sizeof posed.positions);
   }
   return positions;
 }
