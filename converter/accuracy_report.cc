@@ -9,6 +9,7 @@
 
 #include "runtime/export/json_text.h"
 #include "runtime/gpt/gpt_session.h"
+#include "runtime/gpt/token_sampler.h"
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/humanml3d.h"
 #include "runtime/motion/motion_assembler.h"
@@ -41,14 +42,6 @@ double kl_divergence(const float* p_logits, const float* q_logits, int n) {
     kl += std::exp(log_p) * (log_p - log_q);
   }
   return std::max(kl, 0.0);
-}
-
-int argmax(const float* v, int n) {
-  int best = 0;
-  for (int i = 1; i < n; ++i) {
-    if (v[i] > v[best]) best = i;
-  }
-  return best;
 }
 
 // Per-layer SQNR: every dense layer the float session runs is run again by its int8 counterpart
@@ -159,7 +152,8 @@ Status compare_prompt(const gpt::GptModel& float_gpt, const gpt::GptModel& int8_
     T2MX_RETURN_IF_ERROR(q->step(input, &ql));
     for (int b = 0; b < branches; ++b) {
       BranchAccuracy& r = report->branches[static_cast<std::size_t>(b)];
-      const bool same = argmax(fl.branch[b], count) == argmax(ql.branch[b], count);
+      const bool same =
+          gpt::argmax_token(fl.branch[b], count) == gpt::argmax_token(ql.branch[b], count);
       const double kl = kl_divergence(fl.branch[b], ql.branch[b], count);
       ++r.positions_all;
       r.agree_all += same;
@@ -170,13 +164,14 @@ Status compare_prompt(const gpt::GptModel& float_gpt, const gpt::GptModel& int8_
         r.kl_first += kl;
       }
     }
-    const int body = argmax(fl.branch[0], count);
+    const int body = gpt::argmax_token(fl.branch[0], count);
     if (body == end) break;
     greedy->tokens[0].push_back(body);
     for (int b = 1; b < branches; ++b) {
       const auto kind = float_gpt.branches()[static_cast<std::size_t>(b)].modality;
       const int part = kind == fb::ModalityKind::HAND ? 1 : kind == fb::ModalityKind::FACE ? 2 : -1;
-      if (part > 0) greedy->tokens[part].push_back(argmax(fl.branch[b], end));  // codes only
+      if (part > 0)
+        greedy->tokens[part].push_back(gpt::argmax_token(fl.branch[b], end));  // codes only
     }
     input = body;
   }
@@ -187,7 +182,7 @@ Status compare_prompt(const gpt::GptModel& float_gpt, const gpt::GptModel& int8_
   for (int t = 0; t < int8_gpt.max_tokens(); ++t) {
     gpt::StepLogits ql;
     T2MX_RETURN_IF_ERROR(q->step(input, &ql));
-    const int body = argmax(ql.branch[0], count);
+    const int body = gpt::argmax_token(ql.branch[0], count);
     if (body == end) break;
     own.push_back(body);
     input = body;
@@ -239,19 +234,6 @@ Result<std::vector<motion::SmplxFrame>> motion_of(const MotionModel& m, const Gr
   return out;
 }
 
-struct Posed {
-  float local[motion::kNumJoints][9];
-  float world[motion::kNumJoints][9];
-  float positions[motion::kNumJoints][3];
-};
-
-void pose(const motion::Skeleton& skeleton, const motion::SmplxFrame& frame, Posed* out) {
-  float full_pose[motion::kNumJoints][3];
-  motion::frame_to_full_pose(frame, full_pose);
-  motion::pose_to_local_rotations(full_pose, out->local);
-  motion::forward_kinematics(skeleton, out->local, frame.translation, out->world, out->positions);
-}
-
 // The angle of a^T b: atan2 of its skew part's norm and its cosine (exact 0 for a == b, and
 // accurate for small angles, where acos of the trace is not).
 double geodesic_deg(const float a[9], const float b[9]) {
@@ -282,8 +264,9 @@ struct Sums {
 
 constexpr int kLeftWrist = 20, kRightWrist = 21, kJaw = 22, kFirstHandJoint = 25;
 
-void accumulate(const Posed& f, const Posed& q, const motion::SmplxFrame& ff,
-                const motion::SmplxFrame& qf, Sums (&sums)[session::kParts]) {
+void accumulate(const motion::PosedJoints& f, const motion::PosedJoints& q,
+                const motion::SmplxFrame& ff, const motion::SmplxFrame& qf,
+                Sums (&sums)[session::kParts]) {
   // The body: joints 1..21 relative to the pelvis (the pose), and the pelvis itself apart (the
   // root's path integrates per-frame velocities, so its error grows along the motion).
   for (int j = 0; j < 22; ++j) {
@@ -371,9 +354,9 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
     T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, greedy));
     T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, greedy));
     for (std::size_t t = 0; t < f.size() && t < q.size(); ++t) {
-      Posed pf, pq;
-      pose(float_motion->skeleton(), f[t], &pf);
-      pose(int8_motion->skeleton(), q[t], &pq);
+      motion::PosedJoints pf, pq;
+      motion::pose_frame_joints(float_motion->skeleton(), f[t], &pf);
+      motion::pose_frame_joints(int8_motion->skeleton(), q[t], &pq);
       accumulate(pf, pq, f[t], q[t], sums);
     }
   }

@@ -121,6 +121,15 @@ std::string summary_json(const std::string& output, std::size_t bytes, const Flo
          ",\"sources\":" + sources + ",\"seconds\":" + timing + "}\n";
 }
 
+// `text` as a whole decimal integer in [low, high], or false.
+bool parse_int_in(const std::string& text, long low, long high, int* out) {
+  char* end = nullptr;
+  const long n = std::strtol(text.c_str(), &end, 10);
+  if (end == text.c_str() || *end != '\0' || n < low || n > high) return false;
+  *out = static_cast<int>(n);
+  return true;
+}
+
 // The bytes in a 64-byte aligned copy (weights are used in place), loaded and verified.
 struct VerifiedCopy {
   explicit VerifiedCopy(const std::vector<std::uint8_t>& bytes)
@@ -135,6 +144,33 @@ struct VerifiedCopy {
   std::vector<std::uint8_t> storage;
   Result<model::Model> model;
 };
+
+// A model file built from `source`: the builder's result, its bytes, and those bytes loaded
+// and verified by the runtime's own loader (which judges them before anything reaches the disk).
+struct BuiltFile {
+  std::unique_ptr<BuiltModel> built;
+  std::vector<std::uint8_t> bytes;
+  std::unique_ptr<VerifiedCopy> loaded;
+};
+
+// Builds, serializes and verifies; on failure says why on stderr (`what` names the model).
+bool build_verified(const FloatModel& source, const WriteOptions& write, const char* what,
+                    BuiltFile* out) {
+  Result<BuiltModel> built = build_model_file(source, write);
+  if (!built.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s%s\n", what, built.status().message());
+    return false;
+  }
+  out->built = std::make_unique<BuiltModel>(std::move(built).value());
+  out->bytes = serialize_model(*out->built->model);
+  out->loaded = std::make_unique<VerifiedCopy>(out->bytes);
+  if (!out->loaded->model.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %sthe converted model is invalid: %s\n", what,
+                 out->loaded->model.status().message());
+    return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -188,12 +224,9 @@ int run_model(int argc, char** argv) {
     } else if (arg == "--report") {
       if (!value(&report_path) || report_path.empty()) return usage_error("--report needs a file");
     } else if (arg == "--report-prompts") {
-      char* end = nullptr;
       if (!value(&v)) return usage_error("--report-prompts needs a number");
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0' || n < 1 || n > 100000)
+      if (!parse_int_in(v, 1, 100000, &report_prompts))
         return usage_error("--report-prompts '" + v + "' is not a number in 1..100000");
-      report_prompts = static_cast<int>(n);
     } else if (arg == "--min-sqnr") {
       char* end = nullptr;
       if (!value(&v)) return usage_error("--min-sqnr needs a number of dB");
@@ -203,12 +236,9 @@ int run_model(int argc, char** argv) {
         return usage_error("--min-sqnr '" + v + "' is not a number of dB in 0..1000");
       min_sqnr_given = true;
     } else if (arg == "--threads") {
-      char* end = nullptr;
       if (!value(&v)) return usage_error("--threads needs a number");
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0' || n < 1 || n > 256)
+      if (!parse_int_in(v, 1, 256, &read.threads))
         return usage_error("--threads '" + v + "' is not a number in 1..256");
-      read.threads = static_cast<int>(n);
     } else {
       return usage_error("unexpected argument '" + arg + "'");
     }
@@ -237,20 +267,8 @@ int run_model(int argc, char** argv) {
     return source.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
   }
   if (terminal) std::fprintf(stderr, "t2mx-convert model: quantizing and packing\n");
-  Result<BuiltModel> first_build = build_model_file(*source, write);
-  if (!first_build.ok()) {
-    std::fprintf(stderr, "t2mx-convert model: %s\n", first_build.status().message());
-    return 1;
-  }
-  auto built = std::make_unique<BuiltModel>(std::move(first_build).value());
-  std::vector<std::uint8_t> bytes = serialize_model(*built->model);
-  // The runtime's loader judges the bytes before anything reaches the disk.
-  auto converted = std::make_unique<VerifiedCopy>(bytes);
-  if (!converted->model.ok()) {
-    std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
-                 converted->model.status().message());
-    return 1;
-  }
+  BuiltFile file;
+  if (!build_verified(*source, write, "", &file)) return 1;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string report_json;
@@ -258,22 +276,12 @@ int run_model(int argc, char** argv) {
     if (terminal) std::fprintf(stderr, "t2mx-convert model: measuring int8 against float\n");
     WriteOptions float_write;
     float_write.fp32 = true;
-    Result<BuiltModel> float_built = build_model_file(*source, float_write);
-    if (!float_built.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: the float model: %s\n",
-                   float_built.status().message());
-      return 1;
-    }
-    VerifiedCopy float_copy(serialize_model(*float_built->model));
-    if (!float_copy.model.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: the float model is invalid: %s\n",
-                   float_copy.model.status().message());
-      return 1;
-    }
+    BuiltFile float_file;
+    if (!build_verified(*source, float_write, "the float model: ", &float_file)) return 1;
+    const model::Model& float_model = *float_file.loaded->model;
     AccuracyOptions accuracy;
     accuracy.prompts = benchmark_prompts(report_prompts);
-    Result<AccuracyReport> report =
-        measure_accuracy(*float_copy.model, *converted->model, accuracy);
+    Result<AccuracyReport> report = measure_accuracy(float_model, *file.loaded->model, accuracy);
     if (!report.ok()) {
       std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());
       return 1;
@@ -289,21 +297,9 @@ int run_model(int argc, char** argv) {
                      kept.size(), min_sqnr);
       }
       for (const std::string& path : kept) write.keep_float.push_back({path, fb::DType::FP16});
-      Result<BuiltModel> rebuilt = build_model_file(*source, write);
-      if (!rebuilt.ok()) {
-        std::fprintf(stderr, "t2mx-convert model: %s\n", rebuilt.status().message());
-        return 1;
-      }
-      built = std::make_unique<BuiltModel>(std::move(rebuilt).value());
-      bytes = serialize_model(*built->model);
-      converted = std::make_unique<VerifiedCopy>(bytes);
-      if (!converted->model.ok()) {
-        std::fprintf(stderr, "t2mx-convert model: the converted model is invalid: %s\n",
-                     converted->model.status().message());
-        return 1;
-      }
+      if (!build_verified(*source, write, "", &file)) return 1;
       Result<AccuracyReport> final_report =
-          measure_accuracy(*float_copy.model, *converted->model, accuracy);
+          measure_accuracy(float_model, *file.loaded->model, accuracy);
       if (!final_report.ok()) {
         std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n",
                      final_report.status().message());
@@ -314,10 +310,11 @@ int run_model(int argc, char** argv) {
     }
     report->kept_float = kept;
     report->min_sqnr_db = min_sqnr;
-    report_json = accuracy_json(*report, bytes.size(), seconds);
-    if (!json) std::fputs(accuracy_table(*report, bytes.size(), seconds).c_str(), stdout);
+    report_json = accuracy_json(*report, file.bytes.size(), seconds);
+    if (!json) std::fputs(accuracy_table(*report, file.bytes.size(), seconds).c_str(), stdout);
   }
-  const Status written = platform::write_file_atomically(output, bytes.data(), bytes.size());
+  const Status written =
+      platform::write_file_atomically(output, file.bytes.data(), file.bytes.size());
   if (!written.is_ok()) {
     std::fprintf(stderr, "t2mx-convert model: %s\n", written.message());
     return 1;
@@ -331,9 +328,10 @@ int run_model(int argc, char** argv) {
     }
   }
   std::fprintf(stderr, "t2mx-convert model: wrote %s (%zu bytes, %zu layers, %.1f s)\n",
-               output.c_str(), bytes.size(), built->layers.size(), seconds);
+               output.c_str(), file.bytes.size(), file.built->layers.size(), seconds);
   if (json)
-    std::fputs(summary_json(output, bytes.size(), *source, *built, seconds).c_str(), stdout);
+    std::fputs(summary_json(output, file.bytes.size(), *source, *file.built, seconds).c_str(),
+               stdout);
   return 0;
 }
 
