@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "converter/dense_layer_paths.h"
 #include "runtime/export/json_text.h"
 #include "runtime/gpt/gpt_session.h"
 #include "runtime/gpt/token_sampler.h"
@@ -49,24 +50,9 @@ double kl_divergence(const float* p_logits, const float* q_logits, int n) {
 class SqnrObserver : public gpt::LayerObserver {
  public:
   SqnrObserver(const gpt::GptModel& f, const gpt::GptModel& q) {
-    const gpt::TextEncoderLayers& ft = f.text();
-    const gpt::TextEncoderLayers& qt = q.text();
-    for (std::size_t i = 0; i < ft.blocks.size(); ++i) {
-      add_block(ft.blocks[i], qt.blocks[i], "text_encoder.blocks." + std::to_string(i));
-    }
-    add(ft.projection, qt.projection, "text_encoder.text_projection");
-    add(f.cond_projection(), q.cond_projection(), "gpt.cond_projection");
-    for (std::size_t i = 0; i < f.base_blocks().size(); ++i) {
-      add_block(f.base_blocks()[i], q.base_blocks()[i], "gpt.base_blocks." + std::to_string(i));
-    }
-    for (std::size_t b = 0; b < f.branches().size(); ++b) {
-      const gpt::BranchLayers& fb = f.branches()[b];
-      const gpt::BranchLayers& qb = q.branches()[b];
-      const std::string path = "gpt.branches." + fb.name;
-      for (std::size_t i = 0; i < fb.blocks.size(); ++i) {
-        add_block(fb.blocks[i], qb.blocks[i], path + ".blocks." + std::to_string(i));
-      }
-      add(fb.head, qb.head, path + ".head");
+    const std::vector<NamedDenseLayer> fl = named_dense_layers(f), ql = named_dense_layers(q);
+    for (std::size_t i = 0; i < fl.size() && i < ql.size(); ++i) {
+      entries_.push_back(Entry{fl[i].layer, ql[i].layer, fl[i].path});
     }
   }
 
@@ -110,17 +96,6 @@ class SqnrObserver : public gpt::LayerObserver {
     double signal = 0.0, noise = 0.0;
     long long values = 0;
   };
-  void add(const gpt::DenseLayer& f, const gpt::DenseLayer& q, const std::string& path) {
-    entries_.push_back(Entry{&f, &q, path});
-  }
-  void add_block(const gpt::BlockLayers& f, const gpt::BlockLayers& q, const std::string& path) {
-    add(f.query, q.query, path + ".attn.query");
-    add(f.key, q.key, path + ".attn.key");
-    add(f.value, q.value, path + ".attn.value");
-    add(f.out, q.out, path + ".attn.out");
-    add(f.fc, q.fc, path + ".mlp.fc");
-    add(f.proj, q.proj, path + ".mlp.proj");
-  }
   std::vector<Entry> entries_;
   std::vector<float> y_, scales_;
   std::vector<std::int8_t> q8_;
@@ -350,7 +325,7 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
                                         options.first_steps, &sqnr, &report, &greedy)
                              .with_context("prompt '%s'", prompt.c_str()));
     ++report.prompts;
-    if (!posable || greedy.tokens[0].empty()) continue;
+    if (!options.decoders || !posable || greedy.tokens[0].empty()) continue;
     T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, greedy));
     T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, greedy));
     for (std::size_t t = 0; t < f.size() && t < q.size(); ++t) {
@@ -366,7 +341,8 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
     if (b.positions_all > 0) b.kl_all /= b.positions_all;
   }
   const char* names[session::kParts] = {"body", "hand", "face"};
-  for (int p = 0; p < session::kParts && posable; ++p) {
+  if (!options.decoders) report.decoder_note = "not asked for";
+  for (int p = 0; p < session::kParts && posable && options.decoders; ++p) {
     if (float_motion->decoder(static_cast<Part>(p)) == nullptr) continue;
     const Sums& s = sums[p];
     DecoderAccuracy d;
@@ -395,9 +371,40 @@ double share(int part, int whole) {
 }
 }  // namespace
 
+double mean_agreement_first(const AccuracyReport& r) {
+  double sum = 0.0;
+  for (const BranchAccuracy& b : r.branches) sum += share(b.agree_first, b.positions_first);
+  return r.branches.empty() ? 0.0 : sum / r.branches.size();
+}
+
+double mean_agreement_whole(const AccuracyReport& r) {
+  double sum = 0.0;
+  for (const BranchAccuracy& b : r.branches) sum += share(b.agree_all, b.positions_all);
+  return r.branches.empty() ? 0.0 : sum / r.branches.size();
+}
+
+double min_layer_sqnr(const AccuracyReport& r) {
+  double lowest = INFINITY;
+  for (const LayerSqnr& l : r.layers) {
+    if (l.int8 && l.values > 0) lowest = std::min(lowest, l.sqnr_db);
+  }
+  return lowest;
+}
+
 std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
                           double conversion_seconds) {
   using exporter::json_string;
+  std::string candidates = "[";
+  for (const CalibrationCandidate& c : r.calibration) {
+    if (candidates.size() > 1) candidates += ",";
+    candidates += "{\"method\":" + json_string(c.method) +
+                  ",\"static_layers\":" + std::to_string(c.static_layers) +
+                  ",\"greedy_agreement_first_16\":" + number(c.agreement_first) +
+                  ",\"greedy_agreement_whole\":" + number(c.agreement_whole) + ",\"min_sqnr_db\":" +
+                  (std::isfinite(c.min_sqnr_db) ? number(c.min_sqnr_db) : "null") +
+                  ",\"chosen\":" + (c.chosen ? "true" : "false") + "}";
+  }
+  candidates += "]";
   std::string branches = "[";
   for (const BranchAccuracy& b : r.branches) {
     if (branches.size() > 1) branches += ",";
@@ -445,6 +452,9 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
          ",\"min_sqnr_db\":" + number(r.min_sqnr_db) + ",\"kept_float\":" + kept +
          ",\"layers\":" + layers + ",\"decoders\":" + decoders +
          ",\"decoder_note\":" + json_string(r.decoder_note) +
+         ",\"activations\":" + json_string(r.activations) +
+         ",\"calibration_source\":" + json_string(r.calibration_source) +
+         ",\"calibration_candidates\":" + candidates +
          ",\"file_bytes\":" + std::to_string(file_bytes) +
          ",\"conversion_seconds\":" + number(conversion_seconds, "%.3f") +
          ",\"report_seconds\":" + number(r.seconds, "%.3f") + "}\n";
@@ -465,6 +475,18 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
                   b.name.c_str(), 100.0 * share(b.agree_first, b.positions_first),
                   100.0 * share(b.agree_all, b.positions_all), b.kl_first, b.kl_all, same.c_str());
     out += line;
+  }
+  if (!r.calibration.empty()) {
+    out += "activations: " + r.activations + ", calibrated on " + r.calibration_source + "\n";
+    std::snprintf(line, sizeof line, "  %-12s %14s %14s %14s %12s\n", "candidate", "static layers",
+                  "agree first16", "agree whole", "min SQNR");
+    out += line;
+    for (const CalibrationCandidate& c : r.calibration) {
+      std::snprintf(line, sizeof line, "  %-12s %14d %12.2f %% %12.2f %% %9.1f dB%s\n",
+                    c.method.c_str(), c.static_layers, 100.0 * c.agreement_first,
+                    100.0 * c.agreement_whole, c.min_sqnr_db, c.chosen ? "  (chosen)" : "");
+      out += line;
+    }
   }
   // The layers int8 costs most: the five lowest SQNRs.
   std::vector<const LayerSqnr*> measured;

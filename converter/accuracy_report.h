@@ -29,6 +29,7 @@ namespace t2mx::converter {
 struct AccuracyOptions {
   std::vector<std::string> prompts;
   int first_steps = 16;  // "the first 16 steps"
+  bool decoders = true;  // false: the GPT's figures only (the calibration's candidates)
 };
 
 struct BranchAccuracy {
@@ -55,6 +56,16 @@ struct DecoderAccuracy {
   double expression_rms = -1.0;  // face only
 };
 
+// One way of quantizing the GPT's activations, tried on the same prompts (--activations).
+struct CalibrationCandidate {
+  std::string method;     // "dynamic", or the static range rule: "minmax", "percentile", "mse"
+  int static_layers = 0;  // int8 layers with a static input scale in this candidate
+  double agreement_first = 0.0;  // greedy agreement over the first 16 steps, mean of branches
+  double agreement_whole = 0.0;
+  double min_sqnr_db = 0.0;  // the lowest int8 layer's SQNR
+  bool chosen = false;
+};
+
 struct AccuracyReport {
   int prompts = 0;
   std::vector<BranchAccuracy> branches;
@@ -64,7 +75,17 @@ struct AccuracyReport {
   std::vector<DecoderAccuracy> decoders;
   std::string decoder_note;  // why decoders were not measured, when they were not
   double seconds = 0.0;
+  // --activations static|auto: what calibrated the scales and the candidates compared.
+  std::string activations = "dynamic";
+  std::string calibration_source;
+  std::vector<CalibrationCandidate> calibration;
 };
+
+// Mean over branches of the greedy agreement over the first steps, and over whole sequences.
+double mean_agreement_first(const AccuracyReport& report);
+double mean_agreement_whole(const AccuracyReport& report);
+// The lowest SQNR of an int8 layer (+inf when none was measured).
+double min_layer_sqnr(const AccuracyReport& report);
 
 // `prompts` built from the synthetic benchmark's phrasing (body action, hand gesture and facial
 // expression phrases, every label and side in turn): deterministic, `count` of them.

@@ -5,6 +5,7 @@
 // left behind on failure, an existing file stays as it was).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include "converter/accuracy_report.h"
+#include "converter/activation_calibration.h"
+#include "converter/dense_layer_paths.h"
 #include "converter/model_writer/model_file_builder.h"
 #include "converter/model_writer/model_serializer.h"
 #include "converter/torch_import/run_reader.h"
@@ -23,6 +26,7 @@
 #include "runtime/export/json_text.h"
 #include "runtime/model/model.h"
 #include "runtime/model/tensor_view.h"
+#include "training/data/packed/packed_dataset.h"
 
 namespace t2mx::converter {
 namespace {
@@ -34,7 +38,8 @@ void print_help() {
       "one .t2mx model file: the VQ decoders, codebooks and normalisation statistics of the\n"
       "experts, the GPT (input table folded, base and branches), the text encoder and its\n"
       "tokenizer merges. Weights int8 per output channel, packed for the runtime's kernels;\n"
-      "activations quantized per row at run time (no calibration needed).\n"
+      "activations quantized per row at run time (no calibration needed), or with static\n"
+      "scales calibrated on texts (--activations).\n"
       "\n"
       "  --run DIR               the run folder (vq_body.ckpt, vq_hand/face.ckpt, gpt.ckpt)\n"
       "  -o, --output FILE       the model file to write\n"
@@ -59,6 +64,19 @@ void print_help() {
       "                          phrasing (default 120)\n"
       "  --min-sqnr DB           with --report: int8 layers whose output SQNR is below DB\n"
       "                          (default 30) are kept fp16, and named in the report\n"
+      "  --activations A         dynamic (default): every int8 layer scales its input per row\n"
+      "                          at run time; static: the GPT's and text encoder's int8 layers\n"
+      "                          take one calibrated scale and zero point each; auto: static\n"
+      "                          only for the layers where it measures at least as accurate\n"
+      "                          (SQNR) as dynamic. static and auto need calibration texts and\n"
+      "                          keep the range rule (and, for auto, dynamic) with the best\n"
+      "                          greedy-token agreement over the --report-prompts prompts\n"
+      "  --calib FILE            calibration texts, one per line ('#' lines skipped)\n"
+      "  --data PACKED           calibrate on the validation captions of a packed dataset\n"
+      "                          (t2mx-train data synth / import); a run folder holds none\n"
+      "  --calib-texts N         at most N calibration texts (default 64)\n"
+      "  --calib-method M        minmax, percentile (0.01 %% / 99.99 %%), mse, or best\n"
+      "                          (default: try the three, keep the best agreement)\n"
       "  --json                  print a JSON summary on stdout\n"
       "Exit status: 0 written, 1 conversion failed (nothing written), 2 usage error (also\n"
       "when the run needs an option: --clip for a frozen-CLIP run).\n");
@@ -172,6 +190,144 @@ bool build_verified(const FloatModel& source, const WriteOptions& write, const c
   return true;
 }
 
+WriteOptions float_fp32_options() {
+  WriteOptions w;
+  w.fp32 = true;
+  return w;
+}
+
+CalibrationCandidate summarize(const std::string& method, const WriteOptions& write,
+                               const AccuracyReport& report);
+std::map<std::string, double> group_sqnr(const AccuracyReport& report);
+
+// --activations static|auto: calibrates on `texts`, builds one candidate file per range rule
+// (auto: static only for the input groups whose SQNR it does not lower, and dynamic everywhere
+// as a candidate too), measures each against the float model on the report's prompts and leaves
+// the best in `write`. False after saying why on stderr.
+bool choose_activations(const FloatModel& source, const model::Model& float_model,
+                        const std::vector<std::string>& texts, const std::string& activations,
+                        const std::string& method_name, const AccuracyOptions& report_options,
+                        bool terminal, WriteOptions* write,
+                        std::vector<CalibrationCandidate>* candidates) {
+  Result<ActivationStatistics> stats = observe_layer_inputs(float_model, texts);
+  if (!stats.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s\n", stats.status().message());
+    return false;
+  }
+  AccuracyOptions options = report_options;
+  options.decoders = false;  // the decoders do not change with the GPT's activation scales
+  auto measure = [&](const WriteOptions& w, AccuracyReport* out) {
+    BuiltFile f;
+    if (!build_verified(source, w, "calibration: ", &f)) return false;
+    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: calibration: %s\n", r.status().message());
+      return false;
+    }
+    *out = std::move(r).value();
+    return true;
+  };
+  std::vector<WriteOptions> writes;
+  const bool per_layer = activations == "auto";
+  AccuracyReport dynamic;
+  if (per_layer) {
+    if (!measure(*write, &dynamic)) return false;
+    candidates->push_back(summarize("dynamic", *write, dynamic));
+    writes.push_back(*write);
+  }
+  std::vector<RangeMethod> methods = {RangeMethod::kMinMax, RangeMethod::kPercentile,
+                                      RangeMethod::kMse};
+  RangeMethod one;
+  if (parse_range_method(method_name, &one)) methods = {one};
+  for (RangeMethod m : methods) {
+    if (terminal) {
+      std::fprintf(stderr, "t2mx-convert model: measuring %s ranges\n", range_method_name(m));
+    }
+    WriteOptions w = *write;
+    for (const auto& [path, s] : static_input_scales(*stats, m)) {
+      w.static_inputs[path] = StaticInput{s.scale, s.zero_point};
+    }
+    AccuracyReport r;
+    if (!measure(w, &r)) return false;
+    if (per_layer) {
+      const std::map<std::string, double> before = group_sqnr(dynamic), after = group_sqnr(r);
+      WriteOptions mixed = *write;
+      for (const auto& [path, input] : w.static_inputs) {
+        const auto d = before.find(input_group(path)), q = after.find(input_group(path));
+        if (d != before.end() && q != after.end() && q->second >= d->second) {
+          mixed.static_inputs[path] = input;
+        }
+      }
+      w = std::move(mixed);
+      if (!measure(w, &r)) return false;
+    }
+    candidates->push_back(summarize(range_method_name(m), w, r));
+    writes.push_back(std::move(w));
+  }
+  // The best first-16 agreement, then whole-sequence agreement; the earlier one on a tie.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < candidates->size(); ++i) {
+    const CalibrationCandidate& c = (*candidates)[i];
+    const CalibrationCandidate& b = (*candidates)[best];
+    if (c.agreement_first > b.agreement_first ||
+        (c.agreement_first == b.agreement_first && c.agreement_whole > b.agreement_whole)) {
+      best = i;
+    }
+  }
+  (*candidates)[best].chosen = true;
+  *write = writes[best];
+  return true;
+}
+
+// Up to `limit` distinct captions of the validation split of a packed dataset, in file order.
+Result<std::vector<std::string>> validation_captions(const std::string& path, int limit) {
+  T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(path));
+  std::vector<std::string> texts;
+  for (std::size_t i = 0; i < dataset.num_samples() && static_cast<int>(texts.size()) < limit;
+       ++i) {
+    const data::PackedSampleView sample = dataset.sample(i);
+    if (sample.split != data::Split::kVal) continue;
+    for (std::string_view text : sample.texts) {
+      if (static_cast<int>(texts.size()) == limit) break;
+      if (std::find(texts.begin(), texts.end(), text) == texts.end()) texts.emplace_back(text);
+    }
+  }
+  if (texts.empty()) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "%s: no captions in its validation split to calibrate on", path.c_str());
+  }
+  return texts;
+}
+
+// One calibration candidate, built, verified and measured.
+struct Candidate {
+  CalibrationCandidate summary;
+  WriteOptions write;
+};
+
+CalibrationCandidate summarize(const std::string& method, const WriteOptions& write,
+                               const AccuracyReport& report) {
+  CalibrationCandidate c;
+  c.method = method;
+  c.static_layers = static_cast<int>(write.static_inputs.size());
+  c.agreement_first = mean_agreement_first(report);
+  c.agreement_whole = mean_agreement_whole(report);
+  c.min_sqnr_db = min_layer_sqnr(report);
+  return c;
+}
+
+// The lowest SQNR of each input group (a block's query, key and value read one tensor).
+std::map<std::string, double> group_sqnr(const AccuracyReport& report) {
+  std::map<std::string, double> out;
+  for (const LayerSqnr& l : report.layers) {
+    if (!l.int8 || l.values == 0) continue;
+    const std::string group = input_group(l.path);
+    const auto found = out.find(group);
+    out[group] = found == out.end() ? l.sqnr_db : std::min(found->second, l.sqnr_db);
+  }
+  return out;
+}
+
 }  // namespace
 
 int run_model(int argc, char** argv) {
@@ -183,6 +339,10 @@ int run_model(int argc, char** argv) {
   double min_sqnr = 30.0;
   bool min_sqnr_given = false;
   bool json = false;
+  std::string activations = "dynamic";
+  std::string calib_path, data_path, calib_method = "best";
+  int calib_texts = 64;
+  bool calib_option_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -235,6 +395,28 @@ int run_model(int argc, char** argv) {
           min_sqnr > 1000.0)
         return usage_error("--min-sqnr '" + v + "' is not a number of dB in 0..1000");
       min_sqnr_given = true;
+    } else if (arg == "--activations") {
+      if (!value(&activations)) return usage_error("--activations needs dynamic, static or auto");
+      if (activations != "dynamic" && activations != "static" && activations != "auto")
+        return usage_error("--activations '" + activations + "': expected dynamic, static or auto");
+    } else if (arg == "--calib") {
+      if (!value(&calib_path) || calib_path.empty()) return usage_error("--calib needs a file");
+      calib_option_given = true;
+    } else if (arg == "--data") {
+      if (!value(&data_path) || data_path.empty()) return usage_error("--data needs a file");
+      calib_option_given = true;
+    } else if (arg == "--calib-texts") {
+      if (!value(&v)) return usage_error("--calib-texts needs a number");
+      if (!parse_int_in(v, 1, 100000, &calib_texts))
+        return usage_error("--calib-texts '" + v + "' is not a number in 1..100000");
+      calib_option_given = true;
+    } else if (arg == "--calib-method") {
+      RangeMethod m;
+      if (!value(&calib_method)) return usage_error("--calib-method needs a method");
+      if (calib_method != "best" && !parse_range_method(calib_method, &m))
+        return usage_error("--calib-method '" + calib_method +
+                           "': expected minmax, percentile, mse or best");
+      calib_option_given = true;
     } else if (arg == "--threads") {
       if (!value(&v)) return usage_error("--threads needs a number");
       if (!parse_int_in(v, 1, 256, &read.threads))
@@ -252,6 +434,19 @@ int run_model(int argc, char** argv) {
   if (min_sqnr_given && report_path.empty())
     return usage_error("--min-sqnr needs --report (the SQNR is measured by the report)");
   if (min_sqnr_given && write.fp32) return usage_error("--min-sqnr with --fp32: nothing is int8");
+  const bool calibrate = activations != "dynamic";
+  if (calibrate && write.fp32)
+    return usage_error("--activations " + activations + " with --fp32: nothing is int8");
+  if (calibrate && calib_path.empty() && data_path.empty())
+    return usage_error("--activations " + activations +
+                       " needs calibration texts: --calib PROMPTS.txt or --data PACKED (a run "
+                       "folder holds none)");
+  if (!calib_path.empty() && !data_path.empty())
+    return usage_error("--calib and --data: calibrate on one of them");
+  if (!calibrate && calib_option_given)
+    return usage_error(
+        "--calib, --data, --calib-texts and --calib-method need --activations "
+        "static or auto");
 
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
@@ -269,18 +464,54 @@ int run_model(int argc, char** argv) {
   if (terminal) std::fprintf(stderr, "t2mx-convert model: quantizing and packing\n");
   BuiltFile file;
   if (!build_verified(*source, write, "", &file)) return 1;
+  // The float side (the run converted --fp32): what calibration observes and the report compares.
+  BuiltFile float_file;
+  if ((calibrate || !report_path.empty()) &&
+      !build_verified(*source, float_fp32_options(), "the float model: ", &float_file))
+    return 1;
+  AccuracyOptions accuracy;
+  accuracy.prompts = benchmark_prompts(report_prompts);
+  std::vector<CalibrationCandidate> candidates;
+  std::string calibration_source;
+  if (calibrate) {
+    Result<std::vector<std::string>> texts = !calib_path.empty()
+                                                 ? read_calibration_texts(calib_path, calib_texts)
+                                                 : validation_captions(data_path, calib_texts);
+    if (!texts.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: calibration: %s\n", texts.status().message());
+      return 1;
+    }
+    calibration_source = std::to_string(texts->size()) + " texts from " +
+                         (!calib_path.empty() ? calib_path : data_path + " (validation captions)");
+    if (terminal) {
+      std::fprintf(stderr, "t2mx-convert model: calibrating on %s\n", calibration_source.c_str());
+    }
+    if (!choose_activations(*source, *float_file.loaded->model, *texts, activations, calib_method,
+                            accuracy, terminal, &write, &candidates))
+      return 1;
+    std::string compared;
+    for (const CalibrationCandidate& c : candidates) {
+      char figure[96];
+      std::snprintf(figure, sizeof figure, "%s%s %.2f %%", compared.empty() ? "" : ", ",
+                    c.method.c_str(), 100.0 * c.agreement_first);
+      compared += figure;
+    }
+    for (const CalibrationCandidate& c : candidates) {
+      if (!c.chosen) continue;
+      write.calibration = "--activations " + activations + ": " + c.method + " (" +
+                          std::to_string(c.static_layers) + " static layers) on " +
+                          calibration_source + "; kept for the best greedy agreement over the " +
+                          "first 16 steps of " + std::to_string(report_prompts) + " prompts (" +
+                          compared + ")";
+    }
+    if (!build_verified(*source, write, "", &file)) return 1;
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string report_json;
   if (!report_path.empty()) {
     if (terminal) std::fprintf(stderr, "t2mx-convert model: measuring int8 against float\n");
-    WriteOptions float_write;
-    float_write.fp32 = true;
-    BuiltFile float_file;
-    if (!build_verified(*source, float_write, "the float model: ", &float_file)) return 1;
     const model::Model& float_model = *float_file.loaded->model;
-    AccuracyOptions accuracy;
-    accuracy.prompts = benchmark_prompts(report_prompts);
     Result<AccuracyReport> report = measure_accuracy(float_model, *file.loaded->model, accuracy);
     if (!report.ok()) {
       std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());
@@ -310,6 +541,9 @@ int run_model(int argc, char** argv) {
     }
     report->kept_float = kept;
     report->min_sqnr_db = min_sqnr;
+    report->activations = activations;
+    report->calibration_source = calibration_source;
+    report->calibration = candidates;
     report_json = accuracy_json(*report, file.bytes.size(), seconds);
     if (!json) std::fputs(accuracy_table(*report, file.bytes.size(), seconds).c_str(), stdout);
   }

@@ -2,6 +2,7 @@
 // model_file_builder.h).
 #include "converter/model_writer/model_file_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -86,6 +87,8 @@ class FileBuilder {
   const WriteOptions& o_;
   std::vector<bool> pattern_used_;
   std::vector<WrittenLayer> layers_;
+  std::size_t static_used_ = 0;  // static_inputs entries applied to an int8 layer
+  std::vector<std::string> linear_paths_;
 };
 
 Result<std::unique_ptr<fb::LinearT>> FileBuilder::linear(const FloatLinear& l,
@@ -103,8 +106,18 @@ Result<std::unique_ptr<fb::LinearT>> FileBuilder::linear(const FloatLinear& l,
   }
   const fb::DType dtype = weight_dtype(path);
   record(path, dtype, l.weight.size() + l.bias.size());
-  return make_linear(l.weight, out, in, l.bias,
-                     dtype == fb::DType::INT8 ? int8_dynamic_layer() : float_layer(dtype));
+  linear_paths_.push_back(path);
+  LayerQuantization q = float_layer(dtype);
+  if (dtype == fb::DType::INT8) {
+    const auto found = o_.static_inputs.find(path);
+    if (found == o_.static_inputs.end()) {
+      q = int8_dynamic_layer();
+    } else {
+      q = int8_static_layer(found->second.scale, found->second.zero_point, 0.0f, 0);
+      ++static_used_;
+    }
+  }
+  return make_linear(l.weight, out, in, l.bias, q);
 }
 
 Result<std::unique_ptr<fb::Conv1dT>> FileBuilder::conv(const FloatConv1d& c,
@@ -399,10 +412,19 @@ std::unique_ptr<fb::ProvenanceT> FileBuilder::provenance() const {
       q.weights += std::string("; kept ") + (k.dtype == fb::DType::FP16 ? "fp16" : "fp32") + ": " +
                    k.pattern;
     }
-    q.activations =
-        "int8 layers take dynamic per-row int8 input (one scale per row or frame, measured at "
-        "run time); residual streams, layer norms, softmax fp32";
-    q.calibration = "none: dynamic per-row scales need no calibration";
+    if (o_.static_inputs.empty()) {
+      q.activations =
+          "int8 layers take dynamic per-row int8 input (one scale per row or frame, measured at "
+          "run time); residual streams, layer norms, softmax fp32";
+      q.calibration = o_.calibration.empty() ? "none: dynamic per-row scales need no calibration"
+                                             : o_.calibration;
+    } else {
+      q.activations = std::to_string(static_used_) +
+                      " int8 dense layers take a static per-tensor int8 input (calibrated scale "
+                      "and zero point), the other int8 layers dynamic per-row input; residual "
+                      "streams, layer norms, softmax fp32";
+      q.calibration = o_.calibration.empty() ? "static scales given by the caller" : o_.calibration;
+    }
   }
   return p;
 }
@@ -451,6 +473,20 @@ Result<BuiltModel> FileBuilder::build() {
                            "--keep-float '%s' matches no layer (layers are named like "
                            "gpt.base_blocks.0.attn.query; see --json)",
                            o_.keep_float[i].pattern.c_str());
+    }
+  }
+  for (const auto& [path, input] : o_.static_inputs) {
+    if (std::find(linear_paths_.begin(), linear_paths_.end(), path) == linear_paths_.end()) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "static input scale for '%s', which is no linear layer of the model",
+                           path.c_str());
+    }
+    if (!(std::isfinite(input.scale) && input.scale > 0.0f) || input.zero_point < -128 ||
+        input.zero_point > 127) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "%s: static input scale %g, zero point %d (needs a finite scale > 0 "
+                           "and a zero point in -128..127)",
+                           path.c_str(), static_cast<double>(input.scale), input.zero_point);
     }
   }
   out.provenance = provenance();

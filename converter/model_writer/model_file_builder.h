@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,10 +24,21 @@ struct KeepFloat {
   fb::DType dtype = fb::DType::FP32;  // FP32 or FP16
 };
 
+// A calibrated static input quantization for one int8 dense layer: real = scale * (q - zero_point).
+struct StaticInput {
+  float scale = 1.0f;
+  std::int32_t zero_point = 0;
+};
+
 struct WriteOptions {
   // Every weight and table stays fp32: the file computes what the float model computes.
   bool fp32 = false;
   std::vector<KeepFloat> keep_float;
+  // Int8 linear layers (by path) that take a static input scale instead of dynamic per-row
+  // ones. A path naming no int8 linear layer is an error.
+  std::map<std::string, StaticInput> static_inputs;
+  // What calibrated them, for the provenance (e.g. "mse ranges over 64 texts from FILE").
+  std::string calibration;
 };
 
 // One weight tensor as written, for the summary and the accuracy report.

@@ -5,7 +5,7 @@ if(NOT TARGET t2mx_torch_import)
 endif()
 find_package(nlohmann_json 3 REQUIRED)  # the report's JSON read back by a real parser
 t2mx_add_test(convert_test HOST_ONLY TORCH WRITES_FILES
-  SOURCES convert_test.cc accuracy_report_test.cc
+  SOURCES convert_test.cc accuracy_report_test.cc calibration_test.cc
   LIBS t2mx_torch_import t2mx_accuracy_report t2mx_train_stages t2mx_synth
        t2mx_export_test_support nlohmann_json::nlohmann_json)
 if(TARGET convert_test)

@@ -6,12 +6,17 @@
 //   TextEncode/T     ms to encode a 12-word prompt, against the same linear products run alone.
 // Figures are printed, never checked: the machine is shared and noisy; compare ratios.
 //
+//   StepFile/PATH/T  Step's figures for each model file in T2MX_BENCH_MODELS (comma-separated).
+//
 //   build/host-release/tests/gpt/gpt_benchmark [--benchmark_filter=Step]
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "platform/thread_pool.h"
@@ -57,9 +62,8 @@ double bandwidth(int threads) {
   return kernels::bench::measure_read_bandwidth(probe.data(), probe.size(), pool, 3);
 }
 
-void BM_Step(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  const GptModel& model = paper().gpt();
+// ms per token of `model` over a 64-token generation on `threads` threads.
+void step_figures(benchmark::State& state, const GptModel& model, int threads) {
   platform::ThreadPool pool(threads);
   auto session = GptSession::create(model, threads > 1 ? &pool : nullptr);
   if (!session.ok()) {
@@ -90,6 +94,10 @@ void BM_Step(benchmark::State& state) {
   state.counters["x_floor"] = seconds / tokens / floor_s;
   state.counters["weight_MB"] = step_weight_bytes(model) * 1e-6;
   state.counters["dispatches_per_token"] = static_cast<double>(dispatches) / tokens;
+}
+
+void BM_Step(benchmark::State& state) {
+  step_figures(state, paper().gpt(), static_cast<int>(state.range(0)));
 }
 
 void BM_TextEncode(benchmark::State& state) {
@@ -137,7 +145,43 @@ BENCHMARK(BM_TextEncode)
     ->UseRealTime()
     ->Iterations(5);
 
+// T2MX_BENCH_MODELS=A.t2mx,B.t2mx adds StepFile/<path>/threads:1 and :2 for each file, e.g.
+// the same run converted with --activations dynamic and static: compare their ratio.
+void register_file_benchmarks() {
+  const char* list = std::getenv("T2MX_BENCH_MODELS");
+  if (list == nullptr) return;
+  std::string rest = list;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string path = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    if (path.empty()) continue;
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                          std::istreambuf_iterator<char>());
+    const auto* model = new testing::LoadedModel(bytes);  // lives as long as the process
+    if (!model->ok()) {
+      std::fprintf(stderr, "gpt_benchmark: %s: %s\n", path.c_str(), model->error().c_str());
+      continue;
+    }
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          ("StepFile/" + path + "/threads:" + std::to_string(threads)).c_str(),
+          [model, threads](benchmark::State& state) { step_figures(state, model->gpt(), threads); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->Iterations(20);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace t2mx::gpt
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  t2mx::gpt::register_file_benchmarks();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
