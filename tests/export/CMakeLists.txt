@@ -18,6 +18,13 @@ if(TARGET t2mx_export_command)
     LIBS t2mx_export_command t2mx_export_rig t2mx_rig_builder t2mx_export_test_support)
 endif()
 
+# `t2mx generate` on the bundled model, in-process (also under QEMU).
+if(TARGET t2mx_generate_command)
+  t2mx_add_test(generate_command_test WRITES_FILES
+    SOURCES generate_command_test.cc
+    LIBS t2mx_generate_command t2mx_export_test_support)
+endif()
+
 t2mx_add_benchmark(export_benchmark
   SOURCES export_benchmark.cc
   LIBS t2mx_export t2mx_export_test_support)

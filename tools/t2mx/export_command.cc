@@ -79,6 +79,37 @@ std::vector<std::string> standin_rig_candidates() {
   return candidates;
 }
 
+bool load_command_rig(const char* command, const char* rig_path, bool required, std::FILE* err,
+                      std::optional<rig::Rig>* rig) {
+  // A rig the user named (--rig or $T2MX_RIG) must load: falling back to the stand-in for a
+  // mistyped $T2MX_RIG moved an AMASS file's translation by 0.9 m without a word.
+  const char* env_rig = std::getenv("T2MX_RIG");
+  if (rig_path == nullptr && env_rig != nullptr && env_rig[0] != '\0') rig_path = env_rig;
+  const char* rig_source = rig_path == nullptr   ? nullptr
+                           : rig_path == env_rig ? "$T2MX_RIG"
+                                                 : "--rig";
+  const std::string rig_file = rig_path != nullptr ? std::string(rig_path) : default_rig_path();
+  if (rig_file.empty() && required) {
+    std::string tried;
+    for (const std::string& c : standin_rig_candidates()) tried += (tried.empty() ? "" : ", ") + c;
+    std::fprintf(err,
+                 "%s: rig: no --rig given, $T2MX_RIG unset and no stand-in rig at %s\n"
+                 "%s: pass a rig with --rig RIG.t2mxrig\n",
+                 command, tried.c_str(), command);
+    return false;
+  }
+  if (rig_path == nullptr && !required && !file_exists(rig_file.c_str())) return true;
+  Result<rig::Rig> loaded = rig::Rig::open(rig_file.c_str());
+  if (!loaded.ok()) {
+    std::fprintf(err, "%s: rig%s%s: %s\n", command, rig_source != nullptr ? " from " : "",
+                 rig_source != nullptr ? rig_source : "", loaded.status().message());
+    if (rig_path == nullptr) std::fprintf(err, "%s: pass a rig with --rig RIG.t2mxrig\n", command);
+    return false;
+  }
+  rig->emplace(std::move(loaded).value());
+  return true;
+}
+
 std::string default_rig_path() {
   const char* env = std::getenv("T2MX_RIG");
   if (env != nullptr && env[0] != '\0') return env;
@@ -153,36 +184,8 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
       chosen == exporter::ExportFormat::kGlb || chosen == exporter::ExportFormat::kBvh;
 
   // The rig: required for glb/bvh; for npz/npy only the pelvis rest position comes from it.
-  // --rig, then $T2MX_RIG, then the stand-in rig beside the executable or in the source tree.
-  // A rig the user named (--rig or $T2MX_RIG) must load: falling back to the stand-in for a
-  // mistyped $T2MX_RIG moved an AMASS file's translation by 0.9 m without a word.
   std::optional<rig::Rig> rig;
-  const char* env_rig = std::getenv("T2MX_RIG");
-  if (rig_path == nullptr && env_rig != nullptr && env_rig[0] != '\0') rig_path = env_rig;
-  const char* rig_source = rig_path == nullptr   ? nullptr
-                           : rig_path == env_rig ? "$T2MX_RIG"
-                                                 : "--rig";
-  const std::string rig_file = rig_path != nullptr ? std::string(rig_path) : default_rig_path();
-  if (rig_file.empty() && needs_rig) {
-    std::string tried;
-    for (const std::string& c : standin_rig_candidates()) tried += (tried.empty() ? "" : ", ") + c;
-    std::fprintf(err,
-                 "t2mx export: rig: no --rig given, $T2MX_RIG unset and no stand-in rig at %s\n"
-                 "t2mx export: pass a rig with --rig RIG.t2mxrig\n",
-                 tried.c_str());
-    return 1;
-  }
-  if (rig_path != nullptr || needs_rig || file_exists(rig_file.c_str())) {
-    Result<rig::Rig> loaded = rig::Rig::open(rig_file.c_str());
-    if (!loaded.ok()) {
-      std::fprintf(err, "t2mx export: rig%s%s: %s\n", rig_source != nullptr ? " from " : "",
-                   rig_source != nullptr ? rig_source : "", loaded.status().message());
-      if (rig_path == nullptr)
-        std::fprintf(err, "t2mx export: pass a rig with --rig RIG.t2mxrig\n");
-      return 1;
-    }
-    rig.emplace(std::move(loaded).value());
-  }
+  if (!load_command_rig("t2mx export", rig_path, needs_rig, err, &rig)) return 1;
 
   // Read once, turning Z up into Y up about the origin; an AMASS file's turn belongs about the
   // rest pelvis, which depends on the betas just read, so move its pivot there afterwards.

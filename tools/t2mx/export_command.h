@@ -4,8 +4,11 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "runtime/rig/rig.h"
 
 namespace t2mx::tools {
 
@@ -17,6 +20,13 @@ std::vector<std::string> standin_rig_candidates();
 // The rig used without --rig: $T2MX_RIG when set, else the first standin_rig_candidates()
 // entry that exists; empty when none does.
 std::string default_rig_path();
+
+// The rig a command poses on: `rig_path` (--rig; may be null), else $T2MX_RIG, else the
+// stand-in (default_rig_path()). A rig the user named must load; without one, `required`
+// decides whether a missing stand-in is an error. False after saying why on `err`, each line
+// prefixed by `command` (e.g. "t2mx export"); true with `rig` empty when none was needed.
+bool load_command_rig(const char* command, const char* rig_path, bool required, std::FILE* err,
+                      std::optional<rig::Rig>* rig);
 
 // Runs the subcommand (argv[0] == "export"). Normal output goes to `out`, errors to `err`.
 // Returns 0 on success, 1 when an input is bad or unreadable or the output cannot be written,

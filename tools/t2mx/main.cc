@@ -8,11 +8,14 @@
 namespace t2mx::tools {
 int run_inspect(int argc, char** argv);
 int run_export(int argc, char** argv);
+int run_generate(int argc, char** argv);
 }  // namespace t2mx::tools
 
 namespace {
 
 const t2mx::cli::Subcommand kSubcommands[] = {
+    {"generate", "generate an animated avatar from a sentence (body, hands, face)",
+     t2mx::tools::run_generate},
     {"inspect", "verify a .t2mx model and show its modules, tensors and totals",
      t2mx::tools::run_inspect},
     {"export", "convert a SMPL-X motion file to .glb, .bvh, .npz or .npy on a rig",
