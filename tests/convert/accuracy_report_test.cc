@@ -12,7 +12,7 @@
 
 #include "converter/accuracy_report.h"
 #include "runtime/gpt/gpt_session.h"
-#include "tests/export/host_programs.h"
+#include "tests/convert/convert_program.h"
 #include "tests/gpt/gpt_test_support.h"
 #include "tests/support/scratch_files.h"
 #include "tests/train/tiny_run_fixture.h"
@@ -21,17 +21,9 @@ namespace t2mx::converter {
 namespace {
 
 using exporter::testing::CommandResult;
-using exporter::testing::run_host_command;
 
-CommandResult convert(const std::string& args) {
-  return run_host_command(std::string(T2MX_CONVERT_PROGRAM) + " model " + args);
-}
-
-std::vector<std::uint8_t> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
-                                   std::istreambuf_iterator<char>());
-}
+using testing::convert;
+using testing::read_file;
 
 int argmax(const float* v, int n) {
   int best = 0;

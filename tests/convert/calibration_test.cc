@@ -16,7 +16,7 @@
 #include "converter/activation_calibration.h"
 #include "converter/model_writer/example_model.h"
 #include "converter/model_writer/model_file_builder.h"
-#include "tests/export/host_programs.h"
+#include "tests/convert/convert_program.h"
 #include "tests/support/scratch_files.h"
 #include "tests/train/tiny_run_fixture.h"
 
@@ -24,17 +24,9 @@ namespace t2mx::converter {
 namespace {
 
 using exporter::testing::CommandResult;
-using exporter::testing::run_host_command;
 
-CommandResult convert(const std::string& args) {
-  return run_host_command(std::string(T2MX_CONVERT_PROGRAM) + " model " + args);
-}
-
-std::vector<std::uint8_t> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
-                                   std::istreambuf_iterator<char>());
-}
+using testing::convert;
+using testing::read_file;
 
 // Samples in a histogram the way the calibration fills one.
 ActivationHistogram histogram_of(const std::vector<float>& values) {
@@ -164,9 +156,9 @@ TEST_F(CalibrationCommandTest, StaticScalesAreDeterministicAndEveryGptLayerReads
       convert("--run " + run_path() + " -o " + b + " --activations static --calib " + texts +
               " --report-prompts 2");
   ASSERT_EQ(second.exit_code, 0) << second.output;
-  EXPECT_EQ(read_bytes(a), read_bytes(b));
+  EXPECT_EQ(read_file(a), read_file(b));
 
-  const std::vector<std::uint8_t> bytes = read_bytes(a);
+  const std::vector<std::uint8_t> bytes = read_file(a);
   auto m = fb::UnPackModel(bytes.data());
   ASSERT_NE(m->gpt, nullptr);
   int static_layers = 0;
@@ -203,7 +195,7 @@ TEST_F(CalibrationCommandTest, AutoCalibratesOnTheValidationCaptionsOfAPackedDat
       convert("--run " + run_path() + " -o " + out + " --activations auto --data " + data_path() +
               " --calib-method mse --report-prompts 2");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const std::vector<std::uint8_t> bytes = read_bytes(out);
+  const std::vector<std::uint8_t> bytes = read_file(out);
   auto m = fb::UnPackModel(bytes.data());
   EXPECT_NE(m->provenance->quantization->calibration.find("validation captions"), std::string::npos)
       << m->provenance->quantization->calibration;

@@ -61,9 +61,10 @@ int usage_error(std::FILE* err, const char* message, const char* argument) {
 
 }  // namespace
 
-std::vector<std::string> standin_rig_candidates() {
+std::vector<std::string> asset_candidates(const std::string& share_relative,
+                                          const char* source_path) {
   std::vector<std::string> candidates;
-  // An installed tool: <prefix>/bin/t2mx next to <prefix>/share/t2mx/standin.t2mxrig.
+  // An installed tool: <prefix>/bin/t2mx next to <prefix>/share/t2mx/<share_relative>.
   char exe[4096];
   const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
   if (n > 0) {
@@ -71,12 +72,16 @@ std::vector<std::string> standin_rig_candidates() {
     const std::size_t slash = dir.rfind('/');
     if (slash != std::string::npos) {
       dir.resize(slash);
-      candidates.push_back(dir + "/../share/t2mx/standin.t2mxrig");
+      candidates.push_back(dir + "/../share/t2mx/" + share_relative);
     }
   }
   // Last resort: the source tree the tool was built from.
-  candidates.push_back(T2MX_STANDIN_RIG_PATH);
+  candidates.push_back(source_path);
   return candidates;
+}
+
+std::vector<std::string> standin_rig_candidates() {
+  return asset_candidates("standin.t2mxrig", T2MX_STANDIN_RIG_PATH);
 }
 
 bool load_command_rig(const char* command, const char* rig_path, bool required, std::FILE* err,

@@ -12,6 +12,11 @@
 
 namespace t2mx::tools {
 
+// Where an asset is looked for, in order: <dir of /proc/self/exe>/../share/t2mx/<share_relative>
+// (an installed tool), then `source_path` (the source tree the tool was built from).
+std::vector<std::string> asset_candidates(const std::string& share_relative,
+                                          const char* source_path);
+
 // Where the stand-in rig is looked for, in order: beside the executable
 // (<dir of /proc/self/exe>/../share/t2mx/standin.t2mxrig), then the source tree the tool was
 // built from (<source>/assets/standin.t2mxrig).

@@ -118,19 +118,7 @@ std::string summary_json(const std::string& output, const std::string& preview,
 }  // namespace
 
 std::vector<std::string> bundled_model_candidates() {
-  std::vector<std::string> candidates;
-  char exe[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n > 0) {
-    std::string dir(exe, static_cast<std::size_t>(n));
-    const std::size_t slash = dir.rfind('/');
-    if (slash != std::string::npos) {
-      dir.resize(slash);
-      candidates.push_back(dir + "/../share/t2mx/models/t2mx-small.t2mx");
-    }
-  }
-  candidates.push_back(T2MX_BUNDLED_MODEL_PATH);
-  return candidates;
+  return asset_candidates("models/t2mx-small.t2mx", T2MX_BUNDLED_MODEL_PATH);
 }
 
 int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
