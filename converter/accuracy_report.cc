@@ -438,10 +438,12 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
     if (layers.size() > 1) layers += ",";
     const bool kept =
         std::find(r.kept_float.begin(), r.kept_float.end(), l.path) != r.kept_float.end();
-    layers += "{\"path\":" + json_string(l.path) + ",\"int8\":" + (l.int8 ? "true" : "false") +
-              ",\"sqnr_db\":" + (l.int8 && std::isfinite(l.sqnr_db) ? number(l.sqnr_db) : "null") +
-              ",\"values\":" + std::to_string(l.values) +
-              ",\"kept_float\":" + (kept ? "true" : "false") + "}";
+    layers +=
+        "{\"path\":" + json_string(l.path) + ",\"int8\":" + (l.int8 ? "true" : "false") +
+        ",\"sqnr_db\":" + (l.int8 && std::isfinite(l.sqnr_db) ? number(l.sqnr_db) : "null") +
+        ",\"values\":" + std::to_string(l.values) + ",\"alone_agreement_first_16\":" +
+        (l.alone_agreement_first < 0 ? std::string("null") : number(l.alone_agreement_first)) +
+        ",\"kept_float\":" + (kept ? "true" : "false") + "}";
   }
   layers += "]";
   std::string kept = "[";
@@ -503,6 +505,25 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
   for (std::size_t i = 0; i < measured.size() && i < 5; ++i) {
     std::snprintf(line, sizeof line, "  %-44s %8.1f dB\n", measured[i]->path.c_str(),
                   measured[i]->sqnr_db);
+    out += line;
+  }
+  // --sensitivity: the layers whose int8 alone costs the most agreement.
+  std::vector<const LayerSqnr*> alone;
+  for (const LayerSqnr& l : r.layers) {
+    if (l.alone_agreement_first >= 0) alone.push_back(&l);
+  }
+  std::sort(alone.begin(), alone.end(), [](const LayerSqnr* a, const LayerSqnr* b) {
+    return a->alone_agreement_first < b->alone_agreement_first;
+  });
+  if (!alone.empty()) {
+    std::snprintf(line, sizeof line,
+                  "end-to-end, one layer int8 alone (agreement first16; of %zu layers):\n",
+                  alone.size());
+    out += line;
+  }
+  for (std::size_t i = 0; i < alone.size() && i < 5; ++i) {
+    std::snprintf(line, sizeof line, "  %-44s %8.2f %%\n", alone[i]->path.c_str(),
+                  100.0 * alone[i]->alone_agreement_first);
     out += line;
   }
   std::snprintf(line, sizeof line, "kept float (SQNR < %.1f dB): %zu layer(s)\n", r.min_sqnr_db,

@@ -45,6 +45,9 @@ struct LayerSqnr {
   bool int8 = false;     // false: the layer is float in the int8 file (nothing to measure)
   double sqnr_db = 0;    // 10 log10(signal / noise); +inf when the outputs are equal
   long long values = 0;  // output values compared
+  // --sensitivity: greedy agreement over the first 16 steps (mean of the branches) of a file
+  // with only this layer int8 and everything else float; -1 when not measured.
+  double alone_agreement_first = -1.0;
 };
 
 struct DecoderAccuracy {

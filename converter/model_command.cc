@@ -64,6 +64,9 @@ void print_help() {
       "                          phrasing (default 120)\n"
       "  --min-sqnr DB           with --report: int8 layers whose output SQNR is below DB\n"
       "                          (default 30) are kept fp16, and named in the report\n"
+      "  --sensitivity           with --report: each int8 dense layer's end-to-end effect,\n"
+      "                          measured on a file with only that layer int8 (greedy-token\n"
+      "                          agreement over the first 16 steps); one conversion per layer\n"
       "  --activations A         dynamic (default): every int8 layer scales its input per row\n"
       "                          at run time; static: the GPT's and text encoder's int8 layers\n"
       "                          take one calibrated scale and zero point each; auto: static\n"
@@ -279,6 +282,41 @@ bool choose_activations(const FloatModel& source, const model::Model& float_mode
   return true;
 }
 
+// --sensitivity: for each int8 dense layer of `built`, a file with only that layer int8 (every
+// other layer kept fp32, the same activation quantization for it), measured on the report's
+// prompts; the agreement goes into `report`'s layer entry. False after saying why on stderr.
+bool measure_sensitivity(const FloatModel& source, const model::Model& float_model,
+                         const WriteOptions& write, const BuiltModel& built,
+                         const AccuracyOptions& report_options, bool terminal,
+                         AccuracyReport* report) {
+  AccuracyOptions options = report_options;
+  options.decoders = false;
+  std::size_t done = 0, total = 0;
+  for (const LayerSqnr& l : report->layers) total += l.int8;
+  for (LayerSqnr& layer : report->layers) {
+    if (!layer.int8) continue;
+    WriteOptions alone = write;
+    alone.keep_float.clear();
+    for (const WrittenLayer& w : built.layers) {
+      if (w.path != layer.path) alone.keep_float.push_back({w.path, fb::DType::FP32});
+    }
+    BuiltFile f;
+    if (!build_verified(source, alone, "sensitivity: ", &f)) return false;
+    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: sensitivity of %s: %s\n", layer.path.c_str(),
+                   r.status().message());
+      return false;
+    }
+    layer.alone_agreement_first = mean_agreement_first(*r);
+    if (terminal) {
+      std::fprintf(stderr, "\rt2mx-convert model: sensitivity %zu/%zu", ++done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    }
+  }
+  return true;
+}
+
 // Up to `limit` distinct captions of the validation split of a packed dataset, in file order.
 Result<std::vector<std::string>> validation_captions(const std::string& path, int limit) {
   T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(path));
@@ -343,6 +381,7 @@ int run_model(int argc, char** argv) {
   std::string calib_path, data_path, calib_method = "best";
   int calib_texts = 64;
   bool calib_option_given = false;
+  bool sensitivity = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -395,6 +434,8 @@ int run_model(int argc, char** argv) {
           min_sqnr > 1000.0)
         return usage_error("--min-sqnr '" + v + "' is not a number of dB in 0..1000");
       min_sqnr_given = true;
+    } else if (arg == "--sensitivity") {
+      sensitivity = true;
     } else if (arg == "--activations") {
       if (!value(&activations)) return usage_error("--activations needs dynamic, static or auto");
       if (activations != "dynamic" && activations != "static" && activations != "auto")
@@ -434,6 +475,9 @@ int run_model(int argc, char** argv) {
   if (min_sqnr_given && report_path.empty())
     return usage_error("--min-sqnr needs --report (the SQNR is measured by the report)");
   if (min_sqnr_given && write.fp32) return usage_error("--min-sqnr with --fp32: nothing is int8");
+  if (sensitivity && report_path.empty())
+    return usage_error("--sensitivity needs --report (it adds to the report)");
+  if (sensitivity && write.fp32) return usage_error("--sensitivity with --fp32: nothing is int8");
   const bool calibrate = activations != "dynamic";
   if (calibrate && write.fp32)
     return usage_error("--activations " + activations + " with --fp32: nothing is int8");
@@ -539,6 +583,9 @@ int run_model(int argc, char** argv) {
       final_report->layers = report->layers;  // each layer's SQNR as int8: why it was kept
       *report = std::move(final_report).value();
     }
+    if (sensitivity && !measure_sensitivity(*source, float_model, write, *file.built, accuracy,
+                                            terminal, &*report))
+      return 1;
     report->kept_float = kept;
     report->min_sqnr_db = min_sqnr;
     report->activations = activations;

@@ -170,5 +170,34 @@ TEST_F(AccuracyReportTest, BadReportOptionsAreUsageErrorsAndWriteNothing) {
   EXPECT_FALSE(std::filesystem::exists(model));
 }
 
+TEST_F(AccuracyReportTest, SensitivityMeasuresEveryInt8LayerAloneAndNeedsTheReport) {
+  const std::string model = test_support::scratch_path("sensitivity.t2mx");
+  const std::string report = test_support::scratch_path("sensitivity.json");
+  const CommandResult refused = convert("--run " + *run_ + " -o " + model + " --sensitivity");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--sensitivity needs --report"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(model));
+
+  const CommandResult run = convert("--run " + *run_ + " -o " + model + " --report " + report +
+                                    " --report-prompts 2 --sensitivity");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("one layer int8 alone"), std::string::npos) << run.output;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  int measured = 0;
+  for (const nlohmann::json& l : j["layers"]) {
+    if (!l["int8"].get<bool>()) {
+      EXPECT_TRUE(l["alone_agreement_first_16"].is_null()) << l;
+      continue;
+    }
+    const double alone = l["alone_agreement_first_16"].get<double>();
+    EXPECT_GE(alone, 0.0) << l;
+    EXPECT_LE(alone, 1.0) << l;
+    ++measured;
+  }
+  EXPECT_GT(measured, 0);
+}
+
 }  // namespace
 }  // namespace t2mx::converter
