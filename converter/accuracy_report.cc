@@ -11,6 +11,7 @@
 #include "runtime/export/json_text.h"
 #include "runtime/gpt/gpt_session.h"
 #include "runtime/gpt/token_sampler.h"
+#include "runtime/kernels/int8_layer_spec.h"
 #include "runtime/motion/forward_kinematics.h"
 #include "runtime/motion/humanml3d.h"
 #include "runtime/motion/motion_assembler.h"
@@ -101,6 +102,56 @@ class SqnrObserver : public gpt::LayerObserver {
   std::vector<std::int8_t> q8_;
 };
 
+// Per-conv SQNR of one modality's decoder: each convolution the float file's reference decode
+// runs is run again by the int8 file's counterpart on the same (padded) input.
+class ConvSqnrObserver : public vq::ConvObserver {
+ public:
+  ConvSqnrObserver(const vq::DecoderModel& int8_decoder, const std::string& modality)
+      : int8_(int8_decoder), paths_(decoder_conv_paths(int8_decoder, modality)) {
+    signal_.assign(paths_.size(), 0.0);
+    noise_.assign(paths_.size(), 0.0);
+    values_.assign(paths_.size(), 0);
+  }
+
+  void on_conv(int conv, const float* x, int frames, const float* y) override {
+    const vq::DecoderConv& c = int8_.convs()[static_cast<std::size_t>(conv)];
+    if (!c.int8()) return;
+    const int padded = frames + c.span() - 1;
+    q_.resize(static_cast<std::size_t>(padded) * c.in() + kernels::kInt8InputPaddingBytes);
+    scales_.resize(static_cast<std::size_t>(padded));
+    y_.resize(static_cast<std::size_t>(frames) * c.out());
+    scratch_.resize(y_.size());
+    c.quantize(x, padded, q_.data(), scales_.data(), /*reference=*/true);
+    c.run(q_.data(), scales_.data(), x, frames, y_.data(), scratch_.data(), /*reference=*/true);
+    const auto i = static_cast<std::size_t>(conv);
+    for (std::size_t k = 0; k < y_.size(); ++k) {
+      const double d = double(y[k]) - y_[k];
+      signal_[i] += double(y[k]) * y[k];
+      noise_[i] += d * d;
+    }
+    values_[i] += static_cast<long long>(y_.size());
+  }
+
+  void append_results(std::vector<LayerSqnr>* out) const {
+    for (std::size_t i = 0; i < paths_.size(); ++i) {
+      LayerSqnr l;
+      l.path = paths_[i];
+      l.int8 = int8_.convs()[i].int8();
+      l.values = values_[i];
+      l.sqnr_db = noise_[i] > 0.0 ? 10.0 * std::log10(signal_[i] / noise_[i]) : INFINITY;
+      out->push_back(l);
+    }
+  }
+
+ private:
+  const vq::DecoderModel& int8_;
+  std::vector<std::string> paths_;
+  std::vector<double> signal_, noise_;
+  std::vector<long long> values_;
+  std::vector<std::int8_t> q_;
+  std::vector<float> scales_, y_, scratch_;
+};
+
 // The float model's greedy motion for one prompt: body tokens (END excluded) and, per branch,
 // the code each position picks.
 struct Greedy {
@@ -170,10 +221,10 @@ Status compare_prompt(const gpt::GptModel& float_gpt, const gpt::GptModel& int8_
 
 // Raw (denormalised) features of `tokens` through `decoder`, the reference decode.
 Result<std::vector<float>> decode_raw(const vq::DecoderModel& decoder,
-                                      const std::vector<int>& tokens) {
+                                      const std::vector<int>& tokens, vq::ConvObserver* observer) {
   T2MX_ASSIGN_OR_RETURN(
       std::vector<float> out,
-      vq::reference_decode(decoder, tokens.data(), static_cast<int>(tokens.size())));
+      vq::reference_decode(decoder, tokens.data(), static_cast<int>(tokens.size()), observer));
   const int dim = decoder.feature_dim();
   for (std::size_t i = 0; i < out.size(); ++i) {
     const int c = static_cast<int>(i % static_cast<std::size_t>(dim));
@@ -182,14 +233,17 @@ Result<std::vector<float>> decode_raw(const vq::DecoderModel& decoder,
   return out;
 }
 
-// The motion of `greedy` through one file's decoders, assembled on its skeleton.
-Result<std::vector<motion::SmplxFrame>> motion_of(const MotionModel& m, const Greedy& greedy) {
+// The motion of `greedy` through one file's decoders, assembled on its skeleton; `observers`
+// (null, or one per part, each may be null) watch the decoders' convolutions.
+Result<std::vector<motion::SmplxFrame>> motion_of(const MotionModel& m, const Greedy& greedy,
+                                                  ConvSqnrObserver* const* observers) {
   std::vector<float> raw[session::kParts];
   int frames = 0;
   for (int p = 0; p < session::kParts; ++p) {
     const vq::DecoderModel* decoder = m.decoder(static_cast<Part>(p));
     if (decoder == nullptr || greedy.tokens[p].empty()) continue;
-    T2MX_ASSIGN_OR_RETURN(raw[p], decode_raw(*decoder, greedy.tokens[p]));
+    T2MX_ASSIGN_OR_RETURN(raw[p], decode_raw(*decoder, greedy.tokens[p],
+                                             observers != nullptr ? observers[p] : nullptr));
     frames = static_cast<int>(raw[p].size()) / decoder->feature_dim();
   }
   if (m.humanml3d_body()) {
@@ -316,6 +370,13 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
     report.branches.push_back(BranchAccuracy{b.name});
   }
   SqnrObserver sqnr(float_motion->gpt(), int8_motion->gpt());
+  const char* part_names[session::kParts] = {"body", "hand", "face"};
+  std::unique_ptr<ConvSqnrObserver> conv_sqnr[session::kParts];
+  for (int p = 0; p < session::kParts; ++p) {
+    const vq::DecoderModel* d = int8_motion->decoder(static_cast<Part>(p));
+    if (d != nullptr && float_motion->decoder(static_cast<Part>(p)) != nullptr)
+      conv_sqnr[p] = std::make_unique<ConvSqnrObserver>(*d, part_names[p]);
+  }
   Sums sums[session::kParts];
   const bool posable = float_motion->has_skeleton();
   if (!posable) report.decoder_note = "the model records no canonical skeleton";
@@ -326,8 +387,10 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
                              .with_context("prompt '%s'", prompt.c_str()));
     ++report.prompts;
     if (!options.decoders || !posable || greedy.tokens[0].empty()) continue;
-    T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, greedy));
-    T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, greedy));
+    ConvSqnrObserver* observers[session::kParts];
+    for (int p = 0; p < session::kParts; ++p) observers[p] = conv_sqnr[p].get();
+    T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, greedy, observers));
+    T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, greedy, nullptr));
     for (std::size_t t = 0; t < f.size() && t < q.size(); ++t) {
       motion::PosedJoints pf, pq;
       motion::pose_frame_joints(float_motion->skeleton(), f[t], &pf);
@@ -336,6 +399,9 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
     }
   }
   report.layers = sqnr.results();
+  for (const auto& c : conv_sqnr) {
+    if (c != nullptr && options.decoders) c->append_results(&report.layers);
+  }
   for (BranchAccuracy& b : report.branches) {
     if (b.positions_first > 0) b.kl_first /= b.positions_first;
     if (b.positions_all > 0) b.kl_all /= b.positions_all;

@@ -36,6 +36,55 @@ std::vector<NamedDenseLayer> named_dense_layers(const gpt::GptModel& m) {
   return out;
 }
 
+std::vector<std::string> decoder_conv_paths(const vq::DecoderModel& decoder,
+                                            const std::string& modality) {
+  using Kind = vq::DecoderOp::Kind;
+  const std::string path = "modalities." + modality + ".decoder";
+  std::vector<std::string> out(decoder.convs().size());
+  const auto name = [&](int conv, const std::string& what) {
+    if (conv >= 0 && conv < static_cast<int>(out.size()))
+      out[static_cast<std::size_t>(conv)] = what;
+  };
+  int stage = -1, block = 0;
+  bool new_stage = true, after_upsample = false, seen_in = false;
+  std::vector<int> tail;  // convs after the last stage: conv_mid, conv_out
+  for (const vq::DecoderOp& op : decoder.ops()) {
+    if (op.kind == Kind::kResBlock) {
+      if (new_stage) {
+        ++stage;
+        block = 0;
+        new_stage = false;
+      }
+      const std::string r =
+          path + ".stages." + std::to_string(stage) + ".res_blocks." + std::to_string(block++);
+      name(op.conv, r + ".conv1");
+      name(op.conv2, r + ".conv2");
+      tail.clear();
+    } else if (op.kind == Kind::kUpsample2) {
+      after_upsample = true;
+    } else if (op.kind == Kind::kConv) {
+      if (!seen_in) {
+        name(op.conv, path + ".conv_in");
+        seen_in = true;
+      } else if (after_upsample) {
+        name(op.conv, path + ".stages." + std::to_string(stage) + ".conv");
+        after_upsample = false;
+        new_stage = true;
+      } else {
+        tail.push_back(op.conv);
+      }
+    }
+  }
+  if (tail.size() == 2) {
+    name(tail[0], path + ".conv_mid");
+    name(tail[1], path + ".conv_out");
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i].empty()) out[i] = path + ".convs." + std::to_string(i);  // an unknown layout
+  }
+  return out;
+}
+
 std::string input_group(const std::string& path) {
   for (const char* suffix : {".attn.query", ".attn.key", ".attn.value"}) {
     const std::string s = suffix;

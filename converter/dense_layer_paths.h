@@ -1,4 +1,5 @@
-// The GPT's and text encoder's dense layers with the converter's paths for them (the paths
+// The GPT's and text encoder's dense layers, and the decoders' convolutions, with the
+// converter's paths for them (the paths
 // `--keep-float` matches and the report prints, e.g. "gpt.base_blocks.0.attn.query"), in the
 // model's order: one list the accuracy report and the calibration both walk.
 #pragma once
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "runtime/gpt/gpt_model.h"
+#include "runtime/vq/streaming_decoder.h"
 
 namespace t2mx::converter {
 
@@ -16,6 +18,12 @@ struct NamedDenseLayer {
 };
 
 std::vector<NamedDenseLayer> named_dense_layers(const gpt::GptModel& model);
+
+// The converter's path of each of `decoder`'s convolutions, in DecoderModel::convs() order
+// (conv_in, each stage's res_blocks.B.conv1 / conv2 and conv, conv_mid, conv_out), e.g.
+// "modalities.body.decoder.stages.0.res_blocks.1.conv1". `modality`: "body", "hand", "face".
+std::vector<std::string> decoder_conv_paths(const vq::DecoderModel& decoder,
+                                            const std::string& modality);
 
 // The layers that read one tensor and so must share one input quantization (the verifier's
 // rule): a block's query, key and value read ln1's output. The group of `path` is its path with

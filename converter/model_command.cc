@@ -62,7 +62,8 @@ void print_help() {
       "                          FILE (JSON) and prints a table\n"
       "  --report-prompts N      prompts the report runs, in the synthetic benchmark's\n"
       "                          phrasing (default 120)\n"
-      "  --min-sqnr DB           with --report: int8 layers whose output SQNR is below DB\n"
+      "  --min-sqnr DB           with --report: int8 layers (dense and decoder convolutions)\n"
+      "                          whose output SQNR is below DB\n"
       "                          (default 30) are kept fp16, and named in the report\n"
       "  --sensitivity           with --report: each int8 dense layer's end-to-end effect,\n"
       "                          measured on a file with only that layer int8 (greedy-token\n"
@@ -291,10 +292,14 @@ bool measure_sensitivity(const FloatModel& source, const model::Model& float_mod
                          AccuracyReport* report) {
   AccuracyOptions options = report_options;
   options.decoders = false;
+  // The GPT's and text encoder's layers: a decoder's convolution changes no token.
+  const auto dense = [](const LayerSqnr& l) {
+    return l.int8 && l.path.rfind("modalities.", 0) != 0;
+  };
   std::size_t done = 0, total = 0;
-  for (const LayerSqnr& l : report->layers) total += l.int8;
+  for (const LayerSqnr& l : report->layers) total += dense(l);
   for (LayerSqnr& layer : report->layers) {
-    if (!layer.int8) continue;
+    if (!dense(layer)) continue;
     WriteOptions alone = write;
     alone.keep_float.clear();
     for (const WrittenLayer& w : built.layers) {

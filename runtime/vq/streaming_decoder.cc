@@ -408,8 +408,8 @@ Status StreamingDecoder::finish(FrameSink sink, void* context) {
   return Status::success();
 }
 
-Result<std::vector<float>> reference_decode(const DecoderModel& model, const int* tokens,
-                                            int count) {
+Result<std::vector<float>> reference_decode(const DecoderModel& model, const int* tokens, int count,
+                                            ConvObserver* observer) {
   if (count <= 0) return Status::error(StatusCode::kInvalidArgument, "reference_decode: no tokens");
   std::vector<float> x(static_cast<std::size_t>(count) * model.code_dim());
   for (int t = 0; t < count; ++t) {
@@ -420,7 +420,8 @@ Result<std::vector<float>> reference_decode(const DecoderModel& model, const int
   }
   int frames = count;
   // One conv over the whole sequence: explicit zero frames around it.
-  const auto conv = [&](const DecoderConv& c, const std::vector<float>& in) {
+  const auto conv = [&](int index, const std::vector<float>& in) {
+    const DecoderConv& c = model.convs()[static_cast<std::size_t>(index)];
     const int padded = frames + c.span() - 1;
     std::vector<float> xf(static_cast<std::size_t>(padded) * c.in(), 0.0f);
     std::memcpy(xf.data() + static_cast<std::size_t>(c.left()) * c.in(), in.data(),
@@ -431,12 +432,13 @@ Result<std::vector<float>> reference_decode(const DecoderModel& model, const int
     c.quantize(xf.data(), padded, q.data(), scales.data(), /*reference=*/true);
     std::vector<float> y(static_cast<std::size_t>(frames) * c.out()), scratch(y.size());
     c.run(q.data(), scales.data(), xf.data(), frames, y.data(), scratch.data(), /*reference=*/true);
+    if (observer != nullptr) observer->on_conv(index, xf.data(), frames, y.data());
     return y;
   };
   for (const DecoderOp& op : model.ops()) {
     switch (op.kind) {
       case DecoderOp::Kind::kConv:
-        x = conv(model.convs()[static_cast<std::size_t>(op.conv)], x);
+        x = conv(op.conv, x);
         break;
       case DecoderOp::Kind::kRelu:
         relu(x.data(), x.size());
@@ -444,9 +446,9 @@ Result<std::vector<float>> reference_decode(const DecoderModel& model, const int
       case DecoderOp::Kind::kResBlock: {
         std::vector<float> a = x;
         relu(a.data(), a.size());
-        std::vector<float> h = conv(model.convs()[static_cast<std::size_t>(op.conv)], a);
+        std::vector<float> h = conv(op.conv, a);
         relu(h.data(), h.size());
-        const std::vector<float> y = conv(model.convs()[static_cast<std::size_t>(op.conv2)], h);
+        const std::vector<float> y = conv(op.conv2, h);
         for (std::size_t k = 0; k < x.size(); ++k) x[k] = x[k] + y[k];
         break;
       }

@@ -103,11 +103,21 @@ class StreamingDecoder {
   bool finished_ = false;
 };
 
+// Sees every convolution reference_decode() runs (the converter's per-conv SQNR): `conv` is
+// the index in DecoderModel::convs(), `x` its input with the zero padding around it
+// (frames + span - 1 rows of in), `y` its output (frames rows of out).
+class ConvObserver {
+ public:
+  virtual ~ConvObserver() = default;
+  virtual void on_conv(int conv, const float* x, int frames, const float* y) = 0;
+};
+
 // The whole-sequence decode of `tokens` (count of them) with the reference kernels and plain
 // arrays, zero padding at both ends of every convolution: the specification the streaming
 // decoder must match bit for bit. Allocates (test and tool use). frames out:
-// count * frames_per_token rows of feature_dim() normalised features.
-Result<std::vector<float>> reference_decode(const DecoderModel& model, const int* tokens,
-                                            int count);
+// count * frames_per_token rows of feature_dim() normalised features. `observer` (may be null)
+// sees each convolution.
+Result<std::vector<float>> reference_decode(const DecoderModel& model, const int* tokens, int count,
+                                            ConvObserver* observer = nullptr);
 
 }  // namespace t2mx::vq

@@ -4,6 +4,7 @@
 // everywhere with zero error; bad report options are usage errors with nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -187,7 +188,9 @@ TEST_F(AccuracyReportTest, SensitivityMeasuresEveryInt8LayerAloneAndNeedsTheRepo
   ASSERT_TRUE(j.is_object());
   int measured = 0;
   for (const nlohmann::json& l : j["layers"]) {
-    if (!l["int8"].get<bool>()) {
+    // Decoder convolutions change no token: measured for the GPT's and text encoder's layers.
+    const bool dense = l["path"].get<std::string>().rfind("modalities.", 0) != 0;
+    if (!l["int8"].get<bool>() || !dense) {
       EXPECT_TRUE(l["alone_agreement_first_16"].is_null()) << l;
       continue;
     }
@@ -197,6 +200,41 @@ TEST_F(AccuracyReportTest, SensitivityMeasuresEveryInt8LayerAloneAndNeedsTheRepo
     ++measured;
   }
   EXPECT_GT(measured, 0);
+}
+
+TEST_F(AccuracyReportTest, EveryDecoderConvolutionHasAnSqnrUnderItsWrittenPath) {
+  const std::string model = test_support::scratch_path("convs.t2mx");
+  const std::string report = test_support::scratch_path("convs.json");
+  const CommandResult run = convert("--run " + *run_ + " -o " + model + " --report " + report +
+                                    " --report-prompts 2 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The --json summary names every written layer; each decoder conv there has an SQNR entry.
+  const std::size_t brace = run.output.rfind("{\"output\"");
+  ASSERT_NE(brace, std::string::npos) << run.output;
+  const nlohmann::json summary =
+      nlohmann::json::parse(run.output.substr(brace), nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(summary.is_object()) << run.output;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  std::vector<std::string> measured;
+  for (const nlohmann::json& l : j["layers"]) {
+    const std::string path = l["path"];
+    if (path.rfind("modalities.", 0) != 0) continue;
+    EXPECT_TRUE(l["int8"].get<bool>()) << l;
+    EXPECT_GT(l["values"].get<long long>(), 0) << l;
+    EXPECT_GT(l["sqnr_db"].get<double>(), 10.0) << l;
+    measured.push_back(path);
+  }
+  int convs = 0;
+  for (const nlohmann::json& l : summary["layers"]) {
+    const std::string path = l["path"];
+    if (path.find(".decoder.") == std::string::npos) continue;
+    ++convs;
+    EXPECT_NE(std::find(measured.begin(), measured.end(), path), measured.end()) << path;
+  }
+  EXPECT_GT(convs, 0);
+  EXPECT_EQ(static_cast<std::size_t>(convs), measured.size());
 }
 
 }  // namespace
