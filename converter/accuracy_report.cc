@@ -291,6 +291,17 @@ struct Sums {
   int frames = 0;
 };
 
+void add(const Sums& from, Sums* to) {
+  to->position += from.position;
+  to->rotation += from.rotation;
+  to->expression += from.expression;
+  to->root += from.root;
+  to->positions += from.positions;
+  to->rotations += from.rotations;
+  to->expressions += from.expressions;
+  to->frames += from.frames;
+}
+
 constexpr int kLeftWrist = 20, kRightWrist = 21, kJaw = 22, kFirstHandJoint = 25;
 
 void accumulate(const motion::PosedJoints& f, const motion::PosedJoints& q,
@@ -380,23 +391,47 @@ Result<AccuracyReport> measure_accuracy(const model::Model& float_model,
   Sums sums[session::kParts];
   const bool posable = float_motion->has_skeleton();
   if (!posable) report.decoder_note = "the model records no canonical skeleton";
+  // Both files' decoders on the same tokens; only the parts that have tokens are scored.
+  const auto compare_decoders = [&](const Greedy& tokens) -> Status {
+    ConvSqnrObserver* observers[session::kParts];
+    for (int p = 0; p < session::kParts; ++p) observers[p] = conv_sqnr[p].get();
+    T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, tokens, observers));
+    T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, tokens, nullptr));
+    for (std::size_t t = 0; t < f.size() && t < q.size(); ++t) {
+      motion::PosedJoints pf, pq;
+      motion::pose_frame_joints(float_motion->skeleton(), f[t], &pf);
+      motion::pose_frame_joints(int8_motion->skeleton(), q[t], &pq);
+      Sums frame[session::kParts];
+      accumulate(pf, pq, f[t], q[t], frame);
+      for (int p = 0; p < session::kParts; ++p) {
+        if (!tokens.tokens[p].empty()) add(frame[p], &sums[p]);
+      }
+    }
+    return Status::success();
+  };
+  const bool on_validation = !options.validation_motions.empty();
   for (const std::string& prompt : options.prompts) {
     Greedy greedy;
     T2MX_RETURN_IF_ERROR(compare_prompt(float_motion->gpt(), int8_motion->gpt(), prompt,
                                         options.first_steps, &sqnr, &report, &greedy)
                              .with_context("prompt '%s'", prompt.c_str()));
     ++report.prompts;
-    if (!options.decoders || !posable || greedy.tokens[0].empty()) continue;
-    ConvSqnrObserver* observers[session::kParts];
-    for (int p = 0; p < session::kParts; ++p) observers[p] = conv_sqnr[p].get();
-    T2MX_ASSIGN_OR_RETURN(auto f, motion_of(*float_motion, greedy, observers));
-    T2MX_ASSIGN_OR_RETURN(auto q, motion_of(*int8_motion, greedy, nullptr));
-    for (std::size_t t = 0; t < f.size() && t < q.size(); ++t) {
-      motion::PosedJoints pf, pq;
-      motion::pose_frame_joints(float_motion->skeleton(), f[t], &pf);
-      motion::pose_frame_joints(int8_motion->skeleton(), q[t], &pq);
-      accumulate(pf, pq, f[t], q[t], sums);
+    if (!options.decoders || !posable || on_validation || greedy.tokens[0].empty()) continue;
+    T2MX_RETURN_IF_ERROR(compare_decoders(greedy));
+  }
+  if (options.decoders && posable && on_validation) {
+    for (std::size_t i = 0; i < options.validation_motions.size(); ++i) {
+      Greedy motion;
+      for (int p = 0; p < session::kParts; ++p) {
+        motion.tokens[p] = options.validation_motions[i][static_cast<std::size_t>(p)];
+      }
+      if (motion.tokens[0].empty()) continue;  // assembled on its body
+      T2MX_RETURN_IF_ERROR(compare_decoders(motion).with_context("validation motion %zu", i));
+      ++report.decoder_motions;
     }
+    report.decoder_source = options.validation_source;
+  } else if (options.decoders && posable) {
+    report.decoder_source = "the float model's greedy tokens of the prompts";
   }
   report.layers = sqnr.results();
   for (const auto& c : conv_sqnr) {
@@ -520,6 +555,8 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
          ",\"min_sqnr_db\":" + number(r.min_sqnr_db) + ",\"kept_float\":" + kept +
          ",\"layers\":" + layers + ",\"decoders\":" + decoders +
          ",\"decoder_note\":" + json_string(r.decoder_note) +
+         ",\"decoder_source\":" + json_string(r.decoder_source) +
+         ",\"decoder_motions\":" + std::to_string(r.decoder_motions) +
          ",\"activations\":" + json_string(r.activations) +
          ",\"calibration_source\":" + json_string(r.calibration_source) +
          ",\"calibration_candidates\":" + candidates +
@@ -596,6 +633,7 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
                 r.kept_float.size());
   out += line;
   for (const std::string& k : r.kept_float) out += "  " + k + "\n";
+  if (!r.decoders.empty()) out += "decoders on " + r.decoder_source + "\n";
   if (!r.decoders.empty()) {
     std::snprintf(line, sizeof line, "%-8s %8s %12s %14s %14s %14s\n", "decoder", "frames",
                   "MPJPE mm", "root mm", "rotation deg", "expression rms");

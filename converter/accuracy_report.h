@@ -11,13 +11,15 @@
 // Per layer (the text encoder's and the GPT's dense layers): the SQNR of the int8 layer's
 // output against the float layer's, both fed the float model's own activations on the prompts
 // (each layer alone, so one layer's figure does not depend on the others').
-// Decoders, per modality: the float model's greedy tokens of every prompt decoded by both
-// files, assembled and posed on the model's canonical skeleton: MPJPE (body: joints 1..21
+// Decoders, per modality: the float model's greedy tokens of every prompt, or real validation
+// motions as the run's experts tokenise them (AccuracyOptions::validation_motions), decoded by
+// both files, assembled and posed on the model's canonical skeleton: MPJPE (body: joints 1..21
 // relative to the pelvis, and the pelvis's own world error apart, since the root integrates
 // per-frame velocities; hands: finger joints relative to their wrist) and the mean geodesic error
 // of the local joint rotations; for the face the jaw's rotation error and the expression RMS.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,11 @@ struct AccuracyOptions {
   std::vector<std::string> prompts;
   int first_steps = 16;  // "the first 16 steps"
   bool decoders = true;  // false: the GPT's figures only (the calibration's candidates)
+  // Real motions to measure the decoders on, as the run's experts tokenise them (per motion:
+  // body, hand, face codes; a part absent from a motion is empty, and motions without a body are
+  // skipped). Empty: the decoders run on the float model's greedy tokens of the prompts.
+  std::vector<std::array<std::vector<int>, 3>> validation_motions;
+  std::string validation_source;  // what they are, for the report
 };
 
 struct BranchAccuracy {
@@ -76,7 +83,9 @@ struct AccuracyReport {
   std::vector<std::string> kept_float;  // layers the converter kept float for --min-sqnr
   double min_sqnr_db = 0.0;
   std::vector<DecoderAccuracy> decoders;
-  std::string decoder_note;  // why decoders were not measured, when they were not
+  std::string decoder_note;    // why decoders were not measured, when they were not
+  std::string decoder_source;  // the tokens the decoders were measured on
+  int decoder_motions = 0;     // validation motions decoded (0 on the prompts' tokens)
   double seconds = 0.0;
   // --activations static|auto: what calibrated the scales and the candidates compared.
   std::string activations = "dynamic";

@@ -22,6 +22,7 @@
 #include "converter/model_writer/model_file_builder.h"
 #include "converter/model_writer/model_serializer.h"
 #include "converter/torch_import/run_reader.h"
+#include "converter/torch_import/validation_motions.h"
 #include "platform/atomic_file.h"
 #include "runtime/export/json_text.h"
 #include "runtime/model/model.h"
@@ -76,8 +77,11 @@ void print_help() {
       "                          keep the range rule (and, for auto, dynamic) with the best\n"
       "                          greedy-token agreement over the --report-prompts prompts\n"
       "  --calib FILE            calibration texts, one per line ('#' lines skipped)\n"
-      "  --data PACKED           calibrate on the validation captions of a packed dataset\n"
-      "                          (t2mx-train data synth / import); a run folder holds none\n"
+      "  --data PACKED           a packed dataset (t2mx-train data synth / import) whose\n"
+      "                          validation split the run holds none of: its captions\n"
+      "                          calibrate (without --calib), its motions, tokenised by the\n"
+      "                          run's experts, are what --report measures the decoders on\n"
+      "  --report-motions N      validation motions the report decodes (default 100)\n"
       "  --calib-texts N         at most N calibration texts (default 64)\n"
       "  --calib-method M        minmax, percentile (0.01 %% / 99.99 %%), mse, or best\n"
       "                          (default: try the three, keep the best agreement)\n"
@@ -387,6 +391,8 @@ int run_model(int argc, char** argv) {
   int calib_texts = 64;
   bool calib_option_given = false;
   bool sensitivity = false;
+  int report_motions = 100;
+  bool report_motions_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -450,7 +456,11 @@ int run_model(int argc, char** argv) {
       calib_option_given = true;
     } else if (arg == "--data") {
       if (!value(&data_path) || data_path.empty()) return usage_error("--data needs a file");
-      calib_option_given = true;
+    } else if (arg == "--report-motions") {
+      if (!value(&v)) return usage_error("--report-motions needs a number");
+      if (!parse_int_in(v, 1, 100000, &report_motions))
+        return usage_error("--report-motions '" + v + "' is not a number in 1..100000");
+      report_motions_given = true;
     } else if (arg == "--calib-texts") {
       if (!value(&v)) return usage_error("--calib-texts needs a number");
       if (!parse_int_in(v, 1, 100000, &calib_texts))
@@ -490,12 +500,14 @@ int run_model(int argc, char** argv) {
     return usage_error("--activations " + activations +
                        " needs calibration texts: --calib PROMPTS.txt or --data PACKED (a run "
                        "folder holds none)");
-  if (!calib_path.empty() && !data_path.empty())
-    return usage_error("--calib and --data: calibrate on one of them");
   if (!calibrate && calib_option_given)
     return usage_error(
-        "--calib, --data, --calib-texts and --calib-method need --activations "
-        "static or auto");
+        "--calib, --calib-texts and --calib-method need --activations static or "
+        "auto");
+  if (!data_path.empty() && !calibrate && report_path.empty())
+    return usage_error("--data is read by --activations static|auto and --report; neither given");
+  if (report_motions_given && (report_path.empty() || data_path.empty()))
+    return usage_error("--report-motions needs --report and --data");
 
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
@@ -561,6 +573,18 @@ int run_model(int argc, char** argv) {
   if (!report_path.empty()) {
     if (terminal) std::fprintf(stderr, "t2mx-convert model: measuring int8 against float\n");
     const model::Model& float_model = *float_file.loaded->model;
+    if (!data_path.empty()) {
+      if (terminal) std::fprintf(stderr, "t2mx-convert model: tokenising validation motions\n");
+      Result<ValidationMotions> motions =
+          validation_motions(read.run_dir, data_path, report_motions);
+      if (!motions.ok()) {
+        std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n",
+                     motions.status().message());
+        return 1;
+      }
+      accuracy.validation_motions = std::move(motions->motions);
+      accuracy.validation_source = motions->source;
+    }
     Result<AccuracyReport> report = measure_accuracy(float_model, *file.loaded->model, accuracy);
     if (!report.ok()) {
       std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "converter/accuracy_report.h"
+#include "converter/torch_import/validation_motions.h"
 #include "runtime/gpt/gpt_session.h"
 #include "tests/convert/convert_program.h"
 #include "tests/gpt/gpt_test_support.h"
@@ -235,6 +236,32 @@ TEST_F(AccuracyReportTest, EveryDecoderConvolutionHasAnSqnrUnderItsWrittenPath) 
   }
   EXPECT_GT(convs, 0);
   EXPECT_EQ(static_cast<std::size_t>(convs), measured.size());
+}
+
+TEST_F(AccuracyReportTest, WithDataTheDecodersAreMeasuredOnTheValidationMotions) {
+  const std::string model = test_support::scratch_path("validation.t2mx");
+  const std::string report = test_support::scratch_path("validation.json");
+  const CommandResult run =
+      convert("--run " + *run_ + " -o " + model + " --report " + report +
+              " --report-prompts 2 --data " + data_path() + " --report-motions 5");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  // Recomputed: the same motions through the run's experts; frames are 4 per body token.
+  auto motions = validation_motions(*run_, data_path(), 5);
+  ASSERT_TRUE(motions.ok()) << motions.status().message();
+  ASSERT_FALSE(motions->motions.empty());
+  EXPECT_EQ(j["decoder_motions"], motions->motions.size());
+  EXPECT_NE(j["decoder_source"].get<std::string>().find("validation motions"), std::string::npos);
+  int frames[3] = {0, 0, 0};
+  for (const auto& m : motions->motions) {
+    for (int p = 0; p < 3; ++p) {
+      if (!m[static_cast<std::size_t>(p)].empty()) frames[p] += 4 * static_cast<int>(m[0].size());
+    }
+  }
+  ASSERT_EQ(j["decoders"].size(), 3u);
+  for (int p = 0; p < 3; ++p) EXPECT_EQ(j["decoders"][p]["frames"], frames[p]) << p;
 }
 
 }  // namespace

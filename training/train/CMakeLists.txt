@@ -24,6 +24,7 @@ target_precompile_headers(t2mx_train PRIVATE <torch/torch.h>)
 # t2mx_train_stages: the stages on packed data and models, and the subcommands' work.
 add_library(t2mx_train_stages STATIC
   feature_normalizer.cc
+  frozen_expert.cc
   stage_data.cc
   caption_tokens.cc
   vq_stage.cc

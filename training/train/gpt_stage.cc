@@ -3,57 +3,16 @@
 
 #include <filesystem>
 
-#include "training/models/vq_vae.h"
-#include "training/train/feature_normalizer.h"
+#include "training/train/frozen_expert.h"
 #include "training/train/stage_data.h"
 #include "training/train/validation_batches.h"
 
 namespace t2mx::train {
 namespace {
 
-struct FrozenExpert {
-  models::VqVae model{nullptr};
-  FeatureNormalizer normalizer{nullptr};
-};
-
-// RUN_DIR/vq_<modality>.ckpt, or kNotFound naming the command that writes it.
-Result<std::string> expert_checkpoint(const GptStageOptions& options, models::Modality modality) {
-  const std::string name = models::modality_name(modality);
-  const std::string path = options.run_dir + "/vq_" + name + ".ckpt";
-  if (!std::filesystem::exists(path)) {
-    return Status::error(StatusCode::kNotFound,
-                         "%s is missing: run t2mx-train vq --modality %s first", path.c_str(),
-                         name.c_str());
-  }
-  return path;
-}
-
 Result<FrozenExpert> load_expert(const GptStageOptions& options, models::Modality modality) {
-  const std::string name = models::modality_name(modality);
-  T2MX_ASSIGN_OR_RETURN(const std::string path, expert_checkpoint(options, modality));
-  FrozenExpert expert;
-  expert.model = models::VqVae(options.config.vq(modality));
-  expert.normalizer =
-      FeatureNormalizer(static_cast<int>(modality_dim(options.dataset->header(), modality)));
-  CheckpointParts parts;
-  parts.modules = {{"vq_" + name, expert.model.ptr().get()},
-                   {"norm_" + name, expert.normalizer.ptr().get()}};
-  parts.torch_cpu_generator = false;  // the GPT run's own generator stays as seeded
-  T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(path, parts, "vq_" + name));
-  (void)meta;
-  expert.model->eval();
-  return expert;
-}
-
-std::vector<std::int64_t> encode_sample(FrozenExpert& expert, const data::PackedSampleView& sample,
-                                        models::Modality modality, std::size_t dim, int unit) {
-  const int frames = sample.num_frames / unit * unit;
-  if (frames == 0) return {};
-  const torch::Tensor motion = copy_frames(modality_rows(sample, modality), dim, 0, frames);
-  const torch::Tensor codes =
-      expert.model->encode(expert.normalizer->normalize(motion).unsqueeze(0)).squeeze(0);
-  return std::vector<std::int64_t>(codes.data_ptr<std::int64_t>(),
-                                   codes.data_ptr<std::int64_t>() + codes.numel());
+  return load_frozen_expert(options.run_dir, options.config.vq(modality), modality,
+                            static_cast<int>(modality_dim(options.dataset->header(), modality)));
 }
 
 }  // namespace
@@ -80,7 +39,7 @@ Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& option
         (modality == models::Modality::kFace && !config.gpt.face_branch)) {
       continue;
     }
-    T2MX_RETURN_IF_ERROR(expert_checkpoint(options, modality).status());
+    T2MX_RETURN_IF_ERROR(expert_checkpoint(options.run_dir, modality).status());
   }
   std::vector<std::size_t> train =
       select_samples(dataset, data::Split::kTrain, models::Modality::kBody, false, unit);
