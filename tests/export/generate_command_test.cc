@@ -174,6 +174,30 @@ TEST(GenerateCommand, BadArgumentsAreUsageErrorsAndAMissingModelIsNamedWithNothi
   }
 }
 
+TEST(GenerateCommand, ThePreviewIsAPngBesideTheMotion) {
+  const std::string motion = test_support::scratch_path("preview.npy");
+  const std::string png = test_support::scratch_path("preview.png");
+  const CommandRun r = generate({"someone waves the left hand", "--then", "the person squats", "-o",
+                                 motion, "--preview", png, "--seconds", "1"});
+  if (r.exit_code == 2 && r.err.find("without Cairo") != std::string::npos) {
+    GTEST_SKIP() << "a runtime-only build: " << r.err;
+  }
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<char> bytes = bytes_of(png);
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(std::string(bytes.data() + 1, 3), "PNG");
+  // IHDR: width and height, big-endian, at bytes 16 and 20.
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 1500);
+  EXPECT_GT(be32(20), 1000);
+  EXPECT_TRUE(std::filesystem::exists(motion));
+}
+
 TEST(GenerateCommand, HelpNamesEveryOption) {
   const CommandRun r = generate({"--help"});
   EXPECT_EQ(r.exit_code, 0);

@@ -95,6 +95,42 @@ TEST(MotionPreview, FigureHasTheRowsAskedForWithEachKeyFramesLabels) {
   EXPECT_EQ(hands_only->num_panels(), 5u);
 }
 
+TEST(MotionPreview, TheSideViewAddsARowWhereForwardIsAcrossTheScreen) {
+  MotionPreviewOptions options;
+  options.key_frames = 3;
+  options.hands = options.face = false;
+  options.side_view = true;
+  const motion::SmplxSequence rest = closing_hands();
+  // Both arms turned from the T-pose (along X) straight forward (+Z), about Y.
+  motion::SmplxSequence reach = rest;
+  for (motion::SmplxFrame& f : reach.frames) {
+    f.body_pose[15][1] = -1.5708f;  // left shoulder (joint 16)
+    f.body_pose[16][1] = 1.5708f;   // right shoulder (joint 17)
+  }
+  Result<Figure> figure = motion_preview(reach, test_skeleton(), options);
+  Result<Figure> t_pose = motion_preview(rest, test_skeleton(), options);
+  ASSERT_TRUE(figure.ok() && t_pose.ok()) << figure.status().message();
+  // 3 front + 3 side panels and the speed curves.
+  ASSERT_EQ(figure->num_panels(), 7u);
+  EXPECT_EQ(figure->panel(3).title, "side, 0.00 s");
+  const auto width = [](const Panel& p) {
+    double lo = 1e9, hi = -1e9;
+    for (const SegmentSet& set : p.segment_sets()) {
+      if (set.width < 2.0) continue;  // the ground line and fingers
+      for (const Segment& s : set.segments) {
+        lo = std::min({lo, s.x0, s.x1});
+        hi = std::max({hi, s.x0, s.x1});
+      }
+    }
+    return hi - lo;
+  };
+  // From the side, arms forward reach across the panel (shoulder to wrist is 0.16 m here) and a
+  // T-pose is a thin line, which the front view shows across.
+  EXPECT_GT(width(figure->panel(3)), 0.14);
+  EXPECT_LT(width(t_pose->panel(3)), 0.02);
+  EXPECT_GT(width(t_pose->panel(0)), 0.3);
+}
+
 // The lowest point (v) any fingertip of the close-up reaches, in the panel of key frame `c`.
 double lowest_finger_point(const Figure& figure, std::size_t panel) {
   double lowest = 1e9;

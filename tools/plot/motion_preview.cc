@@ -81,13 +81,17 @@ std::string frame_title(const MotionPreviewOptions& options, PreviewTrack track,
   return labels.empty() ? seconds_text(seconds) : seconds_text(seconds) + ": " + labels;
 }
 
-// Screen coordinates of the body view: right vector of the turned camera, and height.
-double body_u(const float p[3], const float centre[3]) {
-  return std::cos(kBodyViewYaw) * (p[0] - centre[0]) - std::sin(kBodyViewYaw) * (p[2] - centre[2]);
+// The side view: the camera on the body's left (+X), looking along -X, forward (+Z) to the right.
+constexpr double kSideViewYaw = 90.0 * kPi / 180.0;
+
+// Screen coordinates of the body view: right vector of the camera turned `yaw` from +Z towards
+// +X, and height.
+double body_u(const float p[3], const float centre[3], double yaw) {
+  return std::cos(yaw) * (p[0] - centre[0]) - std::sin(yaw) * (p[2] - centre[2]);
 }
 
-// `legend`: name the sides (the first key frame's panel carries the legend).
-void draw_body(const Posed& posed, bool legend, Panel* panel) {
+// `legend`: name the sides (the first key frame's panel carries the legend); `yaw`: the view.
+void draw_body(const Posed& posed, bool legend, double yaw, Panel* panel) {
   const float* centre = posed.positions[0];
   SegmentSet sides[3];  // centre, left, right
   const Color colors[3] = {kCentreColor, kLeftColor, kRightColor};
@@ -105,7 +109,7 @@ void draw_body(const Posed& posed, bool legend, Panel* panel) {
     const int parent = motion::kSmplxParents[j];
     const float* a = posed.positions[parent];
     const float* b = posed.positions[j];
-    const Segment segment{body_u(a, centre), a[1], body_u(b, centre), b[1]};
+    const Segment segment{body_u(a, centre, yaw), a[1], body_u(b, centre, yaw), b[1]};
     if (j >= motion::kLeftHandFirstJoint) {
       fingers.segments.push_back(segment);
     } else {
@@ -123,7 +127,7 @@ void draw_body(const Posed& posed, bool legend, Panel* panel) {
   outline.width = 2.0;
   for (int i = 0; i <= 32; ++i) {
     const double a = 2.0 * kPi * i / 32.0;
-    outline.x.push_back(body_u(head, centre) + 0.1 * std::cos(a));
+    outline.x.push_back(body_u(head, centre, yaw) + 0.1 * std::cos(a));
     outline.y.push_back(head[1] + 0.1 * std::sin(a));
   }
   SegmentSet ground;
@@ -356,16 +360,19 @@ Result<Figure> motion_preview(const motion::SmplxSequence& sequence,
 
   int units = 0;
   if (options.body) units += kBodyUnits + kCurveUnits;
+  if (options.body && options.side_view) units += kBodyUnits;
   if (options.hands) units += kHandUnits + kCurveUnits;
   if (options.face) units += kFaceUnits + kCurveUnits;
   Figure figure(options.width, units * kUnitPixels + (options.title.empty() ? 0 : 30), units,
                 columns);
   figure.title = options.title;
   int row = 0;
-  if (options.body) {
+  // The body rows: from the front-left, and (side_view) from the left side.
+  for (int view = 0; options.body && view < (options.side_view ? 2 : 1); ++view) {
     for (int c = 0; c < columns; ++c) {
       Panel& p = figure.add_panel(row, c, kBodyUnits, 1);
-      p.title = frame_title(options, PreviewTrack::kBody, key_times[c]);
+      p.title = view == 0 ? frame_title(options, PreviewTrack::kBody, key_times[c])
+                          : "side, " + seconds_text(key_times[c]);
       p.equal_aspect = true;
       p.x.ticks = p.y.ticks = false;
       p.x.min = -0.75;
@@ -373,7 +380,7 @@ Result<Figure> motion_preview(const motion::SmplxSequence& sequence,
       p.y.min = -0.05;
       p.y.max = 2.05;
       p.legend = LegendPlace::kTopLeft;
-      draw_body(posed[keys[c]], c == 0, &p);
+      draw_body(posed[keys[c]], c == 0 && view == 0, view == 0 ? kBodyViewYaw : kSideViewYaw, &p);
     }
     row += kBodyUnits;
   }

@@ -1,10 +1,10 @@
 // A picture of a motion a person can check at a glance, drawn with the plotting library
 // (figure.h): key frames of the whole body as stick figures (forward kinematics of the SMPL-X
-// joints on a skeleton, seen from the front-left), close-ups of both hands in their wrist's
-// frame (fingers curl as the hand closes), a schematic face per key frame driven by the
-// expression coefficients, and time curves below: joint speeds (jitter shows as spikes),
-// finger closure per hand, and the expression coefficients, with labelled time spans (e.g. a
-// dataset's ground-truth labels) shaded behind them.
+// joints on a skeleton, seen from the front-left, and from the side on request), close-ups of both
+// hands in their wrist's frame (fingers curl as the hand closes), a schematic face per key frame
+// driven by the expression coefficients, and time curves below: joint speeds (jitter shows as
+// spikes), finger closure per hand, and the expression coefficients, with labelled time spans (e.g.
+// a dataset's ground-truth labels) shaded behind them.
 //
 // The face schematic reads coefficients 0..4 as the stand-in rig's expression components
 // (converter/rig/standin_rig.h: smile, frown, jaw_open, brows_up, eyes_closed), which the
@@ -34,10 +34,11 @@ struct PreviewSpan {
 
 struct MotionPreviewOptions {
   std::string title;
-  int key_frames = 6;  // evenly spaced from the first frame to the last (>= 1)
-  bool body = true;    // stick figures and joint speeds
-  bool hands = true;   // hand close-ups and finger closure
-  bool face = true;    // face schematics and expression curves
+  int key_frames = 6;      // evenly spaced from the first frame to the last (>= 1)
+  bool body = true;        // stick figures and joint speeds
+  bool side_view = false;  // a second row of stick figures seen from the left side
+  bool hands = true;       // hand close-ups and finger closure
+  bool face = true;        // face schematics and expression curves
   std::vector<PreviewSpan> spans;
   int width = 1500;  // pixels; the height follows from the rows shown
 };

@@ -338,14 +338,24 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   }
 #if T2MX_HAVE_PREVIEW
   if (preview_path != nullptr) {
+    // One sentence: it is the title. Several: numbered in the title, their spans labelled by
+    // number (a whole sentence in every frame title would not fit).
     plot::MotionPreviewOptions preview;
+    preview.side_view = true;
     preview.title = texts.front();
-    for (std::size_t s = 1; s < texts.size(); ++s) preview.title += " / then: " + texts[s];
+    if (texts.size() > 1) {
+      preview.title.clear();
+      for (std::size_t s = 0; s < texts.size(); ++s) {
+        preview.title += (s > 0 ? "   " : "") + std::to_string(s + 1) + ": " + texts[s];
+      }
+    }
     preview.key_frames = std::max(2, static_cast<int>(sequence.frames.size() / (fps / 2)) + 1);
     preview.key_frames = std::min(preview.key_frames, 12);
-    for (const SentenceFigures& f : figures) {
+    for (std::size_t s = 0; s < figures.size() && figures.size() > 1; ++s) {
+      const SentenceFigures& f = figures[s];
       preview.spans.push_back({plot::PreviewTrack::kBody, f.begin_seconds,
-                               f.begin_seconds + double(f.frames) / fps, f.text});
+                               f.begin_seconds + double(f.frames) / fps,
+                               "sentence " + std::to_string(s + 1)});
     }
     Result<plot::Figure> figure = plot::motion_preview(sequence, skeleton, preview);
     const Status png = figure.ok() ? figure->write_png(preview_path) : figure.status();
