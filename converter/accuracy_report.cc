@@ -498,11 +498,13 @@ std::string accuracy_json(const AccuracyReport& r, std::size_t file_bytes,
   std::string candidates = "[";
   for (const CalibrationCandidate& c : r.calibration) {
     if (candidates.size() > 1) candidates += ",";
-    candidates += "{\"method\":" + json_string(c.method) +
+    candidates += "{\"scope\":" + json_string(c.scope) + ",\"method\":" + json_string(c.method) +
                   ",\"static_layers\":" + std::to_string(c.static_layers) +
                   ",\"greedy_agreement_first_16\":" + number(c.agreement_first) +
                   ",\"greedy_agreement_whole\":" + number(c.agreement_whole) + ",\"min_sqnr_db\":" +
                   (std::isfinite(c.min_sqnr_db) ? number(c.min_sqnr_db) : "null") +
+                  ",\"decoder_error_mm\":" +
+                  (c.decoder_error_mm < 0 ? std::string("null") : number(c.decoder_error_mm)) +
                   ",\"chosen\":" + (c.chosen ? "true" : "false") + "}";
   }
   candidates += "]";
@@ -587,6 +589,13 @@ std::string accuracy_table(const AccuracyReport& r, std::size_t file_bytes,
                   "agree first16", "agree whole", "min SQNR");
     out += line;
     for (const CalibrationCandidate& c : r.calibration) {
+      if (c.scope == "decoders") {
+        std::snprintf(line, sizeof line, "  decoders %-8s %6d convs   body+hand MPJPE %8.3f mm%s\n",
+                      c.method.c_str(), c.static_layers, c.decoder_error_mm,
+                      c.chosen ? "  (chosen)" : "");
+        out += line;
+        continue;
+      }
       std::snprintf(line, sizeof line, "  %-12s %14d %12.2f %% %12.2f %% %9.1f dB%s\n",
                     c.method.c_str(), c.static_layers, 100.0 * c.agreement_first,
                     100.0 * c.agreement_whole, c.min_sqnr_db, c.chosen ? "  (chosen)" : "");

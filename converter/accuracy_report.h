@@ -68,11 +68,13 @@ struct DecoderAccuracy {
 
 // One way of quantizing the GPT's activations, tried on the same prompts (--activations).
 struct CalibrationCandidate {
-  std::string method;     // "dynamic", or the static range rule: "minmax", "percentile", "mse"
-  int static_layers = 0;  // int8 layers with a static input scale in this candidate
+  std::string scope = "gpt";  // "gpt" (text encoder and GPT layers) or "decoders"
+  std::string method;         // "dynamic", or the static range rule: "minmax", "percentile", "mse"
+  int static_layers = 0;      // int8 layers of the scope with a static input scale
   double agreement_first = 0.0;  // greedy agreement over the first 16 steps, mean of branches
   double agreement_whole = 0.0;
-  double min_sqnr_db = 0.0;  // the lowest int8 layer's SQNR
+  double min_sqnr_db = 0.0;        // the lowest int8 layer's SQNR
+  double decoder_error_mm = -1.0;  // decoders: body + hand MPJPE on the validation motions
   bool chosen = false;
 };
 

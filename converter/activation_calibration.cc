@@ -11,9 +11,44 @@
 #include "runtime/gpt/gpt_session.h"
 #include "runtime/gpt/token_sampler.h"
 #include "runtime/session/motion_session.h"
+#include "runtime/vq/streaming_decoder.h"
 
 namespace t2mx::converter {
 namespace {
+
+// Pass 1 widens `h`'s range over x[0, n), pass 2 (`counting`) fills its bins.
+void observe(ActivationHistogram& h, const float* x, std::size_t n, bool counting) {
+  if (!counting) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h.lo = std::min(h.lo, x[i]);
+      h.hi = std::max(h.hi, x[i]);
+    }
+    return;
+  }
+  const double per_bin = ActivationHistogram::kBins / (double(h.hi) - h.lo);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int bin = static_cast<int>((double(x[i]) - h.lo) * per_bin);
+    h.counts[static_cast<std::size_t>(std::clamp(bin, 0, ActivationHistogram::kBins - 1))] += 1;
+  }
+  h.values += static_cast<long long>(n);
+}
+
+// Between the passes: a range that saw nothing or only zeros gets a width.
+void start_counting(std::vector<ActivationHistogram>* histograms) {
+  for (ActivationHistogram& h : *histograms) {
+    if (!(h.hi > h.lo)) h.hi = h.lo + 1.0f;
+  }
+}
+
+// The histograms that saw values, by path.
+std::map<std::string, ActivationHistogram> by_path(const std::vector<std::string>& paths,
+                                                   std::vector<ActivationHistogram>* histograms) {
+  std::map<std::string, ActivationHistogram> out;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if ((*histograms)[i].values > 0) out[paths[i]] = std::move((*histograms)[i]);
+  }
+  return out;
+}
 
 // Pass 1 records each layer's range, pass 2 fills the histograms over it: two greedy passes over
 // the texts cost less than keeping every activation.
@@ -30,41 +65,46 @@ class InputObserver : public gpt::LayerObserver {
 
   void start_histograms() {
     counting_ = true;
-    for (ActivationHistogram& h : histograms_) {
-      if (!(h.hi > h.lo)) h.hi = h.lo + 1.0f;  // nothing or only zeros seen
-    }
+    start_counting(&histograms_);
   }
 
   void on_layer(const gpt::DenseLayer& layer, const float* x, int rows, const float*) override {
     const auto found = index_.find(&layer);
     if (found == index_.end()) return;
-    ActivationHistogram& h = histograms_[found->second];
-    const std::size_t n = static_cast<std::size_t>(rows) * layer.in();
-    if (!counting_) {
-      for (std::size_t i = 0; i < n; ++i) {
-        h.lo = std::min(h.lo, x[i]);
-        h.hi = std::max(h.hi, x[i]);
-      }
-      return;
-    }
-    const double per_bin = ActivationHistogram::kBins / (double(h.hi) - h.lo);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int bin = static_cast<int>((double(x[i]) - h.lo) * per_bin);
-      h.counts[static_cast<std::size_t>(std::clamp(bin, 0, ActivationHistogram::kBins - 1))] += 1;
-    }
-    h.values += static_cast<long long>(n);
+    observe(histograms_[found->second], x, static_cast<std::size_t>(rows) * layer.in(), counting_);
   }
 
-  std::map<std::string, ActivationHistogram> take() {
-    std::map<std::string, ActivationHistogram> out;
-    for (std::size_t i = 0; i < paths_.size(); ++i) {
-      if (histograms_[i].values > 0) out[paths_[i]] = std::move(histograms_[i]);
-    }
-    return out;
-  }
+  std::map<std::string, ActivationHistogram> take() { return by_path(paths_, &histograms_); }
 
  private:
   std::unordered_map<const gpt::DenseLayer*, std::size_t> index_;
+  std::vector<std::string> paths_;
+  std::vector<ActivationHistogram> histograms_;
+  bool counting_ = false;
+};
+
+// The same two passes over the decoders' convolutions, padding frames left out.
+class ConvInputObserver : public vq::ConvObserver {
+ public:
+  ConvInputObserver(const vq::DecoderModel& decoder, const std::string& modality)
+      : decoder_(decoder), paths_(decoder_conv_paths(decoder, modality)) {
+    histograms_.resize(paths_.size());
+    for (ActivationHistogram& h : histograms_) h.counts.assign(ActivationHistogram::kBins, 0.0);
+  }
+  void start_histograms() {
+    counting_ = true;
+    start_counting(&histograms_);
+  }
+  void on_conv(int conv, const float* x, int frames, const float*) override {
+    const vq::DecoderConv& c = decoder_.convs()[static_cast<std::size_t>(conv)];
+    observe(histograms_[static_cast<std::size_t>(conv)],
+            x + static_cast<std::size_t>(c.left()) * c.in(),
+            static_cast<std::size_t>(frames) * c.in(), counting_);
+  }
+  std::map<std::string, ActivationHistogram> take() { return by_path(paths_, &histograms_); }
+
+ private:
+  const vq::DecoderModel& decoder_;
   std::vector<std::string> paths_;
   std::vector<ActivationHistogram> histograms_;
   bool counting_ = false;
@@ -207,8 +247,38 @@ Result<ActivationStatistics> observe_layer_inputs(const model::Model& float_mode
     }
   }
   ActivationStatistics stats;
-  stats.texts = static_cast<int>(texts.size());
+  stats.samples = static_cast<int>(texts.size());
   stats.inputs = observer.take();
+  return stats;
+}
+
+Result<ActivationStatistics> observe_conv_inputs(
+    const model::Model& float_model, const std::vector<std::array<std::vector<int>, 3>>& motions) {
+  if (motions.empty()) {
+    return Status::error(StatusCode::kInvalidArgument, "calibration: no motions");
+  }
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<session::MotionModel> motion,
+                        session::MotionModel::prepare(float_model));
+  const char* names[session::kParts] = {"body", "hand", "face"};
+  ActivationStatistics stats;
+  for (int p = 0; p < session::kParts; ++p) {
+    const vq::DecoderModel* decoder = motion->decoder(static_cast<session::Part>(p));
+    if (decoder == nullptr) continue;
+    ConvInputObserver observer(*decoder, names[p]);
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) observer.start_histograms();
+      for (std::size_t m = 0; m < motions.size(); ++m) {
+        const std::vector<int>& tokens = motions[m][static_cast<std::size_t>(p)];
+        if (tokens.empty()) continue;
+        T2MX_RETURN_IF_ERROR(vq::reference_decode(*decoder, tokens.data(),
+                                                  static_cast<int>(tokens.size()), &observer)
+                                 .status()
+                                 .with_context("calibration motion %zu (%s)", m, names[p]));
+      }
+    }
+    for (auto& [path, h] : observer.take()) stats.inputs[path] = std::move(h);
+  }
+  stats.samples = static_cast<int>(motions.size());
   return stats;
 }
 

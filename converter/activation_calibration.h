@@ -10,11 +10,15 @@
 //   histogram, searched on a grid of fractions of the observed range.
 // Every range is widened to hold 0, so zero (padding, ReLU/GELU's floor) is exact.
 //
-// Deterministic: the texts are run in order on one thread, so the same inputs give the same
-// scales and the same file. The decoders' convolutions keep dynamic per-frame scales (the
-// runtime's decoders have no static path).
+// The decoders' convolutions are calibrated the same way on real motions (the validation split
+// as the run's experts tokenise them): each convolution's input over the float file's
+// reference decode, zero padding left out.
+//
+// Deterministic: the texts and motions are run in order on one thread, so the same inputs give
+// the same scales and the same file.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -58,11 +62,17 @@ void choose_range(const ActivationHistogram& histogram, RangeMethod method, floa
 // `texts` by `float_model` (the run converted --fp32). Errors: no texts, a model the runtime
 // cannot run, a text it refuses (named).
 struct ActivationStatistics {
-  int texts = 0;
+  int samples = 0;  // texts or motions observed
   std::map<std::string, ActivationHistogram> inputs;
 };
 Result<ActivationStatistics> observe_layer_inputs(const model::Model& float_model,
                                                   const std::vector<std::string>& texts);
+
+// Every decoder convolution's input histogram (by converter layer path), from the float file's
+// reference decode of `motions` (per motion: body, hand, face codes; empty parts skipped).
+// Errors: no motions, a model the runtime cannot run, a token out of range (named).
+Result<ActivationStatistics> observe_conv_inputs(
+    const model::Model& float_model, const std::vector<std::array<std::vector<int>, 3>>& motions);
 
 // The static input scale of every observed layer by `method`.
 std::map<std::string, StaticInputScale> static_input_scales(const ActivationStatistics& stats,

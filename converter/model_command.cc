@@ -208,6 +208,111 @@ CalibrationCandidate summarize(const std::string& method, const WriteOptions& wr
                                const AccuracyReport& report);
 std::map<std::string, double> group_sqnr(const AccuracyReport& report);
 
+// The decoders' half of --activations static|auto, on the validation motions of
+// `report_options`: one candidate per range rule over the decoders' convolutions (auto: static
+// only where a convolution's SQNR is not lower, and dynamic as a candidate), each measured by
+// the body + hand MPJPE against float; the lowest is added to `write`.
+bool choose_decoder_activations(const FloatModel& source, const model::Model& float_model,
+                                bool per_layer, const std::vector<RangeMethod>& methods,
+                                const AccuracyOptions& report_options, bool terminal,
+                                WriteOptions* write,
+                                std::vector<CalibrationCandidate>* candidates) {
+  Result<ActivationStatistics> stats =
+      observe_conv_inputs(float_model, report_options.validation_motions);
+  if (!stats.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s\n", stats.status().message());
+    return false;
+  }
+  AccuracyOptions options = report_options;
+  options.prompts.resize(1);  // the GPT's figures are the GPT half's; one prompt runs it
+  auto measure = [&](const std::string& method, const WriteOptions& w, AccuracyReport* report) {
+    BuiltFile f;
+    if (!build_verified(source, w, "calibration: ", &f)) return false;
+    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: calibration: %s\n", r.status().message());
+      return false;
+    }
+    *report = std::move(r).value();
+    CalibrationCandidate c;
+    c.scope = "decoders";
+    c.method = method;
+    for (const auto& [path, input] : w.static_inputs) c.static_layers += stats->inputs.count(path);
+    c.decoder_error_mm = 0.0;
+    for (const DecoderAccuracy& d : report->decoders) {
+      if (d.mpjpe_mm > 0) c.decoder_error_mm += d.mpjpe_mm;
+    }
+    c.min_sqnr_db = min_layer_sqnr(*report);
+    candidates->push_back(c);
+    return true;
+  };
+  const std::size_t first = candidates->size();
+  std::vector<WriteOptions> writes;
+  AccuracyReport dynamic;
+  if (per_layer) {
+    if (!measure("dynamic", *write, &dynamic)) return false;
+    writes.push_back(*write);
+  }
+  std::map<std::string, double> before;
+  for (const LayerSqnr& l : dynamic.layers) before[l.path] = l.sqnr_db;
+  for (RangeMethod m : methods) {
+    if (terminal) {
+      std::fprintf(stderr, "t2mx-convert model: measuring %s ranges for the decoders\n",
+                   range_method_name(m));
+    }
+    WriteOptions w = *write;
+    for (const auto& [path, s] : static_input_scales(*stats, m)) {
+      w.static_inputs[path] = StaticInput{s.scale, s.zero_point};
+    }
+    AccuracyReport r;
+    if (!measure(range_method_name(m), w, &r)) return false;
+    if (per_layer) {
+      candidates->pop_back();
+      WriteOptions mixed = *write;
+      for (const LayerSqnr& l : r.layers) {
+        const auto d = before.find(l.path);
+        if (stats->inputs.count(l.path) && d != before.end() && l.sqnr_db >= d->second) {
+          mixed.static_inputs[l.path] = w.static_inputs[l.path];
+        }
+      }
+      w = std::move(mixed);
+      if (!measure(range_method_name(m), w, &r)) return false;
+    }
+    writes.push_back(std::move(w));
+  }
+  std::size_t best = first;
+  for (std::size_t i = first + 1; i < candidates->size(); ++i) {
+    if ((*candidates)[i].decoder_error_mm < (*candidates)[best].decoder_error_mm) best = i;
+  }
+  (*candidates)[best].chosen = true;
+  *write = writes[best - first];
+  return true;
+}
+
+// The provenance's calibration line: the GPT's and the decoders' choices and what they beat.
+std::string calibration_provenance(const std::string& activations, const std::string& texts,
+                                   const std::string& motions, int prompts,
+                                   const std::vector<CalibrationCandidate>& candidates) {
+  std::string gpt, decoders, gpt_figures, decoder_figures;
+  for (const CalibrationCandidate& c : candidates) {
+    char figure[96];
+    const bool dec = c.scope == "decoders";
+    std::string& figures = dec ? decoder_figures : gpt_figures;
+    std::snprintf(figure, sizeof figure, "%s%s %.3g%s", figures.empty() ? "" : ", ",
+                  c.method.c_str(), dec ? c.decoder_error_mm : 100.0 * c.agreement_first,
+                  dec ? " mm" : " %");
+    figures += figure;
+    if (!c.chosen) continue;
+    (dec ? decoders : gpt) = c.method + " (" + std::to_string(c.static_layers) + " static layers)";
+  }
+  std::string out = "--activations " + activations + ": text encoder and GPT " + gpt + " on " +
+                    texts + ", kept for the best greedy agreement over the first 16 steps of " +
+                    std::to_string(prompts) + " prompts (" + gpt_figures + "); decoders ";
+  if (decoders.empty()) return out + "dynamic per frame (no validation motions: --data)";
+  return out + decoders + " on " + motions + ", kept for the lowest body + hand MPJPE (" +
+         decoder_figures + ")";
+}
+
 // --activations static|auto: calibrates on `texts`, builds one candidate file per range rule
 // (auto: static only for the input groups whose SQNR it does not lower, and dynamic everywhere
 // as a candidate too), measures each against the float model on the report's prompts and leaves
@@ -284,7 +389,9 @@ bool choose_activations(const FloatModel& source, const model::Model& float_mode
   }
   (*candidates)[best].chosen = true;
   *write = writes[best];
-  return true;
+  if (report_options.validation_motions.empty()) return true;
+  return choose_decoder_activations(source, float_model, per_layer, methods, report_options,
+                                    terminal, write, candidates);
 }
 
 // --sensitivity: for each int8 dense layer of `built`, a file with only that layer int8 (every
@@ -532,6 +639,17 @@ int run_model(int argc, char** argv) {
     return 1;
   AccuracyOptions accuracy;
   accuracy.prompts = benchmark_prompts(report_prompts);
+  // --data: its validation motions, for the decoders' calibration and the report.
+  if (!data_path.empty()) {
+    if (terminal) std::fprintf(stderr, "t2mx-convert model: tokenising validation motions\n");
+    Result<ValidationMotions> motions = validation_motions(read.run_dir, data_path, report_motions);
+    if (!motions.ok()) {
+      std::fprintf(stderr, "t2mx-convert model: %s\n", motions.status().message());
+      return 1;
+    }
+    accuracy.validation_motions = std::move(motions->motions);
+    accuracy.validation_source = motions->source;
+  }
   std::vector<CalibrationCandidate> candidates;
   std::string calibration_source;
   if (calibrate) {
@@ -550,21 +668,8 @@ int run_model(int argc, char** argv) {
     if (!choose_activations(*source, *float_file.loaded->model, *texts, activations, calib_method,
                             accuracy, terminal, &write, &candidates))
       return 1;
-    std::string compared;
-    for (const CalibrationCandidate& c : candidates) {
-      char figure[96];
-      std::snprintf(figure, sizeof figure, "%s%s %.2f %%", compared.empty() ? "" : ", ",
-                    c.method.c_str(), 100.0 * c.agreement_first);
-      compared += figure;
-    }
-    for (const CalibrationCandidate& c : candidates) {
-      if (!c.chosen) continue;
-      write.calibration = "--activations " + activations + ": " + c.method + " (" +
-                          std::to_string(c.static_layers) + " static layers) on " +
-                          calibration_source + "; kept for the best greedy agreement over the " +
-                          "first 16 steps of " + std::to_string(report_prompts) + " prompts (" +
-                          compared + ")";
-    }
+    write.calibration = calibration_provenance(
+        activations, calibration_source, accuracy.validation_source, report_prompts, candidates);
     if (!build_verified(*source, write, "", &file)) return 1;
   }
   const double seconds =
@@ -573,18 +678,6 @@ int run_model(int argc, char** argv) {
   if (!report_path.empty()) {
     if (terminal) std::fprintf(stderr, "t2mx-convert model: measuring int8 against float\n");
     const model::Model& float_model = *float_file.loaded->model;
-    if (!data_path.empty()) {
-      if (terminal) std::fprintf(stderr, "t2mx-convert model: tokenising validation motions\n");
-      Result<ValidationMotions> motions =
-          validation_motions(read.run_dir, data_path, report_motions);
-      if (!motions.ok()) {
-        std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n",
-                     motions.status().message());
-        return 1;
-      }
-      accuracy.validation_motions = std::move(motions->motions);
-      accuracy.validation_source = motions->source;
-    }
     Result<AccuracyReport> report = measure_accuracy(float_model, *file.loaded->model, accuracy);
     if (!report.ok()) {
       std::fprintf(stderr, "t2mx-convert model: accuracy report: %s\n", report.status().message());

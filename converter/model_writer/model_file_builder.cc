@@ -66,6 +66,16 @@ class FileBuilder {
   void record(const std::string& path, fb::DType dtype, std::size_t parameters) {
     layers_.push_back({path, dtype, static_cast<std::uint64_t>(parameters)});
   }
+  // A linear or conv layer's quantization: float, or int8 with a static input where
+  // static_inputs names it, dynamic per-row otherwise.
+  LayerQuantization quantization(const std::string& path, fb::DType dtype) {
+    layer_paths_.push_back(path);
+    if (dtype != fb::DType::INT8) return float_layer(dtype);
+    const auto found = o_.static_inputs.find(path);
+    if (found == o_.static_inputs.end()) return int8_dynamic_layer();
+    ++static_used_;
+    return int8_static_layer(found->second.scale, found->second.zero_point, 0.0f, 0);
+  }
 
   Result<std::unique_ptr<fb::LinearT>> linear(const FloatLinear& l, const std::string& path,
                                               std::uint32_t out, std::uint32_t in, bool bias_ok);
@@ -87,8 +97,8 @@ class FileBuilder {
   const WriteOptions& o_;
   std::vector<bool> pattern_used_;
   std::vector<WrittenLayer> layers_;
-  std::size_t static_used_ = 0;  // static_inputs entries applied to an int8 layer
-  std::vector<std::string> linear_paths_;
+  std::size_t static_used_ = 0;           // static_inputs entries applied to an int8 layer
+  std::vector<std::string> layer_paths_;  // every linear and conv layer
 };
 
 Result<std::unique_ptr<fb::LinearT>> FileBuilder::linear(const FloatLinear& l,
@@ -106,18 +116,7 @@ Result<std::unique_ptr<fb::LinearT>> FileBuilder::linear(const FloatLinear& l,
   }
   const fb::DType dtype = weight_dtype(path);
   record(path, dtype, l.weight.size() + l.bias.size());
-  linear_paths_.push_back(path);
-  LayerQuantization q = float_layer(dtype);
-  if (dtype == fb::DType::INT8) {
-    const auto found = o_.static_inputs.find(path);
-    if (found == o_.static_inputs.end()) {
-      q = int8_dynamic_layer();
-    } else {
-      q = int8_static_layer(found->second.scale, found->second.zero_point, 0.0f, 0);
-      ++static_used_;
-    }
-  }
-  return make_linear(l.weight, out, in, l.bias, q);
+  return make_linear(l.weight, out, in, l.bias, quantization(path, dtype));
 }
 
 Result<std::unique_ptr<fb::Conv1dT>> FileBuilder::conv(const FloatConv1d& c,
@@ -138,7 +137,7 @@ Result<std::unique_ptr<fb::Conv1dT>> FileBuilder::conv(const FloatConv1d& c,
   const fb::DType dtype = weight_dtype(path);
   record(path, dtype, c.weight.size() + c.bias.size());
   return make_conv1d(c.weight, out, in, kernel, c.bias, dilation, dilation * (kernel - 1) / 2,
-                     dtype == fb::DType::INT8 ? int8_dynamic_layer() : float_layer(dtype));
+                     quantization(path, dtype));
 }
 
 Result<std::unique_ptr<fb::LayerNormT>> FileBuilder::layer_norm(const FloatLayerNorm& ln,
@@ -420,7 +419,7 @@ std::unique_ptr<fb::ProvenanceT> FileBuilder::provenance() const {
                                              : o_.calibration;
     } else {
       q.activations = std::to_string(static_used_) +
-                      " int8 dense layers take a static per-tensor int8 input (calibrated scale "
+                      " int8 layers take a static per-tensor int8 input (calibrated scale "
                       "and zero point), the other int8 layers dynamic per-row input; residual "
                       "streams, layer norms, softmax fp32";
       q.calibration = o_.calibration.empty() ? "static scales given by the caller" : o_.calibration;
@@ -476,9 +475,10 @@ Result<BuiltModel> FileBuilder::build() {
     }
   }
   for (const auto& [path, input] : o_.static_inputs) {
-    if (std::find(linear_paths_.begin(), linear_paths_.end(), path) == linear_paths_.end()) {
+    if (std::find(layer_paths_.begin(), layer_paths_.end(), path) == layer_paths_.end()) {
       return Status::error(StatusCode::kInvalidArgument,
-                           "static input scale for '%s', which is no linear layer of the model",
+                           "static input scale for '%s', which is no linear or conv layer of "
+                           "the model",
                            path.c_str());
     }
     if (!(std::isfinite(input.scale) && input.scale > 0.0f) || input.zero_point < -128 ||

@@ -34,8 +34,8 @@ struct WriteOptions {
   // Every weight and table stays fp32: the file computes what the float model computes.
   bool fp32 = false;
   std::vector<KeepFloat> keep_float;
-  // Int8 linear layers (by path) that take a static input scale instead of dynamic per-row
-  // ones. A path naming no int8 linear layer is an error.
+  // Int8 linear and conv layers (by path) that take a static input scale instead of dynamic
+  // per-row ones. A path naming no linear or conv layer is an error.
   std::map<std::string, StaticInput> static_inputs;
   // What calibrated them, for the provenance (e.g. "mse ranges over 64 texts from FILE").
   std::string calibration;

@@ -1,6 +1,7 @@
 // One decoder convolution, tap by tap (see decoder_conv.h).
 #include "runtime/vq/decoder_conv.h"
 
+#include <cmath>
 #include <cstring>
 
 #include "runtime/core/half.h"
@@ -39,10 +40,25 @@ Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out,
   if (w.dtype == fb::DType::INT8) {
     const fb::ActivationQuant* iq = conv.input_quant();
     const fb::ActivationQuant* oq = conv.output_quant();
-    if (iq == nullptr || iq->kind() != fb::ActivationQuantKind::DYNAMIC_PER_ROW ||
+    if (iq == nullptr || iq->kind() == fb::ActivationQuantKind::FLOAT ||
         (oq != nullptr && oq->kind() != fb::ActivationQuantKind::FLOAT)) {
       return Status::error(StatusCode::kFailedPrecondition,
-                           "int8 decoder convs run with dynamic per-frame input and fp32 output");
+                           "int8 decoder convs run with dynamic per-frame or static int8 input "
+                           "and fp32 output");
+    }
+    if (iq->kind() == fb::ActivationQuantKind::STATIC_PER_TENSOR) {
+      c.static_input_ = true;
+      c.input_scale_ = iq->scale();
+      c.input_zero_point_ = iq->zero_point();
+      c.bias_ = nullptr;
+      if (b.data != nullptr) {  // INT32 (the verifier's rule for a static input)
+        c.static_bias_.resize(static_cast<std::size_t>(out));
+        for (int o = 0; o < out; ++o) {
+          c.static_bias_[static_cast<std::size_t>(o)] = static_cast<float>(
+              double(b.as<std::int32_t>()[o]) * double(c.input_scale_) * double(w.scales[o]));
+        }
+        c.bias_ = c.static_bias_.data();
+      }
     }
     const kernels::FileWeightLayout layout{out, in, kernel};
     for (int j = 0; j < kernel; ++j) {
@@ -52,7 +68,10 @@ Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out,
       spec.weights = w.as<std::int8_t>() + static_cast<std::size_t>(j) * layout.tap_bytes();
       spec.weights_packed = true;
       spec.weight_scales = w.scales;
-      spec.input = kernels::InputQuantization::kDynamicPerRow;
+      spec.input = c.static_input_ ? kernels::InputQuantization::kStaticPerTensor
+                                   : kernels::InputQuantization::kDynamicPerRow;
+      spec.input_scale = c.input_scale_;
+      spec.input_zero_point = c.input_zero_point_;
       T2MX_ASSIGN_OR_RETURN(kernels::LinearInt8 tap,
                             kernels::LinearInt8::create(spec, own_backend()));
       c.taps_.push_back(std::move(tap));
@@ -77,8 +96,25 @@ Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out,
 void DecoderConv::quantize(const float* x, int frames, std::int8_t* q, float* scales,
                            bool reference) const {
   if (!int8()) return;
+  if (static_input_) {
+    // q = clamp(round(x / scale) + zero point): the GPT's static layers' IEEE operations.
+    const std::size_t n = static_cast<std::size_t>(frames) * in_;
+    for (std::size_t i = 0; i < n; ++i) {
+      float v = std::nearbyint(x[i] / input_scale_) + static_cast<float>(input_zero_point_);
+      v = v < -128.0f ? -128.0f : (v > 127.0f ? 127.0f : v);
+      q[i] = static_cast<std::int8_t>(v);
+    }
+    for (int r = 0; r < frames; ++r) scales[r] = input_scale_;
+    return;
+  }
   (reference ? &kernels::reference::quantize_rows : kernels::quantize_rows_kernel())(x, frames, in_,
                                                                                      q, scales);
+}
+
+void DecoderConv::pad(int frames, std::int8_t* q, float* scales) const {
+  if (!int8()) return;
+  std::memset(q, static_input_ ? input_zero_point_ : 0, static_cast<std::size_t>(frames) * in_);
+  for (int r = 0; r < frames; ++r) scales[r] = static_input_ ? input_scale_ : 0.0f;
 }
 
 void DecoderConv::run(const std::int8_t* q, const float* scales, const float* xf, int rows,
@@ -89,12 +125,13 @@ void DecoderConv::run(const std::int8_t* q, const float* scales, const float* xf
   for (int j = 0; j < kernel_; ++j) {
     float* dst = j == 0 ? y : tap_scratch;
     const std::size_t first = static_cast<std::size_t>(j) * dilation_;
+    // A static input's scale is in the operator; row scales are for dynamic input only.
+    const float* row_scales = static_input_ || scales == nullptr ? nullptr : scales + first;
     if (int8() && reference) {
       kernels::reference::linear_int8_f32(taps_[static_cast<std::size_t>(j)].spec(),
-                                          q + first * in_, scales + first, rows, dst);
+                                          q + first * in_, row_scales, rows, dst);
     } else if (int8()) {
-      (void)taps_[static_cast<std::size_t>(j)].run(q + first * in_, scales + first, rows, dst,
-                                                   nullptr);
+      (void)taps_[static_cast<std::size_t>(j)].run(q + first * in_, row_scales, rows, dst, nullptr);
     } else {
       k.linear_f32(xf + first * in_, rows, in_,
                    float_weights_.data() + static_cast<std::size_t>(j) * out_ * in_, nullptr, out_,

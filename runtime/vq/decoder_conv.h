@@ -1,10 +1,13 @@
 // DecoderConv: one Conv1d of a VQ decoder from the model file, as the decoders run it. The
-// input is quantized one frame at a time (dynamic per-row: every frame its own scale), so a
-// frame's contribution cannot stay in int32 across taps: each tap j runs as a linear product on
+// input is quantized one frame at a time (dynamic per-row: every frame its own scale; or one
+// calibrated static scale and zero point for every frame), so a frame's contribution cannot
+// stay in int32 across taps: each tap j runs as a linear product on
 // the frames it reads (int8 weights in place from the file, FileWeightLayout: tap after tap),
 // and the taps are summed in float in tap order:
 //   y[t] = ((y_0 + y_1) + ... + y_{k-1}) + bias,  y_j = x[t - left + j * dilation] W_j^T,
-// padding frames being exact zeros. fp32 / fp16 convs (kept float) follow the same order with
+// padding frames being exact zeros (static: rows of the zero point). A static conv's int32 bias
+// (real bias[o] * input_scale * weight_scale[o]) is added in float after the taps, like the
+// dynamic conv's fp32 bias. fp32 / fp16 convs (kept float) follow the same order with
 // the float kernels (their weights are repacked once per model into [tap][out][in]). A
 // decoder's convolutions all have stride 1.
 //
@@ -40,12 +43,17 @@ class DecoderConv {
   int span() const { return (kernel_ - 1) * dilation_ + 1; }
   bool int8() const { return !taps_.empty(); }
 
+  bool static_input() const { return static_input_; }
+
   // Input frames as this conv takes them: int8 convs quantize each frame (q [in] + scale),
   // float convs keep it. `frames` rows of fp32 x -> q (+ kInt8InputPaddingBytes readable past
-  // the last row) and scales; a scale of 0 marks a padding frame (q all 0).
-  // `reference`: the reference kernels (the specification) instead of the dispatched ones.
+  // the last row) and scales; a padding frame is pad()'s. `reference`: the reference kernels
+  // (the specification) instead of the dispatched ones.
   void quantize(const float* x, int frames, std::int8_t* q, float* scales,
                 bool reference = false) const;
+  // `frames` zero (padding) frames as quantize() makes them: dynamic, q all 0 and scale 0;
+  // static, q all the zero point.
+  void pad(int frames, std::int8_t* q, float* scales) const;
 
   // Outputs y[r] (r in [0, rows)) from input frames r .. r + span() - 1 of q/scales (int8) or
   // xf (float), into y [rows][out]; `tap_scratch`: rows * out floats.
@@ -57,6 +65,10 @@ class DecoderConv {
   std::vector<kernels::LinearInt8> taps_;  // int8: one per tap, weights in place
   std::vector<float> float_weights_;       // float: [tap][out][in]
   const float* bias_ = nullptr;            // fp32 [out] or null
+  std::vector<float> static_bias_;         // static int8: the int32 bias in real units
+  bool static_input_ = false;
+  float input_scale_ = 0.0f;
+  std::int32_t input_zero_point_ = 0;
 };
 
 }  // namespace t2mx::vq

@@ -254,8 +254,7 @@ void StreamingDecoder::reset() {
     s.rows = c.left();
     s.produced = 0;
     if (c.int8()) {
-      std::memset(s.q, 0, static_cast<std::size_t>(c.left()) * c.in());
-      for (int r = 0; r < c.left(); ++r) s.scales[r] = 0.0f;
+      c.pad(c.left(), s.q, s.scales);
     } else {
       std::memset(s.xf, 0, sizeof(float) * static_cast<std::size_t>(c.left()) * c.in());
     }
@@ -289,8 +288,7 @@ int conv_push(const DecoderConv& c, State& s, const float* rows, int n, float* t
   const std::size_t at = static_cast<std::size_t>(s.rows);
   if (c.int8()) {
     if (rows == nullptr) {
-      std::memset(s.q + at * c.in(), 0, static_cast<std::size_t>(n) * c.in());
-      for (int r = 0; r < n; ++r) s.scales[at + r] = 0.0f;
+      c.pad(n, s.q + at * c.in(), s.scales + at);
     } else {
       c.quantize(rows, n, s.q + at * c.in(), s.scales + at);
     }

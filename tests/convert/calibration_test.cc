@@ -201,6 +201,52 @@ TEST_F(CalibrationCommandTest, AutoCalibratesOnTheValidationCaptionsOfAPackedDat
       << m->provenance->quantization->calibration;
 }
 
+TEST_F(CalibrationCommandTest, WithDataTheDecodersConvolutionsAreCalibratedOnValidationMotions) {
+  const std::string out = test_support::scratch_path("static_decoders.t2mx");
+  const std::string report = test_support::scratch_path("static_decoders.json");
+  const CommandResult run = convert(
+      "--run " + run_path() + " -o " + out + " --activations static --calib " + calib_file() +
+      " --data " + data_path() + " --report " + report + " --report-prompts 2 --report-motions 4");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::vector<std::uint8_t> bytes = read_file(out);
+  auto m = fb::UnPackModel(bytes.data());
+  int convs = 0;
+  for (const auto& modality : m->modalities) {
+    const fb::VqDecoderT& d = *modality->decoder;
+    std::vector<const fb::Conv1dT*> all = {d.conv_in.get(), d.conv_mid.get(), d.conv_out.get()};
+    for (const auto& stage : d.stages) {
+      all.push_back(stage->conv.get());
+      for (const auto& r : stage->res_blocks) {
+        all.push_back(r->conv1.get());
+        all.push_back(r->conv2.get());
+      }
+    }
+    // Every motion has a body; a part no validation motion has keeps dynamic scales.
+    if (modality->kind != fb::ModalityKind::BODY) continue;
+    for (const fb::Conv1dT* c : all) {
+      if (c->weight->dtype != fb::DType::INT8) continue;
+      EXPECT_EQ(c->input_quant->kind, fb::ActivationQuantKind::STATIC_PER_TENSOR);
+      ++convs;
+    }
+  }
+  EXPECT_GT(convs, 0);
+  const std::string& calibration = m->provenance->quantization->calibration;
+  EXPECT_NE(calibration.find("decoders"), std::string::npos) << calibration;
+  EXPECT_NE(calibration.find("validation motions"), std::string::npos) << calibration;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(j.is_object());
+  int decoder_candidates = 0, chosen = 0;
+  for (const nlohmann::json& c : j["calibration_candidates"]) {
+    if (c["scope"] != "decoders") continue;
+    ++decoder_candidates;
+    chosen += c["chosen"].get<bool>();
+    EXPECT_GE(c["decoder_error_mm"].get<double>(), 0.0) << c;
+  }
+  EXPECT_EQ(decoder_candidates, 3);
+  EXPECT_EQ(chosen, 1);
+}
+
 TEST_F(CalibrationCommandTest, MissingCalibrationInputsAreUsageErrorsWithNothingWritten) {
   const std::string out = test_support::scratch_path("never.t2mx");
   const std::string empty = test_support::scratch_path("empty_calib.txt");

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -22,7 +23,9 @@ namespace {
 // A loaded example model with its decoder settings changed before writing.
 class ExampleFile {
  public:
-  ExampleFile(fb::PaddingMode mode, int lookahead, bool fp32) {
+  // `static_convs`: every decoder convolution takes a static int8 input (scale 0.05, zero
+  // point -10) instead of dynamic per-frame scales.
+  ExampleFile(fb::PaddingMode mode, int lookahead, bool fp32, bool static_convs = false) {
     auto source = converter::make_example_float_model(converter::example_config("tiny"), 4);
     EXPECT_TRUE(source.ok());
     for (converter::FloatModality& m : source->modalities) {
@@ -31,6 +34,14 @@ class ExampleFile {
     }
     converter::WriteOptions options;
     options.fp32 = fp32;
+    if (static_convs) {
+      auto plain = converter::build_model_file(*source, options);
+      EXPECT_TRUE(plain.ok());
+      for (const converter::WrittenLayer& l : plain->layers) {
+        if (l.path.find(".decoder.") != std::string::npos)
+          options.static_inputs[l.path] = {0.05f, -10};
+      }
+    }
     auto built = converter::build_model_file(*source, options);
     EXPECT_TRUE(built.ok()) << built.status().message();
     const std::vector<std::uint8_t> bytes = converter::serialize_model(*built->model);
@@ -101,8 +112,17 @@ void expect_streaming_equals_reference(const ExampleFile& file, fb::ModalityKind
     }
     ASSERT_TRUE(decoder->finish(collect, &got).is_ok());
     ASSERT_EQ(got.frames.size(), offline->size()) << count << " tokens";
+    int first_diff = -1;
+    double max_diff = 0;
+    for (std::size_t i = 0; i < got.frames.size(); ++i) {
+      const double d = std::fabs(double(got.frames[i]) - (*offline)[i]);
+      if (d > 0 && first_diff < 0) first_diff = static_cast<int>(i / model->feature_dim());
+      max_diff = std::max(max_diff, d);
+    }
     EXPECT_EQ(std::memcmp(got.frames.data(), offline->data(), sizeof(float) * got.frames.size()), 0)
-        << count << " tokens: streamed frames differ from the whole-sequence decode";
+        << count << " tokens: streamed frames differ from the whole-sequence decode; first frame "
+        << first_diff << " max " << max_diff << " got " << got.frames[0] << " ref "
+        << (*offline)[0];
   }
 }
 
@@ -122,6 +142,29 @@ TEST(StreamingDecoder, CausalDecodersReleaseFramesAfterTheirLookAhead) {
     }
     expect_streaming_equals_reference(file, fb::ModalityKind::BODY);
   }
+}
+
+TEST(StreamingDecoder, StaticInputInt8FramesEqualTheWholeSequenceDecode) {
+  // Padding frames are the zero point's rows (pad()) in the stream and quantized zeros in the
+  // whole-sequence decode: the two agree bit for bit only if both mean zero.
+  const ExampleFile file(fb::PaddingMode::SYMMETRIC, 0, false, /*static_convs=*/true);
+  for (auto kind : {fb::ModalityKind::BODY, fb::ModalityKind::HAND, fb::ModalityKind::FACE})
+    expect_streaming_equals_reference(file, kind);
+  const ExampleFile causal(fb::PaddingMode::CAUSAL, 1, false, /*static_convs=*/true);
+  expect_streaming_equals_reference(causal, fb::ModalityKind::BODY);
+
+  // And the static path is the one that ran: its frames are not the dynamic file's.
+  const ExampleFile dynamic(fb::PaddingMode::SYMMETRIC, 0, false);
+  auto s = DecoderModel::prepare(file.modality(fb::ModalityKind::BODY));
+  auto d = DecoderModel::prepare(dynamic.modality(fb::ModalityKind::BODY));
+  ASSERT_TRUE(s.ok() && d.ok());
+  ASSERT_TRUE(s->convs()[0].static_input());
+  EXPECT_FALSE(d->convs()[0].static_input());
+  const std::vector<int> tokens = random_tokens(9, s->codebook_size(), 5);
+  auto a = reference_decode(*s, tokens.data(), 9);
+  auto b = reference_decode(*d, tokens.data(), 9);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NE(*a, *b);
 }
 
 TEST(StreamingDecoder, Fp32FramesEqualTheWholeSequenceDecode) {

@@ -93,7 +93,8 @@ struct SentenceFigures {
 std::string summary_json(const std::string& output, const std::string& preview,
                          const std::string& model_path, std::uint64_t seed, int frames, int fps,
                          const std::vector<SentenceFigures>& sentences, double load_ms,
-                         double first_frame_ms, double generate_ms, double write_ms) {
+                         double first_frame_ms, int first_frame_tokens, double generate_ms,
+                         double write_ms) {
   using exporter::json_string;
   std::string s = "[";
   for (const SentenceFigures& f : sentences) {
@@ -106,8 +107,9 @@ std::string summary_json(const std::string& output, const std::string& preview,
   s += "]";
   char timings[256];
   std::snprintf(timings, sizeof timings,
-                "{\"load_ms\":%.3f,\"first_frame_ms\":%.3f,\"generate_ms\":%.3f,\"write_ms\":%.3f}",
-                load_ms, first_frame_ms, generate_ms, write_ms);
+                "{\"load_ms\":%.3f,\"first_frame_ms\":%.3f,\"first_frame_tokens\":%d,"
+                "\"generate_ms\":%.3f,\"write_ms\":%.3f}",
+                load_ms, first_frame_ms, first_frame_tokens, generate_ms, write_ms);
   return "{\"output\":" + json_string(output) +
          ",\"preview\":" + (preview.empty() ? std::string("null") : json_string(preview)) +
          ",\"model\":" + json_string(model_path) + ",\"seed\":" + std::to_string(seed) +
@@ -276,6 +278,7 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   std::vector<motion::SmplxFrame> taken(static_cast<std::size_t>(session->queue_capacity()));
   const auto t_generate = std::chrono::steady_clock::now();
   double first_frame_ms = -1.0;
+  int first_frame_tokens = -1;  // body tokens made when the first frame was released
   for (std::size_t s = 0; s < texts.size(); ++s) {
     SentenceFigures f;
     f.text = texts[s];
@@ -306,7 +309,10 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
         f.tokens[1] += step.tokens.hand >= 0;
         f.tokens[2] += step.tokens.face >= 0;
       }
-      if (first_frame_ms < 0.0 && step.frames_released > 0) first_frame_ms = ms_since(t_generate);
+      if (first_frame_ms < 0.0 && step.frames_released > 0) {
+        first_frame_ms = ms_since(t_generate);
+        first_frame_tokens = f.tokens[0];
+      }
       if (terminal) {
         std::fprintf(err, "\rt2mx generate: sentence %zu/%zu: %d tokens", s + 1, texts.size(),
                      f.tokens[0]);
@@ -370,7 +376,7 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   if (json) {
     std::fputs(summary_json(output_path, preview_path != nullptr ? preview_path : "", model_path,
                             options.seed, frames, fps, figures, load_ms, first_frame_ms,
-                            generate_ms, write_ms)
+                            first_frame_tokens, generate_ms, write_ms)
                    .c_str(),
                out);
   } else {
