@@ -196,6 +196,18 @@ TEST(GenerateCommand, ThePreviewIsAPngBesideTheMotion) {
   EXPECT_EQ(be32(16), 1500);
   EXPECT_GT(be32(20), 1000);
   EXPECT_TRUE(std::filesystem::exists(motion));
+
+  // A preview that cannot be written leaves no motion either, and an existing one as it was.
+  const std::string lone = test_support::scratch_path("no_preview.npy");
+  const CommandRun failed = generate({"someone waves the left hand", "-o", lone, "--preview",
+                                      test_support::scratch_path("missing_dir") + "/p.png"});
+  EXPECT_EQ(failed.exit_code, 1) << failed.err;
+  EXPECT_NE(failed.err.find("missing_dir"), std::string::npos) << failed.err;
+  const std::vector<char> before = bytes_of(motion);
+  const CommandRun kept = generate({"a person squats", "-o", motion, "--seconds", "2", "--preview",
+                                    test_support::scratch_path("missing_dir") + "/p.png"});
+  EXPECT_EQ(kept.exit_code, 1) << kept.err;
+  EXPECT_EQ(bytes_of(motion), before);
 }
 
 TEST(GenerateCommand, HelpNamesEveryOption) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/atomic_file.h"
 #include "platform/regular_file.h"
 #include "runtime/export/json_text.h"
 #include "runtime/export/motion_export.h"
@@ -335,13 +336,10 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     return 1;
   }
 
+  // The preview is drawn before anything is written, so a preview that fails leaves no motion
+  // file behind; both files are then written atomically (temporary name, rename).
   const auto t_write = std::chrono::steady_clock::now();
-  const Status written =
-      exporter::export_motion(sequence, rig.has_value() ? &*rig : nullptr, *format, output_path);
-  if (!written.is_ok()) {
-    std::fprintf(err, "t2mx generate: %s\n", written.message());
-    return 1;
-  }
+  std::string png;
 #if T2MX_HAVE_PREVIEW
   if (preview_path != nullptr) {
     // One sentence: it is the title. Several: numbered in the title, their spans labelled by
@@ -364,13 +362,40 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
                                "sentence " + std::to_string(s + 1)});
     }
     Result<plot::Figure> figure = plot::motion_preview(sequence, skeleton, preview);
-    const Status png = figure.ok() ? figure->write_png(preview_path) : figure.status();
-    if (!png.is_ok()) {
-      std::fprintf(err, "t2mx generate: preview: %s\n", png.message());
+    Result<std::string> drawn =
+        figure.ok() ? figure->to_png() : Result<std::string>(figure.status());
+    if (!drawn.ok()) {
+      std::fprintf(err, "t2mx generate: preview: %s\n", drawn.status().message());
+      return 1;
+    }
+    png = std::move(drawn).value();
+  }
+#endif
+  // The preview's temporary is opened and filled first (a folder that is missing fails here,
+  // before the motion is touched), and renamed over its target only once the motion is written.
+  std::optional<platform::AtomicFile> png_file;
+  if (preview_path != nullptr) {
+    Result<platform::AtomicFile> opened = platform::AtomicFile::create(preview_path);
+    const Status filled = opened.ok() ? opened->write(png.data(), png.size()) : opened.status();
+    if (!filled.is_ok()) {
+      std::fprintf(err, "t2mx generate: preview: %s\n", filled.message());
+      return 1;
+    }
+    png_file.emplace(std::move(opened).value());
+  }
+  const Status written =
+      exporter::export_motion(sequence, rig.has_value() ? &*rig : nullptr, *format, output_path);
+  if (!written.is_ok()) {
+    std::fprintf(err, "t2mx generate: %s\n", written.message());
+    return 1;
+  }
+  if (png_file.has_value()) {
+    const Status saved = png_file->commit();
+    if (!saved.is_ok()) {
+      std::fprintf(err, "t2mx generate: preview: %s\n", saved.message());
       return 1;
     }
   }
-#endif
   const double write_ms = ms_since(t_write);
   const int frames = static_cast<int>(sequence.frames.size());
   if (json) {
