@@ -15,7 +15,7 @@ if(T2MX_WITH_TORCH)
   # of their own).
   add_library(t2mx_accuracy_report STATIC accuracy_report.cc activation_calibration.cc
                                           dense_layer_paths.cc)
-  target_link_libraries(t2mx_accuracy_report PUBLIC t2mx_session t2mx_model
+  target_link_libraries(t2mx_accuracy_report PUBLIC t2mx_session t2mx_model t2mx_model_writer
                                              PRIVATE t2mx_synth t2mx_export)
   t2mx_warnings(t2mx_accuracy_report)
   target_sources(t2mx-convert PRIVATE model_command.cc)

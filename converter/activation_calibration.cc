@@ -154,11 +154,11 @@ bool parse_range_method(const std::string& text, RangeMethod* out) {
   return false;
 }
 
-StaticInputScale static_scale_for_range(float lo, float hi) {
+StaticInput static_scale_for_range(float lo, float hi) {
   lo = std::min(lo, 0.0f);
   hi = std::max(hi, 0.0f);
   if (!(hi > lo)) hi = lo + 1.0f;
-  StaticInputScale s;
+  StaticInput s;
   s.scale = static_cast<float>((double(hi) - lo) / 255.0);
   const double zero_point = std::nearbyint(-128.0 - double(lo) / s.scale);
   s.zero_point = static_cast<std::int32_t>(std::clamp(zero_point, -128.0, 127.0));
@@ -166,7 +166,7 @@ StaticInputScale static_scale_for_range(float lo, float hi) {
 }
 
 double expected_quantization_mse(const ActivationHistogram& h, float lo, float hi) {
-  const StaticInputScale s = static_scale_for_range(lo, hi);
+  const StaticInput s = static_scale_for_range(lo, hi);
   // The range the quantizer really represents, after the zero point's rounding.
   const double q_lo = s.scale * (-128.0 - s.zero_point), q_hi = s.scale * (127.0 - s.zero_point);
   const double rounding = double(s.scale) * s.scale / 12.0;
@@ -282,9 +282,9 @@ Result<ActivationStatistics> observe_conv_inputs(
   return stats;
 }
 
-std::map<std::string, StaticInputScale> static_input_scales(const ActivationStatistics& stats,
-                                                            RangeMethod method) {
-  std::map<std::string, StaticInputScale> out;
+std::map<std::string, StaticInput> static_input_scales(const ActivationStatistics& stats,
+                                                       RangeMethod method) {
+  std::map<std::string, StaticInput> out;
   for (const auto& [path, histogram] : stats.inputs) {
     float lo = 0.0f, hi = 0.0f;
     choose_range(histogram, method, &lo, &hi);

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "converter/model_writer/model_file_builder.h"
 #include "runtime/core/result.h"
 #include "runtime/model/model.h"
 
@@ -41,15 +42,9 @@ struct ActivationHistogram {
   long long values = 0;
 };
 
-// A static per-tensor quantization: real = scale * (q - zero_point), q in [-128, 127].
-struct StaticInputScale {
-  float scale = 1.0f;
-  std::int32_t zero_point = 0;
-};
-
 // The scale and zero point that map [lo, hi] (lo <= 0 <= hi; widened to hold 0 otherwise) onto
 // [-128, 127] with 0 exact.
-StaticInputScale static_scale_for_range(float lo, float hi);
+StaticInput static_scale_for_range(float lo, float hi);
 
 // Expected squared error per value of quantizing the histogram's values with [lo, hi]:
 // clipping error outside, scale^2 / 12 of rounding inside.
@@ -75,8 +70,8 @@ Result<ActivationStatistics> observe_conv_inputs(
     const model::Model& float_model, const std::vector<std::array<std::vector<int>, 3>>& motions);
 
 // The static input scale of every observed layer by `method`.
-std::map<std::string, StaticInputScale> static_input_scales(const ActivationStatistics& stats,
-                                                            RangeMethod method);
+std::map<std::string, StaticInput> static_input_scales(const ActivationStatistics& stats,
+                                                       RangeMethod method);
 
 // Calibration texts from a file: one per line, blank lines and lines starting with '#' skipped,
 // at most `limit`. Errors: unreadable file, no text in it (both name the path).

@@ -204,85 +204,121 @@ WriteOptions float_fp32_options() {
   return w;
 }
 
-CalibrationCandidate summarize(const std::string& method, const WriteOptions& write,
-                               const AccuracyReport& report);
-std::map<std::string, double> group_sqnr(const AccuracyReport& report);
-
-// The decoders' half of --activations static|auto, on the validation motions of
-// `report_options`: one candidate per range rule over the decoders' convolutions (auto: static
-// only where a convolution's SQNR is not lower, and dynamic as a candidate), each measured by
-// the body + hand MPJPE against float; the lowest is added to `write`.
-bool choose_decoder_activations(const FloatModel& source, const model::Model& float_model,
-                                bool per_layer, const std::vector<RangeMethod>& methods,
-                                const AccuracyOptions& report_options, bool terminal,
-                                WriteOptions* write,
-                                std::vector<CalibrationCandidate>* candidates) {
-  Result<ActivationStatistics> stats =
-      observe_conv_inputs(float_model, report_options.validation_motions);
-  if (!stats.ok()) {
-    std::fprintf(stderr, "t2mx-convert model: %s\n", stats.status().message());
+// Builds, verifies and measures one candidate file against the float model; on failure says
+// why on stderr, prefixed by `what`.
+bool measure_file(const FloatModel& source, const model::Model& float_model,
+                  const WriteOptions& write, const AccuracyOptions& options,
+                  const std::string& what, AccuracyReport* out) {
+  BuiltFile f;
+  if (!build_verified(source, write, what.c_str(), &f)) return false;
+  Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
+  if (!r.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s%s\n", what.c_str(), r.status().message());
     return false;
   }
-  AccuracyOptions options = report_options;
-  options.prompts.resize(1);  // the GPT's figures are the GPT half's; one prompt runs it
-  auto measure = [&](const std::string& method, const WriteOptions& w, AccuracyReport* report) {
-    BuiltFile f;
-    if (!build_verified(source, w, "calibration: ", &f)) return false;
-    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
-    if (!r.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: calibration: %s\n", r.status().message());
-      return false;
-    }
-    *report = std::move(r).value();
-    CalibrationCandidate c;
-    c.scope = "decoders";
-    c.method = method;
-    for (const auto& [path, input] : w.static_inputs) c.static_layers += stats->inputs.count(path);
+  *out = std::move(r).value();
+  return true;
+}
+
+// The lowest SQNR of each input group (a block's query, key and value read one tensor).
+std::map<std::string, double> group_sqnr(const AccuracyReport& report) {
+  std::map<std::string, double> out;
+  for (const LayerSqnr& l : report.layers) {
+    if (!l.int8 || l.values == 0) continue;
+    const std::string group = input_group(l.path);
+    const auto found = out.find(group);
+    out[group] = found == out.end() ? l.sqnr_db : std::min(found->second, l.sqnr_db);
+  }
+  return out;
+}
+
+// One half of --activations static|auto: the text encoder and GPT ("gpt": candidates measured
+// by greedy agreement on the report's prompts), or the decoders ("decoders": by body + hand
+// MPJPE on the validation motions).
+struct CalibrationScope {
+  const char* name;
+  AccuracyOptions options;  // what a candidate is measured on
+  // A beats b (ties go to the earlier candidate).
+  bool (*better)(const CalibrationCandidate& a, const CalibrationCandidate& b);
+};
+
+bool better_agreement(const CalibrationCandidate& a, const CalibrationCandidate& b) {
+  return a.agreement_first > b.agreement_first ||
+         (a.agreement_first == b.agreement_first && a.agreement_whole > b.agreement_whole);
+}
+
+bool lower_decoder_error(const CalibrationCandidate& a, const CalibrationCandidate& b) {
+  return a.decoder_error_mm < b.decoder_error_mm;
+}
+
+// A candidate's figures: its static layers among the scope's (`stats`), and the report's.
+CalibrationCandidate summarize(const CalibrationScope& scope, const std::string& method,
+                               const ActivationStatistics& stats, const WriteOptions& write,
+                               const AccuracyReport& report) {
+  CalibrationCandidate c;
+  c.scope = scope.name;
+  c.method = method;
+  for (const auto& [path, input] : write.static_inputs) c.static_layers += stats.inputs.count(path);
+  c.min_sqnr_db = min_layer_sqnr(report);
+  if (c.scope == "decoders") {  // measured on one prompt: its agreement says nothing
     c.decoder_error_mm = 0.0;
-    for (const DecoderAccuracy& d : report->decoders) {
+    for (const DecoderAccuracy& d : report.decoders) {
       if (d.mpjpe_mm > 0) c.decoder_error_mm += d.mpjpe_mm;
     }
-    c.min_sqnr_db = min_layer_sqnr(*report);
-    candidates->push_back(c);
-    return true;
-  };
+  } else {
+    c.agreement_first = mean_agreement_first(report);
+    c.agreement_whole = mean_agreement_whole(report);
+  }
+  return c;
+}
+
+// Calibrates the layers of `stats` (one scope): one candidate file per range rule (auto:
+// static only for the input groups whose SQNR it does not lower, and dynamic everywhere as a
+// candidate too), each measured, the best (scope.better) left in `write` on top of what it
+// already holds. False after saying why on stderr.
+bool choose_scales(const FloatModel& source, const model::Model& float_model,
+                   const ActivationStatistics& stats, const CalibrationScope& scope, bool per_layer,
+                   const std::vector<RangeMethod>& methods, bool terminal, WriteOptions* write,
+                   std::vector<CalibrationCandidate>* candidates) {
   const std::size_t first = candidates->size();
   std::vector<WriteOptions> writes;
   AccuracyReport dynamic;
+  auto add = [&](const std::string& method, WriteOptions w, const AccuracyReport& report) {
+    candidates->push_back(summarize(scope, method, stats, w, report));
+    writes.push_back(std::move(w));
+  };
   if (per_layer) {
-    if (!measure("dynamic", *write, &dynamic)) return false;
-    writes.push_back(*write);
+    if (!measure_file(source, float_model, *write, scope.options, "calibration: ", &dynamic))
+      return false;
+    add("dynamic", *write, dynamic);
   }
-  std::map<std::string, double> before;
-  for (const LayerSqnr& l : dynamic.layers) before[l.path] = l.sqnr_db;
   for (RangeMethod m : methods) {
     if (terminal) {
-      std::fprintf(stderr, "t2mx-convert model: measuring %s ranges for the decoders\n",
-                   range_method_name(m));
+      std::fprintf(stderr, "t2mx-convert model: measuring %s ranges (%s)\n", range_method_name(m),
+                   scope.name);
     }
     WriteOptions w = *write;
-    for (const auto& [path, s] : static_input_scales(*stats, m)) {
-      w.static_inputs[path] = StaticInput{s.scale, s.zero_point};
-    }
+    for (const auto& [path, input] : static_input_scales(stats, m)) w.static_inputs[path] = input;
     AccuracyReport r;
-    if (!measure(range_method_name(m), w, &r)) return false;
+    if (!measure_file(source, float_model, w, scope.options, "calibration: ", &r)) return false;
     if (per_layer) {
-      candidates->pop_back();
+      const std::map<std::string, double> before = group_sqnr(dynamic), after = group_sqnr(r);
       WriteOptions mixed = *write;
-      for (const LayerSqnr& l : r.layers) {
-        const auto d = before.find(l.path);
-        if (stats->inputs.count(l.path) && d != before.end() && l.sqnr_db >= d->second) {
-          mixed.static_inputs[l.path] = w.static_inputs[l.path];
+      for (const auto& [path, input] : w.static_inputs) {
+        if (write->static_inputs.count(path)) continue;  // the other scope's choice
+        const auto d = before.find(input_group(path)), q = after.find(input_group(path));
+        if (d != before.end() && q != after.end() && q->second >= d->second) {
+          mixed.static_inputs[path] = input;
         }
       }
       w = std::move(mixed);
-      if (!measure(range_method_name(m), w, &r)) return false;
+      if (!measure_file(source, float_model, w, scope.options, "calibration: ", &r)) return false;
     }
-    writes.push_back(std::move(w));
+    add(range_method_name(m), std::move(w), r);
   }
   std::size_t best = first;
   for (std::size_t i = first + 1; i < candidates->size(); ++i) {
-    if ((*candidates)[i].decoder_error_mm < (*candidates)[best].decoder_error_mm) best = i;
+    if (scope.better((*candidates)[i], (*candidates)[best])) best = i;
   }
   (*candidates)[best].chosen = true;
   *write = writes[best - first];
@@ -313,85 +349,43 @@ std::string calibration_provenance(const std::string& activations, const std::st
          decoder_figures + ")";
 }
 
-// --activations static|auto: calibrates on `texts`, builds one candidate file per range rule
-// (auto: static only for the input groups whose SQNR it does not lower, and dynamic everywhere
-// as a candidate too), measures each against the float model on the report's prompts and leaves
-// the best in `write`. False after saying why on stderr.
+// --activations static|auto: the text encoder's and GPT's input scales calibrated on `texts`
+// and chosen by greedy agreement on the report's prompts, then, when the report options hold
+// validation motions, the decoders' on those motions, chosen by MPJPE. The choices are left in
+// `write`. False after saying why on stderr.
 bool choose_activations(const FloatModel& source, const model::Model& float_model,
                         const std::vector<std::string>& texts, const std::string& activations,
                         const std::string& method_name, const AccuracyOptions& report_options,
                         bool terminal, WriteOptions* write,
                         std::vector<CalibrationCandidate>* candidates) {
-  Result<ActivationStatistics> stats = observe_layer_inputs(float_model, texts);
-  if (!stats.ok()) {
-    std::fprintf(stderr, "t2mx-convert model: %s\n", stats.status().message());
-    return false;
-  }
-  AccuracyOptions options = report_options;
-  options.decoders = false;  // the decoders do not change with the GPT's activation scales
-  auto measure = [&](const WriteOptions& w, AccuracyReport* out) {
-    BuiltFile f;
-    if (!build_verified(source, w, "calibration: ", &f)) return false;
-    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
-    if (!r.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: calibration: %s\n", r.status().message());
-      return false;
-    }
-    *out = std::move(r).value();
-    return true;
-  };
-  std::vector<WriteOptions> writes;
   const bool per_layer = activations == "auto";
-  AccuracyReport dynamic;
-  if (per_layer) {
-    if (!measure(*write, &dynamic)) return false;
-    candidates->push_back(summarize("dynamic", *write, dynamic));
-    writes.push_back(*write);
-  }
   std::vector<RangeMethod> methods = {RangeMethod::kMinMax, RangeMethod::kPercentile,
                                       RangeMethod::kMse};
   RangeMethod one;
   if (parse_range_method(method_name, &one)) methods = {one};
-  for (RangeMethod m : methods) {
-    if (terminal) {
-      std::fprintf(stderr, "t2mx-convert model: measuring %s ranges\n", range_method_name(m));
-    }
-    WriteOptions w = *write;
-    for (const auto& [path, s] : static_input_scales(*stats, m)) {
-      w.static_inputs[path] = StaticInput{s.scale, s.zero_point};
-    }
-    AccuracyReport r;
-    if (!measure(w, &r)) return false;
-    if (per_layer) {
-      const std::map<std::string, double> before = group_sqnr(dynamic), after = group_sqnr(r);
-      WriteOptions mixed = *write;
-      for (const auto& [path, input] : w.static_inputs) {
-        const auto d = before.find(input_group(path)), q = after.find(input_group(path));
-        if (d != before.end() && q != after.end() && q->second >= d->second) {
-          mixed.static_inputs[path] = input;
-        }
-      }
-      w = std::move(mixed);
-      if (!measure(w, &r)) return false;
-    }
-    candidates->push_back(summarize(range_method_name(m), w, r));
-    writes.push_back(std::move(w));
+
+  Result<ActivationStatistics> layers = observe_layer_inputs(float_model, texts);
+  if (!layers.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s\n", layers.status().message());
+    return false;
   }
-  // The best first-16 agreement, then whole-sequence agreement; the earlier one on a tie.
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < candidates->size(); ++i) {
-    const CalibrationCandidate& c = (*candidates)[i];
-    const CalibrationCandidate& b = (*candidates)[best];
-    if (c.agreement_first > b.agreement_first ||
-        (c.agreement_first == b.agreement_first && c.agreement_whole > b.agreement_whole)) {
-      best = i;
-    }
-  }
-  (*candidates)[best].chosen = true;
-  *write = writes[best];
+  CalibrationScope gpt{"gpt", report_options, &better_agreement};
+  gpt.options.decoders = false;  // the decoders do not change with the GPT's activation scales
+  if (!choose_scales(source, float_model, *layers, gpt, per_layer, methods, terminal, write,
+                     candidates))
+    return false;
   if (report_options.validation_motions.empty()) return true;
-  return choose_decoder_activations(source, float_model, per_layer, methods, report_options,
-                                    terminal, write, candidates);
+
+  Result<ActivationStatistics> convs =
+      observe_conv_inputs(float_model, report_options.validation_motions);
+  if (!convs.ok()) {
+    std::fprintf(stderr, "t2mx-convert model: %s\n", convs.status().message());
+    return false;
+  }
+  CalibrationScope decoders{"decoders", report_options, &lower_decoder_error};
+  decoders.options.prompts.resize(1);  // the GPT's figures are the GPT half's; one prompt runs it
+  return choose_scales(source, float_model, *convs, decoders, per_layer, methods, terminal, write,
+                       candidates);
 }
 
 // --sensitivity: for each int8 dense layer of `built`, a file with only that layer int8 (every
@@ -416,15 +410,11 @@ bool measure_sensitivity(const FloatModel& source, const model::Model& float_mod
     for (const WrittenLayer& w : built.layers) {
       if (w.path != layer.path) alone.keep_float.push_back({w.path, fb::DType::FP32});
     }
-    BuiltFile f;
-    if (!build_verified(source, alone, "sensitivity: ", &f)) return false;
-    Result<AccuracyReport> r = measure_accuracy(float_model, *f.loaded->model, options);
-    if (!r.ok()) {
-      std::fprintf(stderr, "t2mx-convert model: sensitivity of %s: %s\n", layer.path.c_str(),
-                   r.status().message());
+    AccuracyReport r;
+    if (!measure_file(source, float_model, alone, options, "sensitivity of " + layer.path + ": ",
+                      &r))
       return false;
-    }
-    layer.alone_agreement_first = mean_agreement_first(*r);
+    layer.alone_agreement_first = mean_agreement_first(r);
     if (terminal) {
       std::fprintf(stderr, "\rt2mx-convert model: sensitivity %zu/%zu", ++done, total);
       if (done == total) std::fprintf(stderr, "\n");
@@ -458,29 +448,6 @@ struct Candidate {
   CalibrationCandidate summary;
   WriteOptions write;
 };
-
-CalibrationCandidate summarize(const std::string& method, const WriteOptions& write,
-                               const AccuracyReport& report) {
-  CalibrationCandidate c;
-  c.method = method;
-  c.static_layers = static_cast<int>(write.static_inputs.size());
-  c.agreement_first = mean_agreement_first(report);
-  c.agreement_whole = mean_agreement_whole(report);
-  c.min_sqnr_db = min_layer_sqnr(report);
-  return c;
-}
-
-// The lowest SQNR of each input group (a block's query, key and value read one tensor).
-std::map<std::string, double> group_sqnr(const AccuracyReport& report) {
-  std::map<std::string, double> out;
-  for (const LayerSqnr& l : report.layers) {
-    if (!l.int8 || l.values == 0) continue;
-    const std::string group = input_group(l.path);
-    const auto found = out.find(group);
-    out[group] = found == out.end() ? l.sqnr_db : std::min(found->second, l.sqnr_db);
-  }
-  return out;
-}
 
 }  // namespace
 

@@ -46,7 +46,7 @@ ActivationHistogram histogram_of(const std::vector<float>& values) {
 }
 
 // What the runtime computes for a static input (runtime/gpt/dense_layer.cc), and its error.
-double measured_mse(const std::vector<float>& values, const StaticInputScale& s) {
+double measured_mse(const std::vector<float>& values, const StaticInput& s) {
   double sum = 0.0;
   for (float v : values) {
     float q = std::nearbyint(v / s.scale) + static_cast<float>(s.zero_point);
@@ -68,7 +68,7 @@ std::vector<float> heavy_tailed(unsigned seed) {
 
 TEST(ActivationCalibration, ARangeMapsOntoTheInt8RangeWithZeroExact) {
   for (auto [lo, hi] : {std::pair{-1.5f, 3.0f}, {0.0f, 2.0f}, {-4.0f, 0.0f}, {0.5f, 2.0f}}) {
-    const StaticInputScale s = static_scale_for_range(lo, hi);
+    const StaticInput s = static_scale_for_range(lo, hi);
     EXPECT_GE(s.zero_point, -128);
     EXPECT_LE(s.zero_point, 127);
     EXPECT_NEAR(s.scale * (-128 - s.zero_point), std::min(lo, 0.0f), s.scale) << lo << " " << hi;
