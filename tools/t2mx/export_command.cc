@@ -61,6 +61,12 @@ int usage_error(std::FILE* err, const char* message, const char* argument) {
 
 }  // namespace
 
+std::string comma_joined(const std::vector<std::string>& paths) {
+  std::string joined;
+  for (const std::string& p : paths) joined += (joined.empty() ? "" : ", ") + p;
+  return joined;
+}
+
 std::vector<std::string> asset_candidates(const std::string& share_relative,
                                           const char* source_path) {
   std::vector<std::string> candidates;
@@ -95,8 +101,7 @@ bool load_command_rig(const char* command, const char* rig_path, bool required, 
                                                  : "--rig";
   const std::string rig_file = rig_path != nullptr ? std::string(rig_path) : default_rig_path();
   if (rig_file.empty() && required) {
-    std::string tried;
-    for (const std::string& c : standin_rig_candidates()) tried += (tried.empty() ? "" : ", ") + c;
+    const std::string tried = comma_joined(standin_rig_candidates());
     std::fprintf(err,
                  "%s: rig: no --rig given, $T2MX_RIG unset and no stand-in rig at %s\n"
                  "%s: pass a rig with --rig RIG.t2mxrig\n",
@@ -136,10 +141,7 @@ int export_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
       std::fprintf(out, "%s", kUsage);
-      std::string tried;
-      for (const std::string& c : standin_rig_candidates())
-        tried += (tried.empty() ? "" : ", ") + c;
-      std::fprintf(out, kHelp, tried.c_str());
+      std::fprintf(out, kHelp, comma_joined(standin_rig_candidates()).c_str());
       return 0;
     } else if (std::strcmp(a, "-o") == 0 || std::strcmp(a, "--output") == 0) {
       if ((output_path = value()) == nullptr) return usage_error(err, "missing file after", a);

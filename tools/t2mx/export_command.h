@@ -17,6 +17,9 @@ namespace t2mx::tools {
 std::vector<std::string> asset_candidates(const std::string& share_relative,
                                           const char* source_path);
 
+// `paths` joined by ", ", for messages that list where something was looked for.
+std::string comma_joined(const std::vector<std::string>& paths);
+
 // Where the stand-in rig is looked for, in order: beside the executable
 // (<dir of /proc/self/exe>/../share/t2mx/standin.t2mxrig), then the source tree the tool was
 // built from (<source>/assets/standin.t2mxrig).

@@ -138,10 +138,7 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
       std::fprintf(out, "%s", kUsage);
-      std::string tried;
-      for (const std::string& c : bundled_model_candidates())
-        tried += (tried.empty() ? "" : ", ") + c;
-      std::fprintf(out, kHelp, tried.c_str());
+      std::fprintf(out, kHelp, comma_joined(bundled_model_candidates()).c_str());
       return 0;
     } else if (std::strcmp(a, "-o") == 0 || std::strcmp(a, "--output") == 0) {
       if ((output_path = value()) == nullptr) return usage_error(err, "-o needs a file");
