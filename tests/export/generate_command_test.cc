@@ -14,38 +14,16 @@
 
 #include "runtime/export/smplx_motion_files.h"
 #include "tests/export/gltf_validator.h"
+#include "tests/export/in_process_command.h"
 #include "tests/support/scratch_files.h"
 
 namespace t2mx::tools {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string read_text(std::FILE* f) {
-  std::fflush(f);
-  std::rewind(f);
-  std::string text;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
-  std::fclose(f);
-  return text;
-}
+using testing::CommandRun;
 
 CommandRun generate(std::vector<std::string> args) {
-  args.insert(args.begin(), "generate");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  std::FILE* out = std::tmpfile();
-  std::FILE* err = std::tmpfile();
-  CommandRun r;
-  r.exit_code = generate_command(static_cast<int>(argv.size()), argv.data(), out, err);
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
+  return testing::run_in_process(&generate_command, "generate", std::move(args));
 }
 
 std::vector<char> bytes_of(const std::string& path) {

@@ -22,6 +22,7 @@
 #include "tests/export/fixtures.h"
 #include "tests/export/gltf_validator.h"
 #include "tests/export/host_programs.h"
+#include "tests/export/in_process_command.h"
 #include "tests/export/test_rig.h"
 #include "tests/support/fifo_input.h"
 #include "tests/support/scratch_files.h"
@@ -55,29 +56,11 @@ SmplxSequence small_sequence(int frames) {
   return s;
 }
 
-struct CommandRun {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string read_all(std::FILE* f) {
-  std::string s;
-  std::rewind(f);
-  char buffer[1024];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), f)) > 0) s.append(buffer, n);
-  std::fclose(f);
-  return s;
-}
+using tools::testing::CommandRun;
+using tools::testing::read_and_close;
 
 CommandRun run_export_command(std::vector<std::string> args) {
-  args.insert(args.begin(), "export");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  std::FILE* out = std::tmpfile();
-  std::FILE* err = std::tmpfile();
-  int code = tools::export_command(static_cast<int>(argv.size()), argv.data(), out, err);
-  return CommandRun{code, read_all(out), read_all(err)};
+  return tools::testing::run_in_process(&tools::export_command, "export", std::move(args));
 }
 
 TEST(MotionExport, SkeletonAndMeshFollowTheRigShapeSkinAndExpression) {
@@ -259,7 +242,7 @@ TEST(ExportCommand, A60FpsAmassFileIsResampledTo30FpsForBvhUnlessFpsSaysOtherwis
   EXPECT_NE(run.out.find("resampled: 4 frames at 30 fps"), std::string::npos) << run.out;
   std::FILE* f = std::fopen(bvh.c_str(), "rb");
   ASSERT_NE(f, nullptr);
-  std::string text = read_all(f);  // closes f
+  std::string text = read_and_close(f);  // closes f
   EXPECT_NE(text.find("Frames: 4\nFrame Time: 0.033333"), std::string::npos);
   // 30 fps frame k lies on 60 fps frame 2k, so its values are the source's.
   auto back = read_smplx_motion_file(bvh.c_str(), pelvis);
@@ -361,7 +344,7 @@ TEST(ExportCommand, FrameRatesOutsideTheLimitsAreRefusedNamingTheField) {
   ASSERT_EQ(run_export_command({motionx, "-o", bvh, "--rig", fx.path}).exit_code, 0);
   std::FILE* f = std::fopen(bvh.c_str(), "rb");
   ASSERT_NE(f, nullptr);
-  std::string text = read_all(f);
+  std::string text = read_and_close(f);
   const std::size_t at = text.find("Frame Time: ");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, text.find('\n', at) - at, "Frame Time: 1000000");
@@ -453,7 +436,7 @@ TEST(ExportCommand, AFailedWriteLeavesTheExistingOutputAsItWas) {
     EXPECT_EQ(run.err.find(".tmp-"), std::string::npos) << run.err;
     f = std::fopen(out.c_str(), "rb");
     ASSERT_NE(f, nullptr);
-    EXPECT_EQ(read_all(f), "the previous export");
+    EXPECT_EQ(read_and_close(f), "the previous export");
   }
   std::size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
