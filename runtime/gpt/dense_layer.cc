@@ -5,6 +5,7 @@
 
 #include "runtime/kernels/dispatch.h"
 #include "runtime/kernels/float_kernels.h"
+#include "runtime/kernels/reference/quantize_rows.h"
 #include "runtime/model/tensor_view.h"
 
 namespace t2mx::gpt {
@@ -71,13 +72,9 @@ void DenseLayer::quantize_input(const float* x, int rows, QuantizedRows to) cons
     kernels::quantize_rows_kernel()(x, rows, in_, to.q, to.scales);
     return;
   }
-  // Static: q = clamp(round(x / scale) + zero point), the same IEEE operations everywhere.
-  const std::size_t n = static_cast<std::size_t>(rows) * in_;
-  for (std::size_t i = 0; i < n; ++i) {
-    float v = std::nearbyint(x[i] / input_scale_) + static_cast<float>(input_zero_point_);
-    v = v < -128.0f ? -128.0f : (v > 127.0f ? 127.0f : v);
-    to.q[i] = static_cast<std::int8_t>(v);
-  }
+  // Static: the same IEEE operations everywhere.
+  kernels::reference::quantize_static(x, static_cast<std::size_t>(rows) * in_, input_scale_,
+                                      input_zero_point_, to.q);
 }
 
 void DenseLayer::run_quantized(QuantizedRows x, int rows, float* y,

@@ -1,7 +1,6 @@
 // One decoder convolution, tap by tap (see decoder_conv.h).
 #include "runtime/vq/decoder_conv.h"
 
-#include <cmath>
 #include <cstring>
 
 #include "runtime/core/half.h"
@@ -97,13 +96,8 @@ void DecoderConv::quantize(const float* x, int frames, std::int8_t* q, float* sc
                            bool reference) const {
   if (!int8()) return;
   if (static_input_) {
-    // q = clamp(round(x / scale) + zero point): the GPT's static layers' IEEE operations.
-    const std::size_t n = static_cast<std::size_t>(frames) * in_;
-    for (std::size_t i = 0; i < n; ++i) {
-      float v = std::nearbyint(x[i] / input_scale_) + static_cast<float>(input_zero_point_);
-      v = v < -128.0f ? -128.0f : (v > 127.0f ? 127.0f : v);
-      q[i] = static_cast<std::int8_t>(v);
-    }
+    kernels::reference::quantize_static(x, static_cast<std::size_t>(frames) * in_, input_scale_,
+                                        input_zero_point_, q);
     for (int r = 0; r < frames; ++r) scales[r] = input_scale_;
     return;
   }

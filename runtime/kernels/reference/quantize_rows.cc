@@ -1,4 +1,4 @@
-// Reference per-row quantization (see quantize_rows.h).
+// Reference quantization of activations (see quantize_rows.h).
 #include "runtime/kernels/reference/quantize_rows.h"
 
 #include <cmath>
@@ -24,6 +24,15 @@ void quantize_rows(const float* x, int rows, int cols, std::int8_t* q, float* sc
       v = v > 127.0f ? 127.0f : (v < -127.0f ? -127.0f : v);
       out[i] = static_cast<std::int8_t>(v);
     }
+  }
+}
+
+void quantize_static(const float* x, std::size_t n, float scale, std::int32_t zero_point,
+                     std::int8_t* q) {
+  for (std::size_t i = 0; i < n; ++i) {
+    float v = std::nearbyint(x[i] / scale) + static_cast<float>(zero_point);
+    v = v < -128.0f ? -128.0f : (v > 127.0f ? 127.0f : v);
+    q[i] = static_cast<std::int8_t>(v);
   }
 }
 
