@@ -16,7 +16,7 @@ BIN=build/host-release
 "$BIN/training/cli/t2mx-train" all --data "$WORK/synth.t2mxdata" --out "$WORK/run" \
   --config small --seed 1
 "$BIN/training/cli/t2mx-train" eval --run "$WORK/run" --data "$WORK/synth.t2mxdata" \
-  --max-captions 300 | tee "$WORK/eval.txt"
+  --max-captions 300 --repeats 3 | tee "$WORK/eval.txt"
 mkdir -p assets/models
 "$BIN/converter/t2mx-convert" model --run "$WORK/run" -o assets/models/t2mx-small.t2mx \
   --report assets/models/t2mx-small.report.json | tee "$WORK/report.txt"

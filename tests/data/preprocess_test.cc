@@ -14,6 +14,7 @@
 #include "training/data/preprocess/frame_rate.h"
 #include "training/data/preprocess/jitter.h"
 #include "training/data/preprocess/jitter_sweep.h"
+#include "training/data/preprocess/label_combinations.h"
 #include "training/data/preprocess/mirror_sample.h"
 #include "training/data/preprocess/normalization_stats.h"
 #include "training/data/preprocess/split.h"
@@ -279,6 +280,41 @@ TEST(NormalizationStats, MatchesDirectMeanAndStdAroundLargeOffsets) {
   EXPECT_FLOAT_EQ(s.mean[1], 4.0f);
   EXPECT_FLOAT_EQ(s.std[0], std::sqrt(5.0f));
   EXPECT_FLOAT_EQ(s.std[1], std::sqrt(5.0f));
+}
+
+}  // namespace
+}  // namespace t2mx::data
+
+namespace t2mx::data {
+namespace {
+
+TEST(LabelCombinations, EveryActionGestureExpressionTripleWithSidesDroppedAndMissingTracksAsDash) {
+  const std::vector<TrackLabel> labels = {{LabelTrack::kBodyAction, "wave:left"},
+                                          {LabelTrack::kBodyAction, "walk"},
+                                          {LabelTrack::kHandGesture, "fist:right_hand"},
+                                          {LabelTrack::kBodyAction, "wave:right"}};
+  EXPECT_EQ(label_combinations(labels), (std::vector<std::string>{"walk|fist|-", "wave|fist|-"}));
+  EXPECT_TRUE(label_combinations(std::vector<TrackLabel>{}).empty());
+  LabelSpan smile;
+  smile.track = LabelTrack::kFaceExpression;
+  smile.label = "smile";
+  EXPECT_EQ(label_combinations(std::vector<LabelSpan>{smile}),
+            (std::vector<std::string>{"-|-|smile"}));
+}
+
+TEST(LabelCombinations, HeldOutCombinationsAreAStableShareChosenByTheSeed) {
+  int held = 0, differs = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string c = "action" + std::to_string(i % 97) + "|g" + std::to_string(i);
+    const bool a = combination_held_out(c, 7, 0.1);
+    EXPECT_EQ(a, combination_held_out(c, 7, 0.1));
+    held += a ? 1 : 0;
+    differs += a != combination_held_out(c, 8, 0.1) ? 1 : 0;
+  }
+  EXPECT_NEAR(held / 20000.0, 0.1, 0.01);
+  EXPECT_GT(differs, 2000);  // another seed holds out other combinations
+  EXPECT_FALSE(combination_held_out("walk|-|-", 1, 0.0));
+  EXPECT_TRUE(combination_held_out("walk|-|-", 1, 1.0));
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 # Tests of training/eval. eval_core_test is torch-free (metrics, sampler rules, accuracy).
 t2mx_add_test(eval_core_test HOST_ONLY
-  SOURCES metrics_test.cc token_sequence_test.cc label_accuracy_test.cc
+  SOURCES metrics_test.cc token_sequence_test.cc label_accuracy_test.cc caption_words_test.cc
   LIBS t2mx_eval_core)
 
 t2mx_add_test(eval_test HOST_ONLY TORCH WRITES_FILES
-  SOURCES label_classifier_test.cc generate_test.cc
+  SOURCES label_classifier_test.cc generate_test.cc feature_extractor_test.cc
   LIBS t2mx_eval t2mx_synth)
 if(TARGET eval_test)
   target_precompile_headers(eval_test PRIVATE <torch/torch.h>)

@@ -17,6 +17,16 @@ TEST(LabelAccuracy, CountsCorrectAndBothChanceLevels) {
   EXPECT_DOUBLE_EQ(r.accuracy, 5.0 / 8.0);
   EXPECT_DOUBLE_EQ(r.majority, 4.0 / 8.0);  // class 0
   EXPECT_DOUBLE_EQ(r.uniform, 0.25);
+  // Recall per class present: class 0 3/4, class 1 1/2, class 2 1/2 (class 3 never occurs).
+  EXPECT_DOUBLE_EQ(r.balanced, (0.75 + 0.5 + 0.5) / 3.0);
+}
+
+TEST(LabelAccuracy, BalancedAccuracyOfAlwaysGuessingTheFrequentClassIsChance) {
+  // 9 of 10 are class 0: guessing 0 everywhere is 90 % accurate but balanced 1/2.
+  const std::vector<int> truth = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  const AccuracyReport r = score_predictions(truth, std::vector<int>(10, 0), 2);
+  EXPECT_DOUBLE_EQ(r.accuracy, 0.9);
+  EXPECT_DOUBLE_EQ(r.balanced, 0.5);
 }
 
 TEST(LabelAccuracy, EmptyIsZeroNotNan) {
@@ -28,7 +38,7 @@ TEST(LabelAccuracy, EmptyIsZeroNotNan) {
 TEST(LabelWindows, PackedLabelNamesMapToPartClassesAndColumns) {
   const PartLabel body = part_label(data::LabelTrack::kBodyAction, "wave:left");
   EXPECT_EQ(body.part, EvalPart::kBody);
-  EXPECT_EQ(body.name, "wave");
+  EXPECT_EQ(body.name, "wave:left");
   EXPECT_EQ(body.column_count, 260);
   const PartLabel right = part_label(data::LabelTrack::kHandGesture, "fist:right_hand");
   EXPECT_EQ(right.part, EvalPart::kHand);

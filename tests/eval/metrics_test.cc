@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <random>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -201,6 +203,35 @@ TEST(Metrics, RepetitionSummaryIsMeanAndPopulationConfidenceInterval) {
   // population std = sqrt(1.25); 1.96 * sqrt(1.25) / 2
   EXPECT_NEAR(s.confidence95, 1.96 * std::sqrt(1.25) / 2.0, 1e-12);
   EXPECT_EQ(s.repetitions, 4);
+}
+
+}  // namespace
+}  // namespace t2mx::eval
+
+namespace t2mx::eval {
+namespace {
+
+TEST(DistinctCaptionOrder, NoBatchHoldsACaptionTwiceAndNoRowAppearsTwice) {
+  std::vector<std::string> captions;
+  for (int i = 0; i < 100; ++i) captions.push_back("caption " + std::to_string(i % 40));
+  std::mt19937_64 random(3);
+  const std::vector<int> order = distinct_caption_order(captions, 32, &random);
+  ASSERT_EQ(order.size() % 32, 0u);
+  EXPECT_GE(order.size(), 64u);  // 40 distinct captions, 2-3 copies each: at least two batches
+  EXPECT_EQ(std::set<int>(order.begin(), order.end()).size(), order.size());
+  for (std::size_t b = 0; b < order.size(); b += 32) {
+    std::set<std::string> held;
+    for (std::size_t i = b; i < b + 32; ++i) held.insert(captions[order[i]]);
+    EXPECT_EQ(held.size(), 32u) << "batch " << b / 32;
+  }
+  std::mt19937_64 again(3);
+  EXPECT_EQ(distinct_caption_order(captions, 32, &again), order);
+}
+
+TEST(DistinctCaptionOrder, WithFewerDistinctCaptionsThanABatchEveryRowIsLeftOver) {
+  const std::vector<std::string> captions(50, "the same caption");
+  std::mt19937_64 random(1);
+  EXPECT_TRUE(distinct_caption_order(captions, 32, &random).empty());
 }
 
 }  // namespace

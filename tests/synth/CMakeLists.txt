@@ -4,6 +4,7 @@
 t2mx_add_test(synth_test HOST_ONLY WRITES_FILES
   SOURCES synth_test_support.cc caption_test.cc plausibility_test.cc coupling_test.cc
           subset_test.cc determinism_test.cc golden_hash_test.cc jitter_test.cc
+          split_rule_test.cc
   LIBS t2mx_synth t2mx_data t2mx_motion)
 # The design skeleton against the stand-in rig file.
 t2mx_add_test(synth_rig_test HOST_ONLY

@@ -40,17 +40,24 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
   const std::vector<double> text_val = TinyRunTest::logged_losses(log_path(out, "text"), "val");
   ASSERT_GE(text_val.size(), 2u);
 
-  // The GPT stage alone, from the same experts: 6 steps straight vs 3 + resume to 6.
+  // The GPT stage alone, reusing the same experts (--experts-from): 6 steps straight vs 3 +
+  // resume to 6.
   const std::string straight = run_dir("gpt_straight"), split = run_dir("gpt_split");
-  for (const std::string& folder : {straight, split}) {
-    std::filesystem::create_directories(folder);
-    for (const char* stage : {"vq_body", "vq_hand", "vq_face", "text"}) {
-      std::filesystem::copy_file(checkpoint_path(out, stage), checkpoint_path(folder, stage));
-    }
+  auto reusing = [&](const std::string& folder, std::int64_t steps) {
+    StageRunOptions options = run_options(folder, steps);
+    options.experts_from = out;
+    return options;
+  };
+  ASSERT_TRUE(run_gpt(reusing(straight, 6)).is_ok());
+  for (const char* stage : {"vq_body", "vq_hand", "vq_face", "text"}) {
+    std::ifstream a(checkpoint_path(out, stage), std::ios::binary);
+    std::ifstream b(checkpoint_path(straight, stage), std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+              std::string(std::istreambuf_iterator<char>(b), {}))
+        << stage << " is not the base run's";
   }
-  ASSERT_TRUE(run_gpt(run_options(straight, 6)).is_ok());
-  ASSERT_TRUE(run_gpt(run_options(split, 3)).is_ok());
-  StageRunOptions resume = run_options(split, 6);
+  ASSERT_TRUE(run_gpt(reusing(split, 3)).is_ok());
+  StageRunOptions resume = reusing(split, 6);
   resume.resume = true;
   const Status resumed = run_gpt(resume);
   ASSERT_TRUE(resumed.is_ok()) << resumed.message();
@@ -59,6 +66,15 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
   ASSERT_EQ(a.size(), 6u);
   ASSERT_EQ(b.size(), 6u);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(a[i])) << i;
+
+  // A run folder whose own expert differs is refused, naming the file.
+  const std::string mixed = run_dir("gpt_mixed");
+  std::filesystem::create_directories(mixed);
+  std::ofstream(checkpoint_path(mixed, "vq_hand")) << "another expert";
+  const Status refused = run_gpt(reusing(mixed, 1));
+  ASSERT_FALSE(refused.is_ok());
+  EXPECT_NE(std::string(refused.message()).find("vq_hand.ckpt differs"), std::string::npos)
+      << refused.message();
 }
 
 // Generation starts from the condition alone, so training must too: position 0 predicts a

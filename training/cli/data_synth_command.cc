@@ -21,12 +21,13 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: t2mx-train data synth -o OUT --count N [--seed S] [--subset NAME[,NAME...]]\n"
+    "                             [--split-by sequence|combination] [--held-out SHARE]\n"
     "                             [--threads T] [--rig PATH] [--clean] [--json]\n"
     "\n"
     "Generates procedural SMPL-X sequences (2-10 s, 30 fps) with captions and ground-truth\n"
     "labels (body actions, hand gestures, facial expressions, with their frames and intensity)\n"
     "into a packed dataset file; the labels also go to OUT.labels.jsonl. The output depends only\n"
-    "on --seed, --count, --subset, --clean and the rig, never on --threads.\n"
+    "on --seed, --count, --subset, --split-by, --clean and the rig, never on --threads.\n"
     "\n"
     "  -o, --output OUT  a .t2mxdata file, or a directory (then OUT/synth.t2mxdata)\n"
     "  --count N         number of sequences (>= 1)\n"
@@ -35,6 +36,12 @@ constexpr const char* kUsage =
     "                    (Mixamo/GRAB-like), whole_body_lq (IDEA400-like: jitter, damped\n"
     "                    expressions, short captions), or mixed (default: all four in the\n"
     "                    proportions of the paper's Table 2); several separated by commas\n"
+    "  --split-by RULE   sequence: 80/10/10 by each sequence's seed (default); combination:\n"
+    "                    every sequence showing a held-out (action, gesture, expression)\n"
+    "                    triple is test, so training never sees those triples; the rest\n"
+    "                    train/val 8:1\n"
+    "  --held-out SHARE  with --split-by combination: share of triples held out (default\n"
+    "                    0.02, about 10 % of sequences)\n"
     "  --threads T       worker threads (default: the number of cores)\n"
     "  --rig PATH        .t2mxrig whose rest skeleton the motion is posed on (default: the\n"
     "                    stand-in rig)\n"
@@ -70,9 +77,10 @@ int run_data_synth(int argc, char** argv) {
   Arguments args;
   std::string error;
   const std::vector<OptionSpec> specs = {
-      {"--output", "-o", true},    {"--count", nullptr, true},   {"--seed", nullptr, true},
-      {"--subset", nullptr, true}, {"--threads", nullptr, true}, {"--rig", nullptr, true},
-      {"--clean", nullptr, false}, {"--json", nullptr, false},   {"--help", "-h", false}};
+      {"--output", "-o", true},      {"--count", nullptr, true},   {"--seed", nullptr, true},
+      {"--subset", nullptr, true},   {"--threads", nullptr, true}, {"--rig", nullptr, true},
+      {"--clean", nullptr, false},   {"--json", nullptr, false},   {"--help", "-h", false},
+      {"--split-by", nullptr, true}, {"--held-out", nullptr, true}};
   if (!parse_arguments(argc, argv, specs, &args, &error)) {
     std::fprintf(stderr, "t2mx-train data synth: %s\n\n%s", error.c_str(), kUsage);
     return 2;
@@ -103,6 +111,25 @@ int run_data_synth(int argc, char** argv) {
                  "mixed, got '%s'\n",
                  args.get("--subset").c_str());
     return 2;
+  }
+  const std::string split_by = args.get("--split-by", "sequence");
+  if (split_by != "sequence" && split_by != "combination") {
+    std::fprintf(stderr,
+                 "t2mx-train data synth: --split-by takes sequence or combination, got '%s'\n",
+                 split_by.c_str());
+    return 2;
+  }
+  if (split_by == "combination") options.split_rule = synth::SplitRule::kLabelCombination;
+  if (args.has("--held-out")) {
+    float share = 0.0f;
+    if (split_by != "combination" || !parse_float(args.get("--held-out"), &share) ||
+        !(share > 0.0f && share < 1.0f)) {
+      std::fprintf(stderr,
+                   "t2mx-train data synth: --held-out takes a share in (0, 1) and needs "
+                   "--split-by combination\n");
+      return 2;
+    }
+    options.held_out_share = share;
   }
   Result<motion::Skeleton> canonical =
       load_canonical_skeleton(args.get("--rig", default_rig_path()));

@@ -1,30 +1,46 @@
-// `t2mx-train eval --run RUN_DIR --data PACKED [--classifier CKPT] [--json] ...`: scores a run's
-// generated motions per part with the label classifier (training/eval/eval_run.h).
+// `t2mx-train eval --run RUN_DIR --data PACKED [--repeats N] [--json] ...`: the quality
+// benchmark of a run (training/eval/eval_run.h).
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "training/cli/arguments.h"
+#include "training/cli/progress_bar.h"
 #include "training/eval/eval_run.h"
 
 namespace t2mx::train_cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: t2mx-train eval --run RUN_DIR --data PACKED [--classifier CKPT] [--json] [options]\n"
+    "usage: t2mx-train eval --run RUN_DIR --data PACKED [--repeats N] [--rows LIST] [--pairs]\n"
+    "                       [--json] [options]\n"
     "\n"
-    "Checks that generated motion follows its text: a small per-part classifier trained on the\n"
-    "benchmark's ground-truth labels (body action, hand gesture, face expression) scores the\n"
-    "motion generated for every held-out caption against that caption's labels. Prints, per\n"
-    "part, the classifier's accuracy on held-out real motion (its own validity check), its\n"
-    "accuracy on generated motion, and chance (majority class, uniform).\n"
+    "The benchmark of Guo et al. and T2M-X on PACKED's held-out split: for every held-out\n"
+    "whole-body caption, rows of motions (real: its own motion; vq: that motion through the\n"
+    "run's experts, the ceiling; retrieval: the motion of the most similar train caption, the\n"
+    "memorisation baseline; generated: the run's GPT) are scored by R-precision top-1/2/3,\n"
+    "MM-Dist, FID, Diversity and MultiModality in the embedding of a text-motion extractor\n"
+    "trained on the train split, and by a per-part label classifier's balanced accuracy\n"
+    "(body action with its side, hand gesture per hand, face expression), for all captions and\n"
+    "for those showing a label combination the train split never has. Every figure is the mean\n"
+    "+- 1.96 sd / sqrt(N) over N repetitions. Prints markdown tables.\n"
     "\n"
     "  --run RUN_DIR         trained run: gpt.ckpt and vq_<part>.ckpt\n"
     "  --data PACKED         packed dataset with labels (t2mx-train data synth)\n"
+    "  --rows LIST           rows to score, comma-separated (default real,vq,retrieval,generated)\n"
+    "  --repeats N           repetitions (default 20); generated motions are re-sampled in each\n"
+    "  --max-captions N      score at most N held-out captions (default all; >= 32)\n"
+    "  --mm-captions N       MultiModality over the first N captions (default 32; 0: skip)\n"
+    "  --mm-generations N    motions per caption for MultiModality (default 30)\n"
+    "  --pairs               also pair matching (body-hand, body-face, hand-face extractors)\n"
+    "  --extractors DIR      where the extractors are kept (default: PACKED's folder); each\n"
+    "                        missing one is trained on PACKED and saved as DIR/<kind>.extractor\n"
+    "  --extractor-steps N   optimizer steps when training one (default 1500)\n"
     "  --classifier CKPT     label classifier to use (default: train one and save it as\n"
     "                        RUN_DIR/label_classifier.ckpt)\n"
     "  --classifier-steps N  optimizer steps per part when training it (default 800)\n"
-    "  --max-captions N      score at most N held-out captions (default all)\n"
-    "  --seed S              sampling seed (default 0; caption i uses S + i)\n"
+    "  --seed S              sampling seed (default 0)\n"
     "  --greedy              argmax tokens\n"
     "  --temperature T       softmax temperature (default 1; 0 = greedy)\n"
     "  --top-k K             sample among the K most likely tokens (default 0 = all)\n"
@@ -42,13 +58,25 @@ int usage_error(const std::string& message) {
 }  // namespace
 
 int run_eval(int argc, char** argv) {
-  const std::vector<OptionSpec> specs = {
-      {"--run", nullptr, true},          {"--data", nullptr, true},
-      {"--classifier", nullptr, true},   {"--classifier-steps", nullptr, true},
-      {"--max-captions", nullptr, true}, {"--seed", nullptr, true},
-      {"--greedy", nullptr, false},      {"--temperature", nullptr, true},
-      {"--top-k", nullptr, true},        {"--threads", nullptr, true},
-      {"--json", nullptr, false},        {"--help", "-h", false}};
+  const std::vector<OptionSpec> specs = {{"--run", nullptr, true},
+                                         {"--data", nullptr, true},
+                                         {"--classifier", nullptr, true},
+                                         {"--classifier-steps", nullptr, true},
+                                         {"--max-captions", nullptr, true},
+                                         {"--seed", nullptr, true},
+                                         {"--greedy", nullptr, false},
+                                         {"--temperature", nullptr, true},
+                                         {"--top-k", nullptr, true},
+                                         {"--threads", nullptr, true},
+                                         {"--json", nullptr, false},
+                                         {"--help", "-h", false},
+                                         {"--rows", nullptr, true},
+                                         {"--repeats", nullptr, true},
+                                         {"--mm-captions", nullptr, true},
+                                         {"--mm-generations", nullptr, true},
+                                         {"--pairs", nullptr, false},
+                                         {"--extractors", nullptr, true},
+                                         {"--extractor-steps", nullptr, true}};
   Arguments args;
   std::string error;
   if (!parse_arguments(argc, argv, specs, &args, &error)) return usage_error(error);
@@ -94,7 +122,54 @@ int run_eval(int argc, char** argv) {
   if (!read_uint("--threads", &number)) return usage_error("--threads must be an integer");
   options.threads = static_cast<int>(number);
 
+  const struct {
+    const char* name;
+    int* value;
+    unsigned long long least;
+  } counts[] = {{"--repeats", &options.repeats, 1},
+                {"--mm-captions", &options.mm_captions, 0},
+                {"--mm-generations", &options.mm_generations, 2},
+                {"--extractor-steps", &options.extractor_options.steps, 1}};
+  for (const auto& c : counts) {
+    number = static_cast<unsigned long long>(*c.value);
+    if (!read_uint(c.name, &number) || number < c.least || number > 1000000) {
+      return usage_error(std::string(c.name) + " must be an integer >= " + std::to_string(c.least));
+    }
+    *c.value = static_cast<int>(number);
+  }
+  if (options.max_captions > 0 && options.max_captions < 32)
+    return usage_error("--max-captions must be 0 (all) or at least 32 (one R-precision batch)");
+  if (args.has("--rows")) {
+    options.rows.clear();
+    std::string list = args.get("--rows");
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      const std::string row = list.substr(start, comma - start);
+      if (row != "real" && row != "vq" && row != "retrieval" && row != "generated")
+        return usage_error("--rows takes real, vq, retrieval and generated, got '" + row + "'");
+      options.rows.push_back(row);
+      start = comma + 1;
+    }
+  }
+  options.pairs = args.has("--pairs");
+  options.extractors = args.get("--extractors");
+
+  ProgressBar* bar = nullptr;
+  std::string stage;
+  const bool show = ProgressBar::stderr_is_terminal();
+  std::unique_ptr<ProgressBar> holder;
+  options.progress = [&](const std::string& what, int done, int total) {
+    if (what != stage) {
+      if (holder) holder->finish();
+      stage = what;
+      if (show) std::fprintf(stderr, "%s\n", stage.c_str());
+      holder = std::make_unique<ProgressBar>(stage.c_str(), show);
+      bar = holder.get();
+    }
+    bar->update(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+  };
   Result<eval::EvalRunReport> report = eval::run_evaluation(options);
+  if (holder) holder->finish();
   if (!report.ok()) {
     std::fprintf(stderr, "t2mx-train eval: %s\n", report.status().message());
     return 1;

@@ -29,7 +29,7 @@ const t2mx::cli::Subcommand kSubcommands[] = {
      t2mx::train_cli::run_train_gpt},
     {"all", "run every training stage in order (vq body/hand/face, text, gpt)",
      t2mx::train_cli::run_train_all},
-    {"eval", "score generated motion per part with the label classifier (accuracy vs chance)",
+    {"eval", "the quality benchmark: R-precision, FID, ... and per-part balanced accuracy",
      t2mx::train_cli::run_eval},
     {"import-t2mgpt", "T2M-GPT's released VQ-VAE and GPT checkpoints -> our checkpoints",
      t2mx::train_cli::run_import_t2mgpt},

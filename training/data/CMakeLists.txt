@@ -16,6 +16,7 @@ add_library(t2mx_data STATIC
   preprocess/jitter.cc
   preprocess/mirror_sample.cc
   preprocess/split.cc
+  preprocess/label_combinations.cc
   preprocess/normalization_stats.cc
   packed/packed_dataset.cc
   packed/packed_writer.cc

@@ -6,7 +6,8 @@ add_library(t2mx_eval_core STATIC
   metrics.cc
   label_windows.cc
   label_accuracy.cc
-  token_sequence.cc)
+  token_sequence.cc
+  caption_words.cc)
 target_link_libraries(t2mx_eval_core PUBLIC t2mx_data t2mx_gpt Eigen3::Eigen)
 t2mx_warnings(t2mx_eval_core)
 
@@ -16,6 +17,7 @@ if(NOT T2MX_WITH_TORCH)
 endif()
 add_library(t2mx_eval STATIC
   label_classifier.cc
+  feature_extractor.cc
   generate.cc
   eval_run.cc)
 target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train_stages t2mx_models t2mx_train ${TORCH_LIBRARIES})

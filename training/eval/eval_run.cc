@@ -2,11 +2,18 @@
 #include "training/eval/eval_run.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
 
 #include <torch/torch.h>
 
+#include "runtime/export/json_text.h"
 #include "runtime/text/clip_vocabulary_file.h"
+#include "training/data/preprocess/label_combinations.h"
+#include "training/eval/caption_words.h"
 #include "training/eval/generate.h"
 #include "training/train/caption_tokens.h"
 #include "training/train/cpu_threads.h"
@@ -14,127 +21,512 @@
 namespace t2mx::eval {
 namespace {
 
-const std::vector<float>& generated_rows(const GeneratedMotion& m, EvalPart part) {
-  if (part == EvalPart::kHand) return m.hand;
-  if (part == EvalPart::kFace) return m.face;
-  return m.body;
+constexpr ExtractorKind kPairKinds[kNumPairs] = {ExtractorKind::kBodyHand, ExtractorKind::kBodyFace,
+                                                 ExtractorKind::kHandFace};
+constexpr int kBatch = 32;  // Guo's R-precision batch
+constexpr int kDiversityPairs = 300;
+constexpr int kMultimodalityPairs = 10;
+
+// A motion a row owns (vq, generated); rows[p] empty where the part is not made.
+struct OwnedMotion {
+  int num_frames = 0;
+  std::vector<float> rows[3];
+  MotionRows view() const {
+    MotionRows m;
+    m.num_frames = num_frames;
+    for (int p = 0; p < 3; ++p) m.rows[p] = rows[p].empty() ? nullptr : rows[p].data();
+    return m;
+  }
+};
+
+OwnedMotion owned(GeneratedMotion&& g) {
+  OwnedMotion m;
+  m.num_frames = g.num_frames;
+  m.rows[0] = std::move(g.body);
+  m.rows[1] = std::move(g.hand);
+  m.rows[2] = std::move(g.face);
+  return m;
 }
 
-std::string format(const char* fmt, double a, double b, double c) {
-  char buffer[128];
-  std::snprintf(buffer, sizeof buffer, fmt, a, b, c);
-  return buffer;
+// The run's experts' reconstruction of a sample's motion, cut to whole tokens.
+Result<OwnedMotion> reconstruct(TrainedModels& models, const data::PackedSampleView& s,
+                                const int dims[3]) {
+  const MotionRows in = motion_rows(s);
+  OwnedMotion out;
+  try {
+    torch::NoGradGuard no_grad;
+    for (int p = 0; p < 3; ++p) {
+      if (models.vq[p].is_empty() || in.rows[p] == nullptr) continue;
+      const int unit = 1 << models.vq[p]->config().down_t;
+      const int frames = s.num_frames / unit * unit;
+      if (frames == 0) continue;
+      const torch::Tensor x =
+          torch::from_blob(const_cast<float*>(in.rows[p]), {1, frames, dims[p]}, torch::kFloat);
+      const torch::Tensor codes = models.vq[p]->encode(models.norm[p]->normalize(x));
+      const torch::Tensor y =
+          models.norm[p]->denormalize(models.vq[p]->decode(codes)[0]).contiguous();
+      out.num_frames = static_cast<int>(y.size(0));
+      out.rows[p].assign(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
+    }
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::kInternal, "reconstructing %.*s: %s",
+                         static_cast<int>(s.id.size()), s.id.data(), e.what());
+  }
+  return out;
+}
+
+// The extractor at `path`, or one trained on `dataset` and saved there.
+Result<FeatureExtractor> obtain_extractor(const std::string& path,
+                                          const data::PackedDataset& dataset,
+                                          ExtractorOptions options, ExtractorKind kind,
+                                          const EvalRunOptions& run) {
+  if (std::filesystem::exists(path)) {
+    Result<FeatureExtractor> loaded = FeatureExtractor::load(path);
+    if (!loaded.ok()) return loaded.status();
+    if (loaded.value().kind() != kind) {
+      return Status::error(StatusCode::kInvalidFile, "%s is a %s extractor, not %s", path.c_str(),
+                           extractor_kind_name(loaded.value().kind()), extractor_kind_name(kind));
+    }
+    return loaded;
+  }
+  options.kind = kind;
+  const std::string what = std::string("training extractor ") + extractor_kind_name(kind);
+  if (run.progress) {
+    options.progress = [&](int step, int steps, float) { run.progress(what, step, steps); };
+  }
+  T2MX_ASSIGN_OR_RETURN(FeatureExtractor trained, FeatureExtractor::train(dataset, options));
+  T2MX_RETURN_IF_ERROR(trained.save(path));
+  return trained;
+}
+
+std::vector<data::TrackLabel> track_labels(const data::PackedSampleView& s) {
+  std::vector<data::TrackLabel> out;
+  for (const data::PackedLabelView& l : s.labels) out.push_back({l.track, l.label});
+  return out;
+}
+
+// Truth and prediction of every label span of `truth` mapped onto `motion` by length.
+struct LabelScores {
+  std::vector<int> truth[kNumEvalParts], predicted[kNumEvalParts];
+};
+void score_labels(const LabelClassifier& classifier, const data::PackedSampleView& truth,
+                  const MotionRows& motion, const int dims[3], LabelScores* scores) {
+  if (motion.num_frames <= 0) return;
+  for (const data::PackedLabelView& l : truth.labels) {
+    const PartLabel label = part_label(l.track, l.label);
+    const int p = static_cast<int>(label.part);
+    const int index = classifier.vocabulary(label.part).index_of(label.name);
+    if (!classifier.has_part(label.part) || motion.rows[p] == nullptr || index < 0) continue;
+    const double scale = static_cast<double>(motion.num_frames) / std::max(1, truth.num_frames);
+    const int begin = static_cast<int>(l.begin_frame * scale);
+    const int end = std::max(begin + 1, static_cast<int>(l.end_frame * scale));
+    scores->truth[p].push_back(index);
+    scores->predicted[p].push_back(classifier.predict(label.part, motion.rows[p], motion.num_frames,
+                                                      dims[p], label.column_offset, begin, end));
+  }
+}
+
+// Every repetition's value of each figure of one row.
+struct RowValues {
+  std::vector<double> r_precision[3], mm_dist, fid, diversity, multimodality;
+  std::vector<double> balanced[kNumEvalParts], balanced_by_seen[kSeenUnseen][kNumEvalParts];
+  std::vector<double> pair_r[kNumPairs], pair_mm[kNumPairs], pair_fid[kNumPairs];
+};
+
+EmbeddingMatrix side_by_side(const EmbeddingMatrix& a, const EmbeddingMatrix& b) {
+  EmbeddingMatrix out(a.rows(), a.cols() + b.cols());
+  out << a, b;
+  return out;
+}
+
+struct Scored {
+  std::vector<std::size_t> samples;
+  std::vector<std::string> captions;
+  std::vector<bool> unseen;
+  EmbeddingMatrix texts;
+  EmbeddingMatrix real_motion;            // text_motion tower b of the real row
+  EmbeddingMatrix real_pairs[kNumPairs];  // both towers side by side, real row
+};
+
+// Measures one repetition of one row.
+void measure(const std::vector<MotionRows>& motions, bool is_real, const Scored& scored,
+             const data::PackedDataset& dataset, const FeatureExtractor& text_motion,
+             const std::vector<FeatureExtractor>& pairs, const LabelClassifier& classifier,
+             const int dims[3], std::mt19937_64* random, QualityRow* row, RowValues* values) {
+  const EmbeddingMatrix m = text_motion.embed_motions(motions, true);
+  const std::vector<int> order = distinct_caption_order(scored.captions, kBatch, random);
+  if (!order.empty()) {  // else too few distinct captions for one batch: reported as "-"
+    const std::vector<double> r =
+        r_precision(select_rows(scored.texts, order), select_rows(m, order), kBatch, 3);
+    for (int k = 0; k < 3; ++k) values->r_precision[k].push_back(r[k]);
+  }
+  values->mm_dist.push_back(matching_score(scored.texts, m));
+  if (!is_real) values->fid.push_back(fid(scored.real_motion, m));
+  values->diversity.push_back(diversity(m, kDiversityPairs, random));
+
+  LabelScores labels, by_seen[kSeenUnseen];
+  for (std::size_t i = 0; i < scored.samples.size(); ++i) {
+    const data::PackedSampleView s = dataset.sample(scored.samples[i]);
+    score_labels(classifier, s, motions[i], dims, &labels);
+    score_labels(classifier, s, motions[i], dims, &by_seen[scored.unseen[i] ? 1 : 0]);
+  }
+  for (int p = 0; p < kNumEvalParts; ++p) {
+    const int classes =
+        static_cast<int>(classifier.vocabulary(static_cast<EvalPart>(p)).names.size());
+    row->accuracy[p] = score_predictions(labels.truth[p], labels.predicted[p], classes);
+    values->balanced[p].push_back(row->accuracy[p].balanced);
+    for (int u = 0; u < kSeenUnseen; ++u) {
+      if (by_seen[u].truth[p].empty()) continue;
+      values->balanced_by_seen[u][p].push_back(
+          score_predictions(by_seen[u].truth[p], by_seen[u].predicted[p], classes).balanced);
+    }
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const EmbeddingMatrix a = pairs[k].embed_motions(motions, false);
+    const EmbeddingMatrix b = pairs[k].embed_motions(motions, true);
+    std::vector<int> shuffled(static_cast<std::size_t>(a.rows()));
+    for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = static_cast<int>(i);
+    std::shuffle(shuffled.begin(), shuffled.end(), *random);
+    values->pair_r[k].push_back(
+        r_precision(select_rows(a, shuffled), select_rows(b, shuffled), kBatch, 1)[0]);
+    values->pair_mm[k].push_back(matching_score(a, b));
+    if (!is_real) values->pair_fid[k].push_back(fid(scored.real_pairs[k], side_by_side(a, b)));
+  }
+}
+
+void summarize(const RowValues& v, QualityRow* row) {
+  for (int k = 0; k < 3; ++k) row->r_precision[k] = summarize_repetitions(v.r_precision[k]);
+  row->mm_dist = summarize_repetitions(v.mm_dist);
+  row->fid = summarize_repetitions(v.fid);
+  row->diversity = summarize_repetitions(v.diversity);
+  row->multimodality = summarize_repetitions(v.multimodality);
+  for (int p = 0; p < kNumEvalParts; ++p) {
+    row->balanced[p] = summarize_repetitions(v.balanced[p]);
+    for (int u = 0; u < kSeenUnseen; ++u)
+      row->balanced_by_seen[u][p] = summarize_repetitions(v.balanced_by_seen[u][p]);
+  }
+  for (int k = 0; k < kNumPairs; ++k) {
+    row->pair_r_precision[k] = summarize_repetitions(v.pair_r[k]);
+    row->pair_mm_dist[k] = summarize_repetitions(v.pair_mm[k]);
+    row->pair_fid[k] = summarize_repetitions(v.pair_fid[k]);
+  }
+}
+
+bool known_row(const std::string& name) {
+  return name == "real" || name == "vq" || name == "retrieval" || name == "generated";
 }
 
 }  // namespace
 
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   const auto started = std::chrono::steady_clock::now();
+  for (const std::string& r : options.rows) {
+    if (!known_row(r)) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "unknown row '%s' (real, vq, retrieval, generated)", r.c_str());
+    }
+  }
+  if (options.repeats < 1) {
+    return Status::error(StatusCode::kInvalidArgument, "repeats must be >= 1");
+  }
   train::configure_cpu_threads(options.threads);
   T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(options.data));
   EvalRunReport report;
+  report.repeats = options.repeats;
+
+  // The judges first: label classifier and feature extractors, each trained once and kept.
   Result<LabelClassifier> loaded = options.classifier.empty()
                                        ? LabelClassifier::train(dataset, options.classifier_options)
                                        : LabelClassifier::load(options.classifier);
   if (!loaded.ok()) return loaded.status().with_context("label classifier");
-  LabelClassifier classifier = std::move(loaded).value();
+  const LabelClassifier classifier = std::move(loaded).value();
   report.classifier_path = options.classifier;
   if (options.classifier.empty()) {
     report.classifier_path = options.run_dir + "/label_classifier.ckpt";
     T2MX_RETURN_IF_ERROR(classifier.save(report.classifier_path));
   }
   for (int p = 0; p < kNumEvalParts; ++p) {
-    report.parts[p].real = classifier.evaluate(dataset, options.split, static_cast<EvalPart>(p));
+    report.chance_classes[p] =
+        static_cast<int>(classifier.vocabulary(static_cast<EvalPart>(p)).names.size());
+  }
+  const std::string folder = !options.extractors.empty()
+                                 ? options.extractors
+                                 : std::filesystem::path(options.data).parent_path().string();
+  const std::string prefix = (folder.empty() ? std::string(".") : folder) + "/";
+  const std::string text_path = prefix + "text_motion.extractor";
+  T2MX_ASSIGN_OR_RETURN(FeatureExtractor text_motion,
+                        obtain_extractor(text_path, dataset, options.extractor_options,
+                                         ExtractorKind::kTextMotion, options));
+  report.extractor_paths.push_back(text_path);
+  std::vector<FeatureExtractor> pairs;
+  for (int k = 0; options.pairs && k < kNumPairs; ++k) {
+    const std::string path = prefix + extractor_kind_name(kPairKinds[k]) + ".extractor";
+    T2MX_ASSIGN_OR_RETURN(
+        FeatureExtractor e,
+        obtain_extractor(path, dataset, options.extractor_options, kPairKinds[k], options));
+    pairs.push_back(std::move(e));
+    report.extractor_paths.push_back(path);
+  }
+
+  // The scored captions, and which of them show a label combination training never saw.
+  std::set<std::string> seen_combinations;
+  std::vector<std::string> train_captions;
+  std::vector<std::size_t> train_samples;
+  for (std::size_t i = 0; i < dataset.num_samples(); ++i) {
+    const data::PackedSampleView s = dataset.sample(i);
+    if (s.split != data::Split::kTrain) continue;
+    for (std::string& c : data::label_combinations(track_labels(s)))
+      seen_combinations.insert(std::move(c));
+    if (!s.texts.empty() && s.body != nullptr) {
+      train_captions.emplace_back(s.texts[0]);
+      train_samples.push_back(i);
+    }
+  }
+  Scored scored;
+  for (const std::size_t i : text_motion.usable_samples(dataset, options.split)) {
+    if (options.max_captions > 0 && static_cast<int>(scored.samples.size()) >= options.max_captions)
+      break;
+    const data::PackedSampleView s = dataset.sample(i);
+    bool unseen = false;
+    for (const std::string& c : data::label_combinations(track_labels(s)))
+      unseen = unseen || seen_combinations.count(c) == 0;
+    scored.samples.push_back(i);
+    scored.captions.emplace_back(s.texts[0]);
+    scored.unseen.push_back(unseen);
+    report.unseen_captions += unseen ? 1 : 0;
+  }
+  report.captions = static_cast<int>(scored.samples.size());
+  if (report.captions < kBatch) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "%s: %d scorable held-out captions (whole-body motion with a caption), "
+                         "fewer than one R-precision batch of %d",
+                         options.data.c_str(), report.captions, kBatch);
+  }
+  scored.texts = text_motion.embed_texts(scored.captions);
+  std::vector<MotionRows> real;
+  for (const std::size_t i : scored.samples) real.push_back(motion_rows(dataset.sample(i)));
+  scored.real_motion = text_motion.embed_motions(real, true);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    scored.real_pairs[k] =
+        side_by_side(pairs[k].embed_motions(real, false), pairs[k].embed_motions(real, true));
   }
 
   const data::PackedHeader& header = dataset.header();
   const int dims[3] = {static_cast<int>(header.body_dim), static_cast<int>(header.hand_dim),
                        static_cast<int>(header.face_dim)};
-  T2MX_ASSIGN_OR_RETURN(TrainedModels models, load_trained_models(options.run_dir, dims));
+  bool needs_models = false;
+  for (const std::string& r : options.rows)
+    needs_models = needs_models || r == "vq" || r == "generated";
+  TrainedModels models;
+  if (needs_models) {
+    T2MX_ASSIGN_OR_RETURN(TrainedModels m, load_trained_models(options.run_dir, dims));
+    models = std::move(m);
+  }
   Result<text::ClipTokenizer> tokenizer =
       text::load_clip_tokenizer(train::default_clip_merges_path());
   if (!tokenizer.ok()) return tokenizer.status().with_context("CLIP merges");
 
-  std::vector<int> truth[kNumEvalParts], predicted[kNumEvalParts];
-  for (std::size_t i = 0; i < dataset.num_samples(); ++i) {
-    if (options.max_captions > 0 && report.captions >= options.max_captions) break;
-    const data::PackedSampleView s = dataset.sample(i);
-    if (s.split != options.split || s.texts.empty() || s.labels.empty() || s.body == nullptr) {
-      continue;
+  std::mt19937_64 random(options.generation.seed * 31 + 17);
+  for (const std::string& name : options.rows) {
+    QualityRow row;
+    row.name = name;
+    row.has_pairs = !pairs.empty();
+    RowValues values;
+    std::vector<OwnedMotion> owned_motions;
+    std::vector<MotionRows> motions;
+    if (name == "real") {
+      motions = real;
+    } else if (name == "retrieval") {
+      const CaptionRetrieval retrieval(train_captions);
+      for (const std::string& c : scored.captions) {
+        motions.push_back(motion_rows(dataset.sample(train_samples[retrieval.nearest(c)])));
+      }
+    } else if (name == "vq") {
+      for (int p = 0; p < 3; ++p) row.made[p] = !models.vq[p].is_empty();
+      for (std::size_t i = 0; i < scored.samples.size(); ++i) {
+        T2MX_ASSIGN_OR_RETURN(OwnedMotion m,
+                              reconstruct(models, dataset.sample(scored.samples[i]), dims));
+        owned_motions.push_back(std::move(m));
+        if (options.progress)
+          options.progress("vq reconstruction", static_cast<int>(i) + 1, report.captions);
+      }
+      for (const OwnedMotion& m : owned_motions) motions.push_back(m.view());
     }
-    GenerationOptions generation = options.generation;
-    generation.seed = options.generation.seed + i;
-    T2MX_ASSIGN_OR_RETURN(GeneratedMotion motion,
-                          generate_motion(models, tokenizer.value(), s.texts[0], generation));
-    ++report.captions;
-    report.generated_frames += motion.num_frames;
-    for (const data::PackedLabelView& l : s.labels) {
-      const PartLabel label = part_label(l.track, l.label);
-      const int p = static_cast<int>(label.part);
-      const std::vector<float>& rows = generated_rows(motion, label.part);
-      const int index = classifier.vocabulary(label.part).index_of(label.name);
-      if (!classifier.has_part(label.part) || rows.empty() || index < 0) continue;
-      const double scale = static_cast<double>(motion.num_frames) / std::max(1, s.num_frames);
-      const int begin = static_cast<int>(l.begin_frame * scale);
-      const int end = std::max(begin + 1, static_cast<int>(l.end_frame * scale));
-      truth[p].push_back(index);
-      predicted[p].push_back(classifier.predict(label.part, rows.data(), motion.num_frames, dims[p],
-                                                label.column_offset, begin, end));
+    for (int repeat = 0; repeat < options.repeats; ++repeat) {
+      if (name == "generated") {
+        for (int p = 0; p < 3; ++p) row.made[p] = !models.vq[p].is_empty();
+        owned_motions.clear();
+        motions.clear();
+        for (std::size_t i = 0; i < scored.captions.size(); ++i) {
+          GenerationOptions g = options.generation;
+          g.seed = options.generation.seed + static_cast<std::uint64_t>(repeat) * 1000003u + i;
+          T2MX_ASSIGN_OR_RETURN(GeneratedMotion m,
+                                generate_motion(models, tokenizer.value(), scored.captions[i], g));
+          owned_motions.push_back(owned(std::move(m)));
+          if (options.progress) {
+            options.progress("generated, repeat " + std::to_string(repeat + 1) + "/" +
+                                 std::to_string(options.repeats),
+                             static_cast<int>(i) + 1, report.captions);
+          }
+        }
+        for (const OwnedMotion& m : owned_motions) motions.push_back(m.view());
+        const int mm = std::min(options.mm_captions, report.captions);
+        if (mm > 0 && options.mm_generations >= 2) {
+          std::vector<EmbeddingMatrix> generations;
+          for (int t = 0; t < mm; ++t) {
+            std::vector<OwnedMotion> own;
+            std::vector<MotionRows> views;
+            for (int k = 0; k < options.mm_generations; ++k) {
+              GenerationOptions g = options.generation;
+              g.seed = options.generation.seed + 0x9E3779B9u +
+                       (static_cast<std::uint64_t>(repeat) * 4096u + t) * 64u + k;
+              T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_motion(models, tokenizer.value(),
+                                                                       scored.captions[t], g));
+              own.push_back(owned(std::move(m)));
+            }
+            for (const OwnedMotion& m : own) views.push_back(m.view());
+            generations.push_back(text_motion.embed_motions(views, true));
+            if (options.progress) options.progress("multimodality", t + 1, mm);
+          }
+          values.multimodality.push_back(multimodality(generations, kMultimodalityPairs, &random));
+        }
+      }
+      measure(motions, name == "real", scored, dataset, text_motion, pairs, classifier, dims,
+              &random, &row, &values);
     }
-  }
-  for (int p = 0; p < kNumEvalParts; ++p) {
-    report.parts[p].generated = score_predictions(
-        truth[p], predicted[p],
-        static_cast<int>(classifier.vocabulary(static_cast<EvalPart>(p)).names.size()));
+    summarize(values, &row);
+    report.rows.push_back(std::move(row));
   }
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return report;
 }
 
+namespace {
+
+// Whether the row makes both parts of pair k (body_hand, body_face, hand_face).
+bool pair_made(const QualityRow& row, int k) {
+  const int parts[kNumPairs][2] = {{0, 1}, {0, 2}, {1, 2}};
+  return row.made[parts[k][0]] && row.made[parts[k][1]];
+}
+
+std::string cell(const MetricSummary& m, bool made = true) {
+  if (!made) return "not generated";
+  if (m.repetitions == 0) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3f ± %.3f", m.mean, m.confidence95);
+  return buffer;
+}
+
+}  // namespace
+
 std::string report_table(const EvalRunReport& r) {
-  std::string out = "part             real acc  (n)     generated acc  (n)    majority  uniform\n";
-  for (int p = 0; p < kNumEvalParts; ++p) {
-    const PartScores& s = r.parts[p];
-    char line[160];
-    std::snprintf(line, sizeof line, "%-16s %8.3f  (%-5d) %13.3f  (%-5d) %8.3f  %7.3f\n",
-                  eval_part_name(static_cast<EvalPart>(p)), s.real.accuracy, s.real.count,
-                  s.generated.accuracy, s.generated.count, s.generated.majority,
-                  s.generated.uniform);
-    out += line;
+  std::string out =
+      "| row | R-precision top-1 | top-2 | top-3 | MM-Dist | FID | Diversity | MultiModality |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const QualityRow& row : r.rows) {
+    out += "| " + row.name + " | " + cell(row.r_precision[0]) + " | " + cell(row.r_precision[1]) +
+           " | " + cell(row.r_precision[2]) + " | " + cell(row.mm_dist) + " | " + cell(row.fid) +
+           " | " + cell(row.diversity) + " | " + cell(row.multimodality) + " |\n";
   }
-  out += format("%.0f held-out captions, %.0f generated frames, %.1f s\n", r.captions,
-                r.generated_frames, r.seconds);
+  char chance[256];
+  std::snprintf(chance, sizeof chance,
+                "\nBalanced label accuracy (chance: body %.3f, hand %.3f, face %.3f; %d captions, "
+                "%d of them unseen combinations):\n\n",
+                r.chance_classes[0] > 0 ? 1.0 / r.chance_classes[0] : 0.0,
+                r.chance_classes[1] > 0 ? 1.0 / r.chance_classes[1] : 0.0,
+                r.chance_classes[2] > 0 ? 1.0 / r.chance_classes[2] : 0.0, r.captions,
+                r.unseen_captions);
+  out += chance;
+  out +=
+      "| row | body action | hand gesture | face expression | body (unseen) | hand (unseen) | "
+      "face (unseen) |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const QualityRow& row : r.rows) {
+    out += "| " + row.name;
+    for (int p = 0; p < kNumEvalParts; ++p) out += " | " + cell(row.balanced[p], row.made[p]);
+    for (int p = 0; p < kNumEvalParts; ++p)
+      out += " | " + cell(row.balanced_by_seen[1][p], row.made[p]);
+    out += " |\n";
+  }
+  if (!r.rows.empty() && r.rows.front().has_pairs) {
+    out +=
+        "\nPair matching (R-precision top-1 / MM-Dist / FID of one part's embedding against "
+        "the other's):\n\n| row | body-hand | body-face | hand-face |\n| --- | --- | --- | --- |\n";
+    for (const QualityRow& row : r.rows) {
+      out += "| " + row.name;
+      for (int k = 0; k < kNumPairs; ++k) {
+        out += " | " + (pair_made(row, k)
+                            ? cell(row.pair_r_precision[k]) + " / " + cell(row.pair_mm_dist[k]) +
+                                  " / " + cell(row.pair_fid[k])
+                            : std::string("not generated"));
+      }
+      out += " |\n";
+    }
+  }
+  char tail[160];
+  std::snprintf(tail, sizeof tail, "\n%d repetitions, %.1f s\n", r.repeats, r.seconds);
+  out += tail;
   return out;
 }
 
 namespace {
 
-std::string accuracy_json(const AccuracyReport& a) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer,
-                "{\"count\": %d, \"correct\": %d, \"accuracy\": %.6f, \"majority_chance\": %.6f, "
-                "\"uniform_chance\": %.6f, \"classes\": %d}",
-                a.count, a.correct, a.accuracy, a.majority, a.uniform, a.num_classes);
+std::string summary_json(const MetricSummary& m, bool made = true) {
+  if (!made) return "\"not generated\"";
+  if (m.repetitions == 0) return "null";
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, "{\"mean\": %.6f, \"ci95\": %.6f, \"n\": %d}", m.mean,
+                m.confidence95, m.repetitions);
   return buffer;
 }
 
 }  // namespace
 
 std::string report_json(const EvalRunReport& r) {
-  std::string out = "{\"parts\": {";
-  for (int p = 0; p < kNumEvalParts; ++p) {
-    if (p > 0) out += ", ";
-    out += std::string("\"") + eval_part_name(static_cast<EvalPart>(p)) +
-           "\": {\"real\": " + accuracy_json(r.parts[p].real) +
-           ", \"generated\": " + accuracy_json(r.parts[p].generated) + "}";
+  std::string out = "{\"rows\": [";
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const QualityRow& row = r.rows[i];
+    if (i > 0) out += ", ";
+    out += "{\"name\": " + exporter::json_string(row.name) + ", \"r_precision\": [" +
+           summary_json(row.r_precision[0]) + ", " + summary_json(row.r_precision[1]) + ", " +
+           summary_json(row.r_precision[2]) + "], \"mm_dist\": " + summary_json(row.mm_dist) +
+           ", \"fid\": " + summary_json(row.fid) +
+           ", \"diversity\": " + summary_json(row.diversity) +
+           ", \"multimodality\": " + summary_json(row.multimodality) + ", \"parts\": {";
+    for (int p = 0; p < kNumEvalParts; ++p) {
+      if (p > 0) out += ", ";
+      out += std::string("\"") + eval_part_name(static_cast<EvalPart>(p)) +
+             "\": {\"balanced_accuracy\": " + summary_json(row.balanced[p], row.made[p]) +
+             ", \"seen\": " + summary_json(row.balanced_by_seen[0][p], row.made[p]) +
+             ", \"unseen\": " + summary_json(row.balanced_by_seen[1][p], row.made[p]) +
+             ", \"count\": " + std::to_string(row.accuracy[p].count) + "}";
+    }
+    out += "}";
+    if (row.has_pairs) {
+      out += ", \"pairs\": {";
+      for (int k = 0; k < kNumPairs; ++k) {
+        if (k > 0) out += ", ";
+        const bool made = pair_made(row, k);
+        out += std::string("\"") + extractor_kind_name(kPairKinds[k]) +
+               "\": {\"r_precision_top1\": " + summary_json(row.pair_r_precision[k], made) +
+               ", \"mm_dist\": " + summary_json(row.pair_mm_dist[k], made) +
+               ", \"fid\": " + summary_json(row.pair_fid[k], made) + "}";
+      }
+      out += "}";
+    }
+    out += "}";
   }
   char tail[256];
   std::snprintf(tail, sizeof tail,
-                "}, \"captions\": %d, \"generated_frames\": %d, \"seconds\": %.3f, ", r.captions,
-                r.generated_frames, r.seconds);
+                "], \"captions\": %d, \"unseen_captions\": %d, \"repeats\": %d, \"seconds\": %.3f, "
+                "\"classes\": [%d, %d, %d], ",
+                r.captions, r.unseen_captions, r.repeats, r.seconds, r.chance_classes[0],
+                r.chance_classes[1], r.chance_classes[2]);
   out += tail;
-  out += "\"classifier\": \"" + r.classifier_path + "\"}";
+  out += "\"classifier\": " + exporter::json_string(r.classifier_path) + ", \"extractors\": [";
+  for (std::size_t i = 0; i < r.extractor_paths.size(); ++i)
+    out += (i > 0 ? ", " : "") + exporter::json_string(r.extractor_paths[i]);
+  out += "]}";
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "training/eval/tensor_values.h"
 #include "training/eval/token_sequence.h"
 #include "training/train/checkpoint.h"
 
@@ -16,11 +17,6 @@ bool branch_enabled(const models::GptConfig& gpt, models::Modality m) {
   if (m == models::Modality::kHand) return gpt.hand_branch;
   if (m == models::Modality::kFace) return gpt.face_branch;
   return true;
-}
-
-std::vector<float> to_vector(const torch::Tensor& t) {
-  const torch::Tensor c = t.to(torch::kFloat).contiguous();
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
 }
 
 }  // namespace
@@ -110,7 +106,7 @@ Result<GeneratedMotion> generate_motion(TrainedModels& models, text::ClipTokeniz
           torch::tensor(*lists[i], torch::kLong).reshape({1, static_cast<long>(lists[i]->size())});
       const torch::Tensor decoded = models.norm[i]->denormalize(models.vq[i]->decode(codes)[0]);
       out.num_frames = static_cast<int>(decoded.size(0));
-      *features[i] = to_vector(decoded);
+      *features[i] = tensor_values(decoded);
     }
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kInternal, "generating '%.*s': %s",

@@ -1,6 +1,8 @@
 // Scoring class predictions against ground truth for the per-part label classifier: accuracy,
-// and the two chance levels it must be read against (always guessing the most frequent true
-// class, and guessing uniformly among the part's classes). Torch-free.
+// balanced accuracy (mean per-class recall, so a frequent class cannot carry the score), and the
+// chance levels they must be read against (always guessing the most frequent true class; guessing
+// uniformly among the part's classes, which is also the balanced accuracy of any constant
+// guess). Torch-free.
 #pragma once
 
 #include <vector>
@@ -13,6 +15,9 @@ struct AccuracyReport {
   double accuracy = 0.0;  // correct / count (0 when count is 0)
   double majority = 0.0;  // share of the most frequent true class
   double uniform = 0.0;   // 1 / num_classes
+  // Mean over the classes that occur in `truth` of (correct predictions of the class / its
+  // occurrences); 0 when count is 0.
+  double balanced = 0.0;
   int num_classes = 0;
 };
 

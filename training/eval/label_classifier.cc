@@ -8,6 +8,7 @@
 
 #include <torch/torch.h>
 
+#include "training/eval/tensor_values.h"
 #include "training/train/checkpoint.h"
 
 namespace t2mx::eval {
@@ -15,6 +16,8 @@ namespace {
 
 constexpr float kMinStd = 1e-2f;  // floors rest-pose channels so a constant column stays finite
 const char* const kStage = "label_classifier";
+// Version of the class naming (label_windows.h): 2 keeps the body action's side in its class.
+const char* const kClassNaming = "2";
 
 class PartClassifierNetImpl : public torch::nn::Module {
  public:
@@ -87,11 +90,6 @@ const data::ModalityStats& part_stats(const data::NormalizationStats& s, EvalPar
       return s.face;
   }
   return s.body;
-}
-
-std::vector<float> tensor_values(const torch::Tensor& t) {
-  const torch::Tensor c = t.to(torch::kFloat).contiguous();
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
 }
 
 std::string join_lines(const std::vector<std::string>& names) {
@@ -271,6 +269,7 @@ Status LabelClassifier::save(const std::string& path) const {
   meta.notes["window"] = std::to_string(state_->options.window);
   meta.notes["channels"] = std::to_string(state_->options.channels);
   meta.notes["min_frames"] = std::to_string(state_->options.min_frames);
+  meta.notes["class_naming"] = kClassNaming;
   std::string parts;
   train::CheckpointParts archive;
   archive.torch_cpu_generator = false;
@@ -309,6 +308,13 @@ Result<LabelClassifier> LabelClassifier::load(const std::string& path) {
     }
     return Status::success();
   };
+  const auto naming = meta.notes.find("class_naming");
+  if (naming == meta.notes.end() || naming->second != kClassNaming) {
+    return Status::error(StatusCode::kInvalidFile,
+                         "%s: classes named by an older rule (body actions without their side); "
+                         "delete it to train a new one",
+                         path.c_str());
+  }
   auto state = std::make_unique<State>();
   T2MX_RETURN_IF_ERROR(number("window", &state->options.window));
   T2MX_RETURN_IF_ERROR(number("channels", &state->options.channels));

@@ -11,7 +11,8 @@
 //
 // Checkpoint (training/train/checkpoint.h, stage "label_classifier"): modules
 // "classifier_<part>" (weights plus buffers "mean" and "stddev": the dataset's train statistics
-// of the part's modality), notes "window", "channels", "parts" and "labels_<part>" (class names,
+// of the part's modality), notes "window", "channels", "class_naming" (2: body classes keep
+// their side), "parts" and "labels_<part>" (class names,
 // one a line).
 //
 // Ownership: LabelClassifier owns its networks (LibTorch is kept out of this header); it is

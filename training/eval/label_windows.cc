@@ -42,6 +42,7 @@ PartLabel part_label(data::LabelTrack track, std::string_view label) {
   switch (track) {
     case data::LabelTrack::kBodyAction:
       out.part = EvalPart::kBody;
+      out.name = std::string(label);  // the side is part of the class: left/right is scored
       break;
     case data::LabelTrack::kHandGesture:
       out.part = EvalPart::kHand;

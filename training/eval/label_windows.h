@@ -3,7 +3,8 @@
 // part's feature rows with a class id in that part's label set.
 //
 // Classes per part (eval parts, not the packed tracks one to one):
-//   body  the action name with its side dropped ("wave:left" -> "wave"), over the 260 body dims;
+//   body  the action name with its side ("wave:left", "wave:right", "walk"), so a wave with the
+//         wrong arm is wrong; over the 260 body dims;
 //   hand  the gesture name ("fist:left_hand" -> "fist"), over the 90 dims of the hand it names
 //         (left: [0, 90), right: [90, 180) of the hand rows), so both hands share one classifier;
 //   face  the expression name, over the 56 face dims.

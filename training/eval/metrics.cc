@@ -5,6 +5,8 @@
 #include <cassert>
 #include <cmath>
 #include <numeric>
+#include <set>
+#include <string_view>
 
 namespace t2mx::eval {
 
@@ -136,6 +138,38 @@ MetricSummary summarize_repetitions(const std::vector<double>& values) {
   for (double v : values) squares += (v - s.mean) * (v - s.mean);
   s.confidence95 = 1.96 * std::sqrt(squares / n) / std::sqrt(n);
   return s;
+}
+
+std::vector<int> distinct_caption_order(const std::vector<std::string>& captions, int batch_size,
+                                        std::mt19937_64* random) {
+  std::vector<int> pending(captions.size());
+  for (std::size_t i = 0; i < pending.size(); ++i) pending[i] = static_cast<int>(i);
+  std::shuffle(pending.begin(), pending.end(), *random);
+  std::vector<int> order;
+  order.reserve(pending.size());
+  while (static_cast<int>(pending.size()) >= batch_size && batch_size > 0) {
+    std::vector<int> batch, rest;
+    std::set<std::string_view> held;
+    for (const int row : pending) {
+      const std::string_view caption = captions[static_cast<std::size_t>(row)];
+      if (static_cast<int>(batch.size()) < batch_size && held.insert(caption).second) {
+        batch.push_back(row);
+      } else {
+        rest.push_back(row);
+      }
+    }
+    if (static_cast<int>(batch.size()) < batch_size) break;  // too few distinct captions left
+    order.insert(order.end(), batch.begin(), batch.end());
+    pending = std::move(rest);
+  }
+  return order;
+}
+
+EmbeddingMatrix select_rows(const EmbeddingMatrix& x, const std::vector<int>& order) {
+  EmbeddingMatrix out(static_cast<Eigen::Index>(order.size()), x.cols());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    out.row(static_cast<Eigen::Index>(i)) = x.row(order[i]);
+  return out;
 }
 
 }  // namespace t2mx::eval

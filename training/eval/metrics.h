@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,17 @@ double fid(const EmbeddingMatrix& real, const EmbeddingMatrix& generated);
 // Shuffle the pairs before calling for Guo's random batches.
 std::vector<double> r_precision(const EmbeddingMatrix& text, const EmbeddingMatrix& motion,
                                 int batch_size = 32, int top_k = 3);
+
+// The rows for r_precision's batches, in an order in which no batch holds two rows with the same
+// caption: two equal captions would make two motions equally right for one text, and the ranking
+// would then score a coin toss. The rows are shuffled; each batch then takes, in order, the next
+// rows whose caption it does not hold yet. Rows that complete no such batch are left out (as
+// Guo's loader drops the last partial batch), so the result's size is a multiple of batch_size.
+std::vector<int> distinct_caption_order(const std::vector<std::string>& captions, int batch_size,
+                                        std::mt19937_64* random);
+
+// The rows of `x` in `order`.
+EmbeddingMatrix select_rows(const EmbeddingMatrix& x, const std::vector<int>& order);
 
 // MM-Dist: mean distance between text i and motion i over all rows.
 double matching_score(const EmbeddingMatrix& text, const EmbeddingMatrix& motion);

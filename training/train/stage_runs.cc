@@ -2,6 +2,7 @@
 #include "training/train/stage_runs.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -107,6 +108,43 @@ Result<Prepared> prepare(const StageRunOptions& run, models::TrainingStageKind s
   return prepared;
 }
 
+bool same_bytes(const std::string& a, const std::string& b) {
+  std::ifstream x(a, std::ios::binary), y(b, std::ios::binary);
+  return x && y &&
+         std::string(std::istreambuf_iterator<char>(x), {}) ==
+             std::string(std::istreambuf_iterator<char>(y), {});
+}
+
+// --experts-from: the base run's experts and text encoder, copied into `out` (so the run folder
+// stays complete for eval and convert). A file already in `out` must be the same bytes.
+Status copy_experts(const std::string& from, const std::string& out) {
+  if (!std::filesystem::exists(from + "/vq_body.ckpt")) {
+    return Status::error(StatusCode::kNotFound, "--experts-from %s: no vq_body.ckpt there",
+                         from.c_str());
+  }
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  for (const char* stage : {"vq_body", "vq_hand", "vq_face", "text"}) {
+    for (const char* suffix : {".ckpt", "_config.txt"}) {
+      const std::string name = std::string(stage) + suffix;
+      const std::string source = from + "/" + name, target = out + "/" + name;
+      if (!std::filesystem::exists(source)) continue;
+      if (std::filesystem::exists(target)) {
+        if (same_bytes(source, target)) continue;
+        return Status::error(StatusCode::kInvalidArgument,
+                             "%s differs from %s: a run reusing experts must not have its own "
+                             "(use a fresh --out)",
+                             target.c_str(), source.c_str());
+      }
+      if (!std::filesystem::copy_file(source, target, error)) {
+        return Status::error(StatusCode::kIoError, "copying %s to %s: %s", source.c_str(),
+                             target.c_str(), error.message().c_str());
+      }
+    }
+  }
+  return Status::success();
+}
+
 }  // namespace
 
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
@@ -173,7 +211,11 @@ Status run_text(const StageRunOptions& run) {
 }
 
 Status run_gpt(const StageRunOptions& run) {
+  if (!run.experts_from.empty()) T2MX_RETURN_IF_ERROR(copy_experts(run.experts_from, run.out));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kGpt));
+  // Reused experts and text encoder stay as they are, so runs that share them differ in the
+  // GPT alone.
+  if (!run.experts_from.empty()) prepared.config.text.trainable = false;
   GptStageOptions options;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;

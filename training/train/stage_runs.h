@@ -33,6 +33,9 @@ struct StageRunOptions {
   std::int64_t validate_every = 0;    // 0: steps / 10
   std::int64_t checkpoint_every = 0;  // 0: steps / 10
   std::string clip;  // --clip: TorchScript CLIP text weights (frozen text encoders)
+  // --experts-from RUN_DIR (gpt only): copy that run's vq_<part>.ckpt and text.ckpt into `out`
+  // and keep the text encoder frozen, so GPT runs of an ablation share experts and encoder.
+  std::string experts_from;
   TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
 };
 

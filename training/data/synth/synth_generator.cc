@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "training/data/preprocess/label_combinations.h"
 #include "training/data/synth/caption.h"
 #include "training/data/synth/joint_limits.h"
 #include "training/data/synth/motion_plan.h"
@@ -86,13 +87,21 @@ SynthSample generate_sample(const SynthOptions& options, std::uint64_t index) {
   s.id = id;
   s.index = index;
   s.subset = draw_subset(options.subsets, &subset_random);
-  s.split = split_of(seed);
   const SubsetSpec& spec = subset_spec(s.subset);
   SynthPlan plan = plan_sequence(s.subset, &plan_random);
   RenderedMotion motion = render_plan(plan, spec.body, spec.hand, spec.face, options.skeleton);
   s.sequence = std::move(motion.sequence);
   s.airborne = std::move(motion.airborne);
   s.labels = std::move(plan.labels);
+  s.split = split_of(seed);
+  if (options.split_rule == SplitRule::kLabelCombination) {
+    bool held_out = false;
+    for (const std::string& c : data::label_combinations(to_label_spans(s.labels)))
+      held_out = held_out || data::combination_held_out(c, options.seed, options.held_out_share);
+    // The other sequences keep their seed's bucket, test folded into train (8 : 1).
+    s.split = held_out ? data::Split::kTest
+                       : (s.split == data::Split::kVal ? data::Split::kVal : data::Split::kTrain);
+  }
   if (spec.lower_quality && options.degrade) degrade(&s, &degrade_random);
   s.caption = make_caption(
       s.labels, spec.lower_quality ? CaptionStyle::kBasic : CaptionStyle::kRich, &caption_random);
@@ -126,7 +135,13 @@ data::MotionSample to_motion_sample(const SynthSample& s) {
   m.modalities.face = spec.face;
   m.form = data::MotionForm::kSmplx;
   m.smplx = s.sequence;
-  for (const SynthLabel& l : s.labels) {
+  m.labels = to_label_spans(s.labels);
+  return m;
+}
+
+std::vector<data::LabelSpan> to_label_spans(const std::vector<SynthLabel>& labels) {
+  std::vector<data::LabelSpan> out;
+  for (const SynthLabel& l : labels) {
     data::LabelSpan span;
     span.begin_frame = l.start_frame;
     span.end_frame = l.end_frame;
@@ -146,9 +161,9 @@ data::MotionSample to_motion_sample(const SynthSample& s) {
         span.track = data::LabelTrack::kFaceExpression;
         break;
     }
-    m.labels.push_back(span);
+    out.push_back(span);
   }
-  return m;
+  return out;
 }
 
 }  // namespace t2mx::synth

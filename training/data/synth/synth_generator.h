@@ -26,8 +26,18 @@
 
 namespace t2mx::synth {
 
+// How a sequence's split is chosen.
+//   kSequence          80 / 10 / 10 from the sequence seed (i.i.d. by sequence);
+//   kLabelCombination  test = every sequence showing a held-out (action, gesture, expression)
+//                      triple (data/preprocess/label_combinations.h; `held_out_share` of all
+//                      triples, chosen by the run's seed), so training never sees those
+//                      triples; the rest 8 : 1 train / val from the sequence seed.
+enum class SplitRule { kSequence, kLabelCombination };
+
 struct SynthOptions {
   std::uint64_t seed = 0;
+  SplitRule split_rule = SplitRule::kSequence;
+  double held_out_share = 0.02;  // kLabelCombination: share of triples held out
   // Subsets to draw from (by their Table 2 shares); empty = all four (a mixed run).
   std::vector<SynthSubset> subsets;
   bool degrade = true;
@@ -40,7 +50,7 @@ struct SynthSample {
   std::string id;  // "synth_<index, 8 digits>"
   std::uint64_t index = 0;
   SynthSubset subset = SynthSubset::kBodyHighQuality;
-  data::Split split = data::Split::kTrain;  // 80 / 10 / 10 from the sequence seed
+  data::Split split = data::Split::kTrain;  // by SynthOptions::split_rule
   motion::SmplxSequence sequence;
   std::string caption;
   std::vector<SynthLabel> labels;      // sorted by start frame
@@ -59,5 +69,7 @@ std::vector<SynthSample> generate_samples(const SynthOptions& options, std::uint
 // with ":<side>" for sided body actions ("wave:left"), and the hand as "<gesture>:left_hand";
 // each span carries its label's intensity (as labels.jsonl has it).
 data::MotionSample to_motion_sample(const SynthSample& sample);
+// The labels alone, as to_motion_sample names them.
+std::vector<data::LabelSpan> to_label_spans(const std::vector<SynthLabel>& labels);
 
 }  // namespace t2mx::synth
