@@ -7,7 +7,10 @@
 # script can be stopped and started again across sessions.
 #   bash scripts/ablation.sh [WORK_DIR] [SEEDS]   (default: out/ablation, "1 2 3")
 # Environment: COUNT (sequences, default 12000), REPEATS (eval repetitions, default 20),
-# GPT_STEPS (default: the config's), ROWS (default "with_cl no_cl body_only").
+# GPT_STEPS (default: the config's), EXTRACTOR_STEPS (default 1500), ROWS (default "with_cl no_cl body_only", every seed),
+# CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
+# cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
+# is the jointly trained one).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$ROOT"
@@ -15,7 +18,9 @@ WORK=${1:-out/ablation}
 SEEDS=${2:-1 2 3}
 COUNT=${COUNT:-12000}
 REPEATS=${REPEATS:-20}
+EXTRACTOR_STEPS=${EXTRACTOR_STEPS:-1500}
 ROWS=${ROWS:-with_cl no_cl body_only}
+CL_ROWS=${CL_ROWS-cl_frozen cl_finetuned}
 BIN=build/host-release
 TRAIN="$BIN/training/cli/t2mx-train"
 mkdir -p "$WORK"
@@ -45,33 +50,46 @@ printf 'base=small\nname=small-with-cl\n' >"$WORK/with_cl.txt"
 printf 'base=small\nname=small-no-cl\nconsistency.enabled=0\n' >"$WORK/no_cl.txt"
 printf 'base=small\nname=small-body-only\ngpt.hand_branch=0\ngpt.face_branch=0\n' \
   >"$WORK/body_only.txt"
+printf 'base=small\nname=small-cl-frozen\nconsistency.pretrain_steps=1000\nconsistency.finetune=0\n' \
+  >"$WORK/cl_frozen.txt"
+printf 'base=small\nname=small-cl-finetuned\nconsistency.pretrain_steps=1000\n' \
+  >"$WORK/cl_finetuned.txt"
 STEPS=()
 [ -n "${GPT_STEPS:-}" ] && STEPS=(--steps "$GPT_STEPS")
 
+# One GPT run and its scores: train_and_score ROW SEED.
+train_and_score() {
+  local row=$1 seed=$2 run="$WORK/$1-s$2" resume
+  if [ ! -f "$run/finished" ]; then
+    log "gpt $row, seed $seed"
+    [ -f "$run/gpt.ckpt" ] && resume=--resume || resume=
+    "$TRAIN" gpt --data "$DATA" --out "$run" --config "$WORK/$row.txt" --seed "$seed" \
+      --experts-from "$BASE" "${STEPS[@]}" $resume
+    touch "$run/finished"
+  fi
+  if [ ! -f "$run/eval.json" ]; then
+    log "eval $row, seed $seed"
+    "$TRAIN" eval --run "$run" --data "$DATA" --extractors "$WORK" --rows generated \
+      --extractor-steps "$EXTRACTOR_STEPS" \
+      --repeats "$REPEATS" --pairs --seed "$seed" --json >"$run/eval.json.tmp"
+    mv "$run/eval.json.tmp" "$run/eval.json"
+  fi
+}
+
+first_seed=$(echo $SEEDS | cut -d' ' -f1)
 for seed in $SEEDS; do
-  for row in $ROWS; do
-    run="$WORK/$row-s$seed"
-    if [ ! -f "$run/finished" ]; then
-      log "gpt $row, seed $seed"
-      [ -f "$run/gpt.ckpt" ] && resume=--resume || resume=
-      "$TRAIN" gpt --data "$DATA" --out "$run" --config "$WORK/$row.txt" --seed "$seed" \
-        --experts-from "$BASE" "${STEPS[@]}" $resume
-      touch "$run/finished"
-    fi
-    if [ ! -f "$run/eval.json" ]; then
-      log "eval $row, seed $seed"
-      "$TRAIN" eval --run "$run" --data "$DATA" --extractors "$WORK" --rows generated \
-        --repeats "$REPEATS" --pairs --seed "$seed" --json >"$run/eval.json.tmp"
-      mv "$run/eval.json.tmp" "$run/eval.json"
-    fi
-  done
+  for row in $ROWS; do train_and_score "$row" "$seed"; done
+  if [ "$seed" = "$first_seed" ]; then
+    for row in $CL_ROWS; do train_and_score "$row" "$seed"; done
+  fi
 done
 
 # The data rows (real, VQ ceiling, retrieval) once, through the first run's copy of the experts.
-first="$WORK/$(echo $ROWS | cut -d' ' -f1)-s$(echo $SEEDS | cut -d' ' -f1)"
+first="$WORK/$(echo $ROWS | cut -d' ' -f1)-s$first_seed"
 if [ ! -f "$WORK/data_rows.md" ]; then
   log "eval real, vq, retrieval"
   "$TRAIN" eval --run "$first" --data "$DATA" --extractors "$WORK" --rows real,vq,retrieval \
+    --extractor-steps "$EXTRACTOR_STEPS" \
     --repeats "$REPEATS" --pairs >"$WORK/data_rows.md.tmp"
   mv "$WORK/data_rows.md.tmp" "$WORK/data_rows.md"
 fi

@@ -106,7 +106,7 @@ Result<std::unique_ptr<MotionModel>> MotionModel::prepare(const model::Model& mo
     }
     m->humanml3d_body_ = m->humanml3d_body_ || humanml3d;
     Result<vq::DecoderModel> decoder = vq::DecoderModel::prepare(*modality);
-    if (!decoder.ok()) return decoder.status().with_context(name);
+    if (!decoder.ok()) return decoder.status().with_context("%s", name);
     const int expected_dim = humanml3d ? motion::kHumanMl3dDim : kPartFeatureDims[p];
     if (decoder->feature_dim() != expected_dim ||
         decoder->frames_per_token() != m->frames_per_token_) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tests/train/tiny_run_fixture.h"
+#include "training/models/consistency.h"
 #include "training/train/checkpoint.h"
 #include "training/train/gpt_stage.h"
 #include "training/train/stage_runs.h"
@@ -75,6 +76,45 @@ TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
   ASSERT_FALSE(refused.is_ok());
   EXPECT_NE(std::string(refused.message()).find("vq_hand.ckpt differs"), std::string::npos)
       << refused.message();
+}
+
+// consistency.pretrain_steps with finetune = 0: the extractors are trained before the GPT and
+// then never change ("pre-trained then frozen"); with finetune they keep learning.
+TEST_F(StagePipelineTest, PretrainedFrozenConsistencyExtractorsDoNotChangeWhileTheGptTrains) {
+  const std::string base = run_dir("cl_base");
+  ASSERT_TRUE(run_all(run_options(base, 2)).is_ok());
+  models::ModelConfig config = tiny_config();
+  config.consistency.pretrain_steps = 5;
+  config.consistency.finetune = false;
+  const std::string frozen_config = run_dir("cl_frozen.txt");
+  std::ofstream(frozen_config) << models::config_to_text(config);
+  config.consistency.finetune = true;
+  const std::string tuned_config = run_dir("cl_tuned.txt");
+  std::ofstream(tuned_config) << models::config_to_text(config);
+  auto extractors_after = [&](const std::string& config_path, const char* name,
+                              std::int64_t steps) {
+    StageRunOptions options = run_options(run_dir(name), steps);
+    options.config = config_path;
+    options.experts_from = base;
+    const Status status = run_gpt(options);
+    EXPECT_TRUE(status.is_ok()) << status.message();
+    models::ConsistencyExtractors extractors(config.gpt.codebook_size, config.consistency);
+    CheckpointParts parts;
+    parts.torch_cpu_generator = false;
+    parts.modules = {{"consistency", extractors.ptr().get()}};
+    EXPECT_TRUE(load_checkpoint(checkpoint_path(run_dir(name), "gpt"), parts, "gpt").ok());
+    return torch::cat({extractors->body_extractor->output->weight.flatten(),
+                       extractors->hand_extractor->output->weight.flatten()});
+  };
+  const torch::Tensor frozen_1 = extractors_after(frozen_config, "cl_frozen_1", 1);
+  const torch::Tensor frozen_3 = extractors_after(frozen_config, "cl_frozen_3", 3);
+  const torch::Tensor tuned_3 = extractors_after(tuned_config, "cl_tuned_3", 3);
+  EXPECT_TRUE(torch::equal(frozen_1, frozen_3));  // GPT steps never touch them
+  EXPECT_FALSE(torch::equal(frozen_3, tuned_3));  // fine-tuning does
+
+  config.consistency.pretrain_steps = 0;
+  config.consistency.finetune = false;
+  EXPECT_FALSE(models::validate_config(config).is_ok());  // frozen random extractors: refused
 }
 
 // Generation starts from the condition alone, so training must too: position 0 predicts a

@@ -5,11 +5,13 @@
 //
 // Defaults (ConsistencyConfig): the one-hot is of the branch's own argmax token (so the extractor
 // cannot ignore the prediction; kGroundTruth is the alternative), extractors are trained jointly
-// with the GPT (they are ordinary parameters in the same optimiser), InfoNCE over the batch at
-// each position with the other samples as negatives, temperature 0.1, lambda = 1. Guo et al.'s
-// extractor shape ([9]): input Linear, GRU, output Linear. The GRU reads both directions
-// (default) or forward only (config.bidirectional = false: e_t then depends on tokens <= t;
-// the small config uses it because the GRUs dominate a CPU training step).
+// with the GPT (they are ordinary parameters in the same optimiser; consistency.pretrain_steps
+// trains them first on ground-truth token triples, and consistency.finetune = 0 then freezes
+// them), InfoNCE over the batch at each position with the other samples as negatives,
+// temperature 0.1, lambda = 1. Guo et al.'s extractor shape ([9]): input Linear, GRU, output
+// Linear. The GRU reads both directions (default) or forward only (config.bidirectional = false:
+// e_t then depends on tokens <= t; the small config uses it because the GRUs dominate a CPU
+// training step).
 //
 // Eq. (7) is the loss of one motion of T tokens: the mean of L^t over its own T + 1 positions.
 // A batch therefore averages per sample (each sample's positions, then the samples), as eq. (4)

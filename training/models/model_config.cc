@@ -77,6 +77,8 @@ void visit_fields(ModelConfig& c, Visitor&& visit) {
   visit("consistency.lambda_body_face", k.lambda_body_face);
   visit("consistency.lambda_hand_face", k.lambda_hand_face);
   visit("consistency.one_hot", k.one_hot);
+  visit("consistency.pretrain_steps", k.pretrain_steps);
+  visit("consistency.finetune", k.finetune);
   OptimConfig& o = c.optim;
   visit("optim.batch_size", o.batch_size);
   visit("optim.window_frames", o.window_frames);
@@ -639,6 +641,12 @@ Status validate_config(const ModelConfig& c) {
       check_float_non_negative("consistency.lambda_body_face", k.lambda_body_face));
   T2MX_RETURN_IF_ERROR(
       check_float_non_negative("consistency.lambda_hand_face", k.lambda_hand_face));
+  T2MX_RETURN_IF_ERROR(check_non_negative("consistency.pretrain_steps", k.pretrain_steps));
+  if (!k.finetune && k.pretrain_steps == 0 && k.enabled) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "config key 'consistency.finetune' is 0 but 'consistency.pretrain_steps' "
+                         "is 0: frozen extractors must be pre-trained first");
+  }
   T2MX_RETURN_IF_ERROR(check_positive("optim.batch_size", c.optim.batch_size));
   T2MX_RETURN_IF_ERROR(check_positive("optim.window_frames", c.optim.window_frames));
   for (TrainingStageKind kind :

@@ -91,6 +91,14 @@ struct ConsistencyConfig {
   float lambda_body_face = 1.0f;
   float lambda_hand_face = 1.0f;
   ConsistencyOneHot one_hot = ConsistencyOneHot::kPredictedArgmax;
+  // Steps of pre-training the extractors alone on ground-truth token triples (each branch's
+  // probabilities the one-hot of its true tokens) before the GPT trains; 0: none, the
+  // extractors start random and learn with the GPT.
+  int pretrain_steps = 0;
+  // Whether the extractors keep learning with the GPT (with pretrain_steps: "pre-trained then
+  // fine-tuned"; false: "pre-trained then frozen", so InfoNCE can only fall by making the
+  // branches agree, not by the extractors learning which sample is which).
+  bool finetune = true;
 };
 
 // The optimiser of one training stage: AdamW, a linear warm-up over `warmup_steps`, then a step

@@ -110,6 +110,11 @@ Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& option
   stage->gpt_->to(options.device);
   stage->text_->to(options.device);
   if (stage->extractors_) stage->extractors_->to(options.device);
+  try {
+    T2MX_RETURN_IF_ERROR(stage->pretrain_consistency(train));
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::kInternal, "consistency pre-training: %s", e.what());
+  }
   return stage;
 }
 
@@ -139,7 +144,7 @@ std::vector<torch::Tensor> GptStage::parameters() {
   for (const torch::Tensor& p : gpt_->parameters()) {
     if (p.requires_grad()) parameters.push_back(p);
   }
-  if (extractors_) {
+  if (extractors_ && options_.config.consistency.finetune) {
     for (const torch::Tensor& p : extractors_->parameters()) parameters.push_back(p);
   }
   if (options_.config.text.trainable) {
@@ -151,7 +156,55 @@ std::vector<torch::Tensor> GptStage::parameters() {
 void GptStage::set_training(bool training) {
   gpt_->train(training);
   text_->train(training && options_.config.text.trainable);
-  if (extractors_) extractors_->train(training);
+  if (extractors_) extractors_->train(training && options_.config.consistency.finetune);
+}
+
+Status GptStage::pretrain_consistency(const std::vector<std::size_t>& train) {
+  const models::ModelConfig& config = options_.config;
+  if (!extractors_ || config.consistency.pretrain_steps <= 0) return Status::success();
+  std::vector<std::size_t> paired;  // samples with a pair to be consistent about
+  for (const std::size_t i : train) {
+    const Tokens& t = tokens_.at(i);
+    if (!t.hand.empty() || !t.face.empty()) paired.push_back(i);
+  }
+  const std::size_t batch = static_cast<std::size_t>(config.optim.batch_size);
+  if (paired.size() < 2) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "consistency.pretrain_steps: %zu train samples have hand or face tokens, "
+                         "too few for a contrastive batch",
+                         paired.size());
+  }
+  const std::int64_t classes = config.gpt.codebook_size + 1, pad = config.gpt.codebook_size + 1;
+  // Ground truth as the branches' "logits": softmax of 30 * one-hot is the one-hot to 1e-12.
+  const auto truth_logits = [&](const torch::Tensor& targets) {
+    return torch::one_hot(targets.clamp_max(classes - 1), classes).to(torch::kFloat) * 30.0;
+  };
+  models::ConsistencyConfig consistency = config.consistency;
+  consistency.one_hot = models::ConsistencyOneHot::kGroundTruth;
+  torch::optim::AdamW optimizer(
+      extractors_->parameters(),
+      torch::optim::AdamWOptions(config.optim.gpt.learning_rate).weight_decay(0.0));
+  std::mt19937_64 random(options_.seed ^ 0x9E3779B97F4A7C15ull);
+  extractors_->train(true);
+  for (int step = 0; step < config.consistency.pretrain_steps; ++step) {
+    std::vector<std::size_t> samples;
+    for (std::size_t b = 0; b < std::min(batch, paired.size()); ++b)
+      samples.push_back(paired[uniform_below(random, paired.size())]);
+    const models::GptTargets targets = batch_targets(samples);
+    models::GptLogits logits;
+    logits.body = truth_logits(targets.body);
+    if (config.gpt.hand_branch) logits.hand = truth_logits(targets.hand);
+    if (config.gpt.face_branch) logits.face = truth_logits(targets.face);
+    const models::ConsistencyLoss loss =
+        models::consistency_loss(consistency, extractors_, logits, targets, pad);
+    optimizer.zero_grad();
+    loss.total.backward();
+    optimizer.step();
+  }
+  if (!config.consistency.finetune) {
+    for (torch::Tensor& p : extractors_->parameters()) p.requires_grad_(false);
+  }
+  return Status::success();
 }
 
 models::GptTargets GptStage::batch_targets(const std::vector<std::size_t>& samples) const {

@@ -79,6 +79,8 @@ class GptStage : public TrainingStage {
   };
   GptStage(const GptStageOptions& options, CaptionTokens captions);
   LossTerms batch_losses(const std::vector<std::size_t>& samples, bool train);
+  // consistency.pretrain_steps: the extractors alone on ground-truth token triples.
+  Status pretrain_consistency(const std::vector<std::size_t>& train);
 
   GptStageOptions options_;
   CaptionTokens captions_;
