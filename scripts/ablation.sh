@@ -7,7 +7,8 @@
 # script can be stopped and started again across sessions.
 #   bash scripts/ablation.sh [WORK_DIR] [SEEDS]   (default: out/ablation, "1 2 3")
 # Environment: COUNT (sequences, default 12000), REPEATS (eval repetitions, default 20),
-# GPT_STEPS (default: the config's), EXTRACTOR_STEPS (default 1500), ROWS (default "with_cl no_cl body_only", every seed),
+# GPT_STEPS (default: the config's), EXTRACTOR_STEPS (default 1500), ROWS (default "with_cl
+# no_cl body_only", every seed),
 # CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
 # cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
 # is the jointly trained one).

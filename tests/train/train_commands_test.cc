@@ -11,6 +11,7 @@ int run_train_vq(int argc, char** argv);
 int run_train_text(int argc, char** argv);
 int run_train_gpt(int argc, char** argv);
 int run_train_all(int argc, char** argv);
+int run_eval(int argc, char** argv);
 }  // namespace t2mx::train_cli
 
 namespace {
@@ -72,3 +73,31 @@ TEST(TrainCommands, CudaDeviceIsAFailureWithTheReason) {
 }
 
 }  // namespace
+
+TEST(EvalCommand, HelpNamesTheBenchmarkOptionsAndBadValuesExitTwoNamingTheOption) {
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(call(t2mx::train_cli::run_eval, {"eval", "--help"}), 0);
+  const std::string help = testing::internal::GetCapturedStdout();
+  for (const char* option : {"--rows", "--repeats", "--pairs", "--extractors", "--mm-captions"})
+    EXPECT_NE(help.find(option), std::string::npos) << option;
+  const std::vector<std::pair<std::vector<std::string>, const char*>> bad = {
+      {{"--rows", "real,dreams"}, "--rows"},
+      {{"--repeats", "0"}, "--repeats"},
+      {{"--max-captions", "5"}, "--max-captions"},
+      {{"--mm-generations", "1"}, "--mm-generations"},
+      {{"--extractor-steps", "x"}, "--extractor-steps"}};
+  for (const auto& [extra, option] : bad) {
+    std::vector<std::string> args = {"eval", "--run", "r", "--data", "d"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(call(t2mx::train_cli::run_eval, args), 2) << option;
+    EXPECT_NE(testing::internal::GetCapturedStderr().find(option), std::string::npos) << option;
+  }
+  // A run folder or data file that is not there: a failure (1) naming it, before any training.
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(call(t2mx::train_cli::run_eval, {"eval", "--run", "/nonexistent/r", "--data", "d"}), 1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("/nonexistent/r"), std::string::npos);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(call(t2mx::train_cli::run_eval, {"eval", "--run", ".", "--data", "/nonexistent/d"}), 1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("/nonexistent/d"), std::string::npos);
+}

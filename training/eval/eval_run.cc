@@ -229,6 +229,10 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   if (options.repeats < 1) {
     return Status::error(StatusCode::kInvalidArgument, "repeats must be >= 1");
   }
+  if (!std::filesystem::is_directory(options.run_dir)) {  // before minutes of judge training
+    return Status::error(StatusCode::kNotFound, "--run %s: no such folder",
+                         options.run_dir.c_str());
+  }
   train::configure_cpu_threads(options.threads);
   T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(options.data));
   EvalRunReport report;
