@@ -4,6 +4,7 @@
 // is refused naming optim.batch_size.
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 
 #include "training/models/memory_estimate.h"
@@ -139,6 +140,19 @@ TEST(ModelConfig, NameOfItsOwnNeedsABaseUnlessEveryKeyIsSet) {
   Result<ModelConfig> complete = config_from_text(config_to_text(c));
   ASSERT_TRUE(complete.ok()) << complete.status().message();
   EXPECT_EQ(config_to_text(complete.value()), config_to_text(c));
+
+  // A checkpoint written before the consistency pre-training keys existed still reads, with
+  // the defaults that mean what it meant (no pre-training, extractors trained with the GPT).
+  std::string older;
+  std::istringstream lines(config_to_text(c));
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("consistency.pretrain_steps", 0) != 0 &&
+        line.rfind("consistency.finetune", 0) != 0)
+      older += line + "\n";
+  Result<ModelConfig> old_file = config_from_text(older);
+  ASSERT_TRUE(old_file.ok()) << old_file.status().message();
+  EXPECT_EQ(old_file.value().consistency.pretrain_steps, 0);
+  EXPECT_TRUE(old_file.value().consistency.finetune);
 
   Result<ModelConfig> bad_base = config_from_text("base=large\n");
   ASSERT_FALSE(bad_base.ok());

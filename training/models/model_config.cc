@@ -438,6 +438,17 @@ bool sets_key(const std::vector<ConfigLine>& lines, const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+// Keys added after checkpoints were first written, whose default reproduces what a file written
+// before them meant: such a file (every other key set, no base) still reads, e.g. a run's
+// gpt.ckpt from before consistency pre-training existed.
+bool added_later(const std::string& key) {
+  return key == "consistency.pretrain_steps" || key == "consistency.finetune";
+}
+
+}  // namespace
+
 Result<ModelConfig> config_from_text(std::string_view text) {
   // Pass 1: lines, syntax, repeated keys; pass 2 applies them to the base they choose.
   std::vector<ConfigLine> lines;
@@ -485,7 +496,7 @@ Result<ModelConfig> config_from_text(std::string_view text) {
     // every key itself.
     std::vector<std::string> missing;
     for (const std::string& key : written_keys()) {
-      if (!sets_key(lines, key)) missing.push_back(key);
+      if (!sets_key(lines, key) && !added_later(key)) missing.push_back(key);
     }
     if (!missing.empty()) {
       return Status::error(StatusCode::kInvalidArgument,
