@@ -11,7 +11,8 @@
 # no_cl body_only", every seed),
 # CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
 # cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
-# is the jointly trained one).
+# is the jointly trained one), T2MX_TRAIN (the t2mx-train to run, default the host-release
+# build's; point it at a copy to keep rebuilding while the ablation runs).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$ROOT"
@@ -23,7 +24,7 @@ EXTRACTOR_STEPS=${EXTRACTOR_STEPS:-1500}
 ROWS=${ROWS:-with_cl no_cl body_only}
 CL_ROWS=${CL_ROWS-cl_frozen cl_finetuned}
 BIN=build/host-release
-TRAIN="$BIN/training/cli/t2mx-train"
+TRAIN=${T2MX_TRAIN:-$BIN/training/cli/t2mx-train}
 mkdir -p "$WORK"
 log() { echo "[ablation $(date +%H:%M:%S)] $*" >&2; }
 [ -x "$TRAIN" ] || cmake --build --preset host-release --target t2mx-train

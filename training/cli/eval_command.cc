@@ -145,7 +145,7 @@ int run_eval(int argc, char** argv) {
     for (std::size_t start = 0; start <= list.size();) {
       const std::size_t comma = std::min(list.find(',', start), list.size());
       const std::string row = list.substr(start, comma - start);
-      if (row != "real" && row != "vq" && row != "retrieval" && row != "generated")
+      if (!eval::is_quality_row(row))
         return usage_error("--rows takes real, vq, retrieval and generated, got '" + row + "'");
       options.rows.push_back(row);
       start = comma + 1;
@@ -154,7 +154,6 @@ int run_eval(int argc, char** argv) {
   options.pairs = args.has("--pairs");
   options.extractors = args.get("--extractors");
 
-  ProgressBar* bar = nullptr;
   std::string stage;
   const bool show = ProgressBar::stderr_is_terminal();
   std::unique_ptr<ProgressBar> holder;
@@ -164,9 +163,8 @@ int run_eval(int argc, char** argv) {
       stage = what;
       if (show) std::fprintf(stderr, "%s\n", stage.c_str());
       holder = std::make_unique<ProgressBar>(stage.c_str(), show);
-      bar = holder.get();
     }
-    bar->update(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+    holder->update(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
   };
   Result<eval::EvalRunReport> report = eval::run_evaluation(options);
   if (holder) holder->finish();

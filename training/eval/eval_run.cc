@@ -2,10 +2,8 @@
 #include "training/eval/eval_run.h"
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <set>
 
 #include <torch/torch.h>
@@ -17,6 +15,7 @@
 #include "training/eval/generate.h"
 #include "training/train/caption_tokens.h"
 #include "training/train/cpu_threads.h"
+#include "training/train/frozen_expert.h"
 
 namespace t2mx::eval {
 namespace {
@@ -48,7 +47,8 @@ OwnedMotion owned(GeneratedMotion&& g) {
   return m;
 }
 
-// The run's experts' reconstruction of a sample's motion, cut to whole tokens.
+// The run's experts' reconstruction of a sample's motion, cut to whole tokens (the codes the
+// GPT stage trains on, decoded).
 Result<OwnedMotion> reconstruct(TrainedModels& models, const data::PackedSampleView& s,
                                 const int dims[3]) {
   const MotionRows in = motion_rows(s);
@@ -57,14 +57,15 @@ Result<OwnedMotion> reconstruct(TrainedModels& models, const data::PackedSampleV
     torch::NoGradGuard no_grad;
     for (int p = 0; p < 3; ++p) {
       if (models.vq[p].is_empty() || in.rows[p] == nullptr) continue;
-      const int unit = 1 << models.vq[p]->config().down_t;
-      const int frames = s.num_frames / unit * unit;
-      if (frames == 0) continue;
-      const torch::Tensor x =
-          torch::from_blob(const_cast<float*>(in.rows[p]), {1, frames, dims[p]}, torch::kFloat);
-      const torch::Tensor codes = models.vq[p]->encode(models.norm[p]->normalize(x));
+      train::FrozenExpert expert{models.vq[p], models.norm[p]};
+      const std::vector<std::int64_t> codes = train::encode_sample(
+          expert, s, static_cast<models::Modality>(p), static_cast<std::size_t>(dims[p]),
+          1 << models.vq[p]->config().down_t);
+      if (codes.empty()) continue;
       const torch::Tensor y =
-          models.norm[p]->denormalize(models.vq[p]->decode(codes)[0]).contiguous();
+          models.norm[p]
+              ->denormalize(models.vq[p]->decode(torch::tensor(codes).unsqueeze(0))[0])
+              .contiguous();
       out.num_frames = static_cast<int>(y.size(0));
       out.rows[p].assign(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
     }
@@ -212,16 +213,16 @@ void summarize(const RowValues& v, QualityRow* row) {
   }
 }
 
-bool known_row(const std::string& name) {
+}  // namespace
+
+bool is_quality_row(const std::string& name) {
   return name == "real" || name == "vq" || name == "retrieval" || name == "generated";
 }
-
-}  // namespace
 
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   for (const std::string& r : options.rows) {
-    if (!known_row(r)) {
+    if (!is_quality_row(r)) {
       return Status::error(StatusCode::kInvalidArgument,
                            "unknown row '%s' (real, vq, retrieval, generated)", r.c_str());
     }

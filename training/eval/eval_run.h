@@ -88,6 +88,9 @@ struct EvalRunReport {
   std::vector<std::string> extractor_paths;
 };
 
+// Whether `name` is a row run_evaluation makes: real, vq, retrieval or generated.
+bool is_quality_row(const std::string& name);
+
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options);
 
 std::string report_table(const EvalRunReport& report);  // markdown
