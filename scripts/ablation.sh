@@ -3,12 +3,14 @@
 # one set of experts and one text encoder trained once on the combination-held-out split, then
 # GPT runs that differ in the GPT alone (t2mx-train gpt --experts-from), each scored by
 # `t2mx-train eval` with the same extractors. Resumable: every step leaves its output (a run
-# folder with `finished`, an eval.json / eval.md) and is skipped when that is there, so the
-# script can be stopped and started again across sessions.
+# folder with `finished`, an eval.json) and is skipped when that is there, so the script can be
+# stopped and started again across sessions. It ends with the whole ablation as one markdown
+# report and figure (t2mx-train eval-report): WORK/ablation.md and WORK/ablation.png.
 #   bash scripts/ablation.sh [WORK_DIR] [SEEDS]   (default: out/ablation, "1 2 3")
 # Environment: COUNT (sequences, default 12000), REPEATS (eval repetitions, default 20),
 # GPT_STEPS (default: the config's), EXTRACTOR_STEPS (default 1500), ROWS (default "with_cl
-# no_cl body_only", every seed),
+# no_cl body_only", every seed), ORDER (the groups the paper ranks, worst first, for
+# eval-report --order; default "body_only,no_cl,with_cl"; empty: no ordering check),
 # CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
 # cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
 # is the jointly trained one), T2MX_TRAIN (the t2mx-train to run, default the host-release
@@ -88,11 +90,17 @@ done
 
 # The data rows (real, VQ ceiling, retrieval) once, through the first run's copy of the experts.
 first="$WORK/$(echo $ROWS | cut -d' ' -f1)-s$first_seed"
-if [ ! -f "$WORK/data_rows.md" ]; then
+if [ ! -f "$WORK/data_rows.json" ]; then
   log "eval real, vq, retrieval"
   "$TRAIN" eval --run "$first" --data "$DATA" --extractors "$WORK" --rows real,vq,retrieval \
     --extractor-steps "$EXTRACTOR_STEPS" \
-    --repeats "$REPEATS" --pairs >"$WORK/data_rows.md.tmp"
-  mv "$WORK/data_rows.md.tmp" "$WORK/data_rows.md"
+    --repeats "$REPEATS" --pairs --json >"$WORK/data_rows.json.tmp"
+  mv "$WORK/data_rows.json.tmp" "$WORK/data_rows.json"
 fi
-log "done: $WORK/data_rows.md and $WORK/<row>-s<seed>/eval.json"
+# Every row as one report, over seeds, with the paper's ordering checked, and the figure.
+ORDER=${ORDER-body_only,no_cl,with_cl}
+"$TRAIN" eval-report "$WORK/data_rows.json" "$WORK"/*-s*/eval.json ${ORDER:+--order "$ORDER"} \
+  --plot "$WORK/ablation.png" --title "ablation: $COUNT sequences, unseen label combinations" \
+  >"$WORK/ablation.md.tmp"
+mv "$WORK/ablation.md.tmp" "$WORK/ablation.md"
+log "done: $WORK/ablation.md and $WORK/ablation.png (each run: $WORK/<row>-s<seed>/eval.json)"

@@ -23,6 +23,7 @@ t2mx_add_test(train_stages_test HOST_ONLY WRITES_FILES
           ${PROJECT_SOURCE_DIR}/training/cli/train_gpt_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/train_all_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/eval_command.cc
+          ${PROJECT_SOURCE_DIR}/training/cli/eval_report_command.cc
           ${PROJECT_SOURCE_DIR}/training/cli/progress_bar.cc
   LIBS t2mx_train_stages t2mx_synth t2mx_train_arguments t2mx_eval
   TORCH)

@@ -23,6 +23,7 @@ add_executable(t2mx-train
   train_gpt_command.cc
   train_all_command.cc
   eval_command.cc
+  eval_report_command.cc
   import_t2mgpt_command.cc)
 target_link_libraries(t2mx-train PRIVATE t2mx_data t2mx_rig t2mx_cli t2mx_train_stages t2mx_synth
                                          t2mx_export_rig t2mx_motion_preview t2mx_train_arguments)

@@ -12,6 +12,7 @@ int run_train_text(int argc, char** argv);
 int run_train_gpt(int argc, char** argv);
 int run_train_all(int argc, char** argv);
 int run_eval(int argc, char** argv);
+int run_eval_report(int argc, char** argv);
 int run_import_t2mgpt(int argc, char** argv);
 }  // namespace t2mx::train_cli
 
@@ -31,6 +32,9 @@ const t2mx::cli::Subcommand kSubcommands[] = {
      t2mx::train_cli::run_train_all},
     {"eval", "the quality benchmark: R-precision, FID, ... and per-part balanced accuracy",
      t2mx::train_cli::run_eval},
+    {"eval-report",
+     "several runs' eval --json reports as one table, over seeds, with the ordering and a figure",
+     t2mx::train_cli::run_eval_report},
     {"import-t2mgpt", "T2M-GPT's released VQ-VAE and GPT checkpoints -> our checkpoints",
      t2mx::train_cli::run_import_t2mgpt},
 };

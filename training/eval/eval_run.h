@@ -35,6 +35,7 @@
 #include "training/eval/label_accuracy.h"
 #include "training/eval/label_classifier.h"
 #include "training/eval/metrics.h"
+#include "training/eval/quality_report.h"
 
 namespace t2mx::eval {
 
@@ -61,39 +62,9 @@ struct EvalRunOptions {
   std::function<void(const std::string& what, int done, int total)> progress;
 };
 
-inline constexpr int kNumPairs = 3;  // body_hand, body_face, hand_face
-inline constexpr int kSeenUnseen = 2;
-
-struct QualityRow {
-  std::string name;
-  bool made[kNumEvalParts] = {true, true, true};  // false: the run does not generate the part
-  MetricSummary r_precision[3];                   // top-1, top-2, top-3
-  MetricSummary mm_dist, fid, diversity, multimodality;  // fid / multimodality: repetitions 0 = n/a
-  MetricSummary balanced[kNumEvalParts];
-  MetricSummary balanced_by_seen[kSeenUnseen][kNumEvalParts];  // [0] seen, [1] unseen captions
-  AccuracyReport accuracy[kNumEvalParts];                      // the last repetition's counts
-  bool has_pairs = false;
-  MetricSummary pair_r_precision[kNumPairs];  // top-1
-  MetricSummary pair_mm_dist[kNumPairs], pair_fid[kNumPairs];
-};
-
-struct EvalRunReport {
-  std::vector<QualityRow> rows;
-  int captions = 0;
-  int unseen_captions = 0;
-  int repeats = 0;
-  int chance_classes[kNumEvalParts] = {0, 0, 0};
-  double seconds = 0.0;
-  std::string classifier_path;
-  std::vector<std::string> extractor_paths;
-};
-
 // Whether `name` is a row run_evaluation makes: real, vq, retrieval or generated.
 bool is_quality_row(const std::string& name);
 
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options);
-
-std::string report_table(const EvalRunReport& report);  // markdown
-std::string report_json(const EvalRunReport& report);
 
 }  // namespace t2mx::eval

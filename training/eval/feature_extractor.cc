@@ -117,20 +117,6 @@ TORCH_MODULE(PartStats);
 
 }  // namespace
 
-const char* extractor_kind_name(ExtractorKind kind) {
-  switch (kind) {
-    case ExtractorKind::kTextMotion:
-      return "text_motion";
-    case ExtractorKind::kBodyHand:
-      return "body_hand";
-    case ExtractorKind::kBodyFace:
-      return "body_face";
-    case ExtractorKind::kHandFace:
-      return "hand_face";
-  }
-  return "unknown";
-}
-
 MotionRows motion_rows(const data::PackedSampleView& sample) {
   MotionRows m;
   m.num_frames = sample.num_frames;

@@ -36,13 +36,10 @@
 
 #include "runtime/core/result.h"
 #include "training/data/packed/packed_dataset.h"
+#include "training/eval/extractor_kind.h"
 #include "training/eval/metrics.h"
 
 namespace t2mx::eval {
-
-enum class ExtractorKind { kTextMotion = 0, kBodyHand = 1, kBodyFace = 2, kHandFace = 3 };
-inline constexpr int kNumExtractorKinds = 4;
-const char* extractor_kind_name(ExtractorKind kind);  // "text_motion", "body_hand", ...
 
 // One motion as the extractors read it: de-normalised feature rows of each part (num_frames x
 // the dataset's dim), null where the motion has no such part. Borrowed.
