@@ -100,7 +100,8 @@ t2mx_status_code to_session_options(const t2mx_generation_options* in,
                 {"min_tokens", o.min_tokens},
                 {"max_tokens", o.max_tokens},
                 {"history_tokens", o.history_tokens},
-                {"seam_blend_frames", o.seam_blend_frames}};
+                {"seam_blend_frames", o.seam_blend_frames},
+                {"end_settle_frames", o.end_settle_frames}};
   for (const auto& c : counts) {
     if (c.value > static_cast<uint32_t>(INT_MAX)) {
       return report_error(error, StatusCode::kInvalidArgument, "%s = %u is out of range", c.name,
@@ -117,6 +118,7 @@ t2mx_status_code to_session_options(const t2mx_generation_options* in,
   out->target_seconds = o.target_seconds;
   out->history_tokens = static_cast<int>(o.history_tokens);
   out->seam_blend_frames = static_cast<int>(o.seam_blend_frames);
+  out->end_settle_frames = static_cast<int>(o.end_settle_frames);
   return report(t2mx::session::validate_session_options(*out), error);
 }
 
@@ -159,6 +161,7 @@ void t2mx_generation_options_init(t2mx_generation_options* options) {
   options->max_tokens = static_cast<uint32_t>(d.sampling.max_tokens);
   options->history_tokens = static_cast<uint32_t>(d.history_tokens);
   options->seam_blend_frames = static_cast<uint32_t>(d.seam_blend_frames);
+  options->end_settle_frames = static_cast<uint32_t>(d.end_settle_frames);
 }
 
 size_t t2mx_session_required_bytes(const t2mx_model* model, const t2mx_session_config* config) {

@@ -12,6 +12,7 @@ add_library(t2mx_motion STATIC
   humanml3d_stream.cc
   mirror.cc
   resample.cc
+  end_settle.cc
   motion_limits.cc)
 target_link_libraries(t2mx_motion PUBLIC t2mx_core Eigen3::Eigen)
 t2mx_runtime_library(t2mx_motion)

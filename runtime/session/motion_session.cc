@@ -1,9 +1,11 @@
 // The streaming session (see motion_session.h).
 #include "runtime/session/motion_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "runtime/motion/end_settle.h"
 #include "runtime/motion/feature_layout.h"
 #include "runtime/motion/resample.h"
 
@@ -13,9 +15,6 @@ namespace {
 constexpr std::size_t align64(std::size_t n) {
   return (n + 63) / 64 * 64;
 }
-
-// The old motion's velocity is carried into a seam blend decaying by this per frame.
-constexpr float kSeamVelocityDecay = 0.8f;
 
 // The most body tokens a continuation can feed back (the history ring's size).
 constexpr int kMaxHistoryTokens = 64;
@@ -155,6 +154,10 @@ Status validate_session_options(const SessionOptions& options) {
     return Status::error(StatusCode::kInvalidArgument, "seam_blend_frames = %d, expected 0..60",
                          options.seam_blend_frames);
   }
+  if (options.end_settle_frames < 0 || options.end_settle_frames > 60) {
+    return Status::error(StatusCode::kInvalidArgument, "end_settle_frames = %d, expected 0..60",
+                         options.end_settle_frames);
+  }
   if (options.history_tokens < 0 || options.history_tokens > kMaxHistoryTokens) {
     return Status::error(StatusCode::kInvalidArgument, "history_tokens = %d, expected 0..%d",
                          options.history_tokens, kMaxHistoryTokens);
@@ -261,6 +264,8 @@ MotionSession& MotionSession::operator=(MotionSession&& other) noexcept {
   seam_previous_ = other.seam_previous_;
   blend_total_ = other.blend_total_;
   blend_done_ = other.blend_done_;
+  end_settle_frames_ = other.end_settle_frames_;
+  settle_from_ = other.settle_from_;
   // A moved session's generator state does not survive the move: it restarts idle.
   running_ = false;
   begun_ = other.begun_ && !other.running_;
@@ -283,6 +288,7 @@ void MotionSession::reset() {
   if (assembler_) assembler_->reset();
   assembled_ = 0;
   blend_total_ = blend_done_ = 0;
+  settle_from_ = -1;
   queue_head_ = queued_ = 0;
   motion_tokens_ = frames_made_ = 0;
 }
@@ -369,6 +375,8 @@ Status MotionSession::start(std::string_view text, const SessionOptions& options
       T2MX_RETURN_IF_ERROR(body.stream->push(history[i], &MotionSession::on_frames, this));
     }
   }
+  end_settle_frames_ = options.end_settle_frames;
+  settle_from_ = -1;
   begun_ = running_ = true;
   return Status::success();
 }
@@ -437,13 +445,18 @@ Status MotionSession::assemble_ready() {
       // The old motion carried on at its last velocity, damped (at most 4 frames' worth of
       // travel), then smoothstep from it to the new motion.
       float carried = 0.0f, v = 1.0f;
-      for (int i = 0; i <= blend_done_; ++i) carried += (v *= kSeamVelocityDecay);
+      for (int i = 0; i <= blend_done_; ++i) carried += (v *= motion::kCarriedVelocity);
       motion::SmplxFrame old_motion, eased;
       motion::interpolate_frame(seam_previous_, seam_frame_, 1.0f + carried, &old_motion);
       const float x = static_cast<float>(blend_done_ + 1) / static_cast<float>(blend_total_ + 1);
       motion::interpolate_frame(old_motion, *out, x * x * (3.0f - 2.0f * x), &eased);
       *out = eased;
       ++blend_done_;
+    }
+    if (settle_from_ >= 0 && assembled_ >= settle_from_ && assembled_ > 1) {
+      motion::settle_end_frame(before_last_frame_, last_frame_, *out,
+                               static_cast<int>(assembled_ - settle_from_), end_settle_frames_,
+                               out);
     }
     before_last_frame_ = last_frame_;
     last_frame_ = *out;
@@ -477,6 +490,15 @@ Status MotionSession::step(StepResult* result) {
         status = part.stream->finish(&MotionSession::on_frames, this);
         if (!status.is_ok()) break;
         if (part.humanml3d) part.humanml3d->finish(&MotionSession::on_body_row, this);
+      }
+      // Every frame left is released now: the last end_settle_frames_ of them settle.
+      long long final_frames = -1;
+      for (const PartState& part : parts_) {
+        if (part.stream && (final_frames < 0 || part.released < final_frames))
+          final_frames = part.released;
+      }
+      if (end_settle_frames_ > 0 && final_frames > 0) {
+        settle_from_ = std::max(0LL, final_frames - end_settle_frames_);
       }
       running_ = false;
       result->motion_ended = true;

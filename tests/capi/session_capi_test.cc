@@ -295,6 +295,7 @@ TEST_F(SessionCapi, OptionsOutOfRangeAreRefusedByName) {
       {"history_tokens", [](t2mx_generation_options* o) { o->history_tokens = 1000; }},
       {"target_seconds", [](t2mx_generation_options* o) { o->target_seconds = -2.0f; }},
       {"seam_blend_frames", [](t2mx_generation_options* o) { o->seam_blend_frames = 61; }},
+      {"end_settle_frames", [](t2mx_generation_options* o) { o->end_settle_frames = 61; }},
   };
   for (const Case& c : cases) {
     t2mx_generation_options o = options(1);

@@ -16,7 +16,9 @@
 #include "converter/model_writer/model_serializer.h"
 #include "platform/thread_pool.h"
 #include "runtime/core/sha256.h"
+#include "runtime/motion/end_settle.h"
 #include "runtime/motion/humanml3d.h"
+#include "runtime/motion/resample.h"
 #include "runtime/rig/rig.h"
 #include "tests/gpt/gpt_test_support.h"
 #include "tests/support/allocation_counter.h"
@@ -91,7 +93,7 @@ Generated generate(const MotionModel& model, std::uint64_t seed, platform::Threa
 }
 
 // The offline path: every part's tokens decoded whole by the reference, raw = f * std + mean,
-// assembled frame by frame.
+// assembled frame by frame, the last frames settled (the session's default end_settle_frames).
 std::vector<motion::SmplxFrame> offline_frames(const MotionModel& model,
                                                const std::vector<int> (&tokens)[kParts]) {
   std::vector<float> raw[kParts];
@@ -115,6 +117,7 @@ std::vector<motion::SmplxFrame> offline_frames(const MotionModel& model,
   EXPECT_TRUE(
       motion::assemble_sequence(model.skeleton(), {}, data(0), data(1), data(2), frames, out.data())
           .is_ok());
+  motion::settle_motion_end(out.data(), frames, SessionOptions{}.end_settle_frames);
   return out;
 }
 
@@ -147,7 +150,7 @@ TEST(MotionSession, TheFramesOfOneSeedAreTheSameOnEveryCpu) {
   hash.update(g.frames.data(), g.frames.size() * sizeof(motion::SmplxFrame));
   char hex[65];
   hash.finish_hex(hex);
-  EXPECT_STREQ(hex, "16ae18771abc86f02a4b16fa4b976e8f8fec801bb170253a13ed94906e87ae3f")
+  EXPECT_STREQ(hex, "820f22e14aeae85b22e943c95828d8c228b6d500d516d4d5f9343f5871fdbf4e")
       << g.frames.size() << " frames";
 }
 
@@ -226,6 +229,41 @@ TEST(MotionSession, AContinuationAfterTheEndEasesOnlyItsFirstFrames) {
   }
   SessionOptions bad = options(1);
   bad.seam_blend_frames = 61;
+  EXPECT_EQ(validate_session_options(bad).code(), StatusCode::kInvalidArgument);
+}
+
+TEST(MotionSession, AMotionsLastFramesComeToRestAndNoOthersChange) {
+  const MotionModel& model = motion_model();
+  std::vector<motion::SmplxFrame> frames[2];
+  for (int settle : {0, 4}) {
+    auto session = MotionSession::create(model, nullptr);
+    ASSERT_TRUE(session.ok());
+    SessionOptions o = options(3);
+    o.end_settle_frames = settle;
+    ASSERT_TRUE(session->begin(kSentence, o).is_ok());
+    Generated g;
+    run_to_end(&*session, &g);
+    frames[settle == 0 ? 0 : 1] = g.frames;
+  }
+  const std::vector<motion::SmplxFrame>& decoded = frames[0];
+  const std::vector<motion::SmplxFrame>& settled = frames[1];
+  ASSERT_EQ(decoded.size(), settled.size());
+  const std::size_t n = decoded.size();
+  ASSERT_GT(n, 8u);
+  for (std::size_t f = 0; f < n; ++f) {
+    const bool same = std::memcmp(&decoded[f], &settled[f], sizeof decoded[f]) == 0;
+    EXPECT_EQ(same, f < n - 4) << "frame " << f;
+  }
+  // The last frame is the one before carried on at 0.8 of its velocity, all of it.
+  motion::SmplxFrame carried;
+  motion::interpolate_frame(settled[n - 3], settled[n - 2], 1.8f, &carried);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(settled[n - 1].translation[i], carried.translation[i], 1e-6f);
+    EXPECT_NEAR(settled[n - 1].translation[i] - settled[n - 2].translation[i],
+                0.8f * (settled[n - 2].translation[i] - settled[n - 3].translation[i]), 1e-5f);
+  }
+  SessionOptions bad = options(1);
+  bad.end_settle_frames = 61;
   EXPECT_EQ(validate_session_options(bad).code(), StatusCode::kInvalidArgument);
 }
 
@@ -449,6 +487,7 @@ TEST(MotionSession, AHumanMl3dBodyStreamsWhatTheOfflineMappingGivesAt30Fps) {
   ASSERT_TRUE(
       motion::assemble_sequence(skeleton, {}, body.data(), nullptr, nullptr, rows, offline.data())
           .is_ok());
+  motion::settle_motion_end(offline.data(), rows, SessionOptions{}.end_settle_frames);
   expect_same_frames(g.frames, offline);
   // Hands and face at rest.
   for (const motion::SmplxFrame& f : g.frames) {

@@ -5,7 +5,8 @@
 // (issue "The streaming session"): seam <= own p95 in >= 18 of 20 pairs, on a converted
 // trained model (random weights say nothing about seams): set T2MX_SEAM_MODEL=model.t2mx.
 // Two joins: after A ended (the harder: A's decoders flushed) and while A runs (after its
-// first second of frames).
+// first second of frames). T2MX_SEAM_DETAIL=1 also prints, for every seam and control, each
+// frame's peak over p95 from 8 frames before to the window's end (which frame the peak is at).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -137,6 +138,13 @@ double window_ratio(const std::vector<double>& peak, std::size_t at) {
   }
   std::sort(own.begin(), own.end());
   const double p95 = own[static_cast<std::size_t>(0.95 * static_cast<double>(own.size() - 1))];
+  if (std::getenv("T2MX_SEAM_DETAIL") != nullptr) {  // the window and the 6 frames before it
+    std::printf("  at %zu of %zu, peak / p95 from frame %zu:", at, peak.size(),
+                at >= 8 ? at - 8 : 0);
+    for (std::size_t t = at >= 8 ? at - 8 : 0; t <= at + 1 && t < peak.size(); ++t)
+      std::printf(" %.2f", peak[t] / std::max(p95, 1e-9));
+    std::printf("\n");
+  }
   return in_window / std::max(p95, 1e-9);
 }
 

@@ -181,6 +181,9 @@ typedef struct t2mx_generation_options {
   /* [10] t2mx_session_continue after the motion ended: frames of the next sentence that ease
    * from the old motion into the new (0..60; 0: none) */
   uint32_t seam_blend_frames;
+  /* [3] when the motion ends, its last frames ease into the motion coming to rest instead of
+   * ending on the decoders' tail (0..60; 0: the frames as decoded) */
+  uint32_t end_settle_frames;
 } t2mx_generation_options;
 
 void t2mx_generation_options_init(t2mx_generation_options* options);
