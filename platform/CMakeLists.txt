@@ -2,6 +2,7 @@
 add_library(t2mx_platform STATIC
   atomic_file.cc
   clock.cc
+  file_digest.cc
   file_mapping.cc
   log.cc
   memory_info.cc

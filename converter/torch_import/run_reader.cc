@@ -3,7 +3,6 @@
 
 #include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -15,8 +14,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
-#include "platform/regular_file.h"
-#include "runtime/core/sha256.h"
+#include "platform/file_digest.h"
 #include "runtime/export/npy.h"
 #include "runtime/rig/rig.h"
 #include "runtime/text/clip_vocabulary_file.h"
@@ -198,7 +196,7 @@ class RunReader {
     return p;
   }
   Status add_source(const std::string& role, const std::string& file_path) {
-    T2MX_ASSIGN_OR_RETURN(const std::string hash, sha256_of_file(file_path));
+    T2MX_ASSIGN_OR_RETURN(const std::string hash, platform::sha256_of_file(file_path));
     model_.sources.push_back({role, file_path, hash});
     return Status::success();
   }
@@ -607,26 +605,6 @@ Result<FloatModel> RunReader::read() {
 }
 
 }  // namespace
-
-Result<std::string> sha256_of_file(const std::string& path) {
-  // Opened without blocking and checked to be a regular file (a FIFO would hang the read).
-  T2MX_ASSIGN_OR_RETURN(platform::RegularFile file, platform::RegularFile::open(path.c_str()));
-  Sha256 hash;
-  std::vector<char> buffer(1 << 20);
-  for (;;) {
-    const ssize_t n = ::read(file.descriptor(), buffer.data(), buffer.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      return Status::error(StatusCode::kIoError, "cannot read '%s': %s", path.c_str(),
-                           std::strerror(errno));
-    }
-    if (n == 0) break;
-    hash.update(buffer.data(), static_cast<std::size_t>(n));
-  }
-  char hex[65];
-  hash.finish_hex(hex);
-  return std::string(hex);
-}
 
 Result<FloatModel> read_run(const RunReadOptions& options) {
   if (options.threads > 0) torch::set_num_threads(options.threads);

@@ -42,7 +42,4 @@ struct RunReadOptions {
 // needed, or given for a run that has its own text encoder).
 Result<FloatModel> read_run(const RunReadOptions& options);
 
-// The SHA-256 of a file's bytes, as 64 hex digits (for Provenance.sources).
-Result<std::string> sha256_of_file(const std::string& path);
-
 }  // namespace t2mx::converter

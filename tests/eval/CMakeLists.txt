@@ -7,7 +7,7 @@ t2mx_add_test(eval_core_test HOST_ONLY
 
 t2mx_add_test(eval_test HOST_ONLY TORCH WRITES_FILES
   SOURCES label_classifier_test.cc generate_test.cc feature_extractor_test.cc
-  LIBS t2mx_eval t2mx_synth)
+  LIBS t2mx_eval t2mx_synth t2mx_torch_import t2mx_model_writer)
 if(TARGET eval_test)
   target_precompile_headers(eval_test PRIVATE <torch/torch.h>)
 endif()

@@ -1,10 +1,12 @@
 // The evaluator's contrastive extractors and the benchmark rows that need no trained run, on a
 // small whole-body synthetic benchmark the test writes: held-out captions find their own motion
 // far above chance, a saved extractor embeds exactly as the one saved, an embedding does not
-// depend on the batch it was computed in, and the real row beats the memorisation baseline.
+// depend on the batch it was computed in, the real row beats the memorisation baseline, and the
+// runtime row scores the device runtime's motions of a converted run (and only of that run).
 #include "training/eval/feature_extractor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,10 +14,15 @@
 
 #include <gtest/gtest.h>
 
+#include "converter/model_writer/model_file_builder.h"
+#include "converter/model_writer/model_serializer.h"
+#include "converter/torch_import/run_reader.h"
+#include "runtime/motion/feature_layout.h"
 #include "tests/support/scratch_files.h"
 #include "tests/train/tiny_run_fixture.h"
 #include "training/data/synth/synth_dataset_writer.h"
 #include "training/eval/eval_run.h"
+#include "training/eval/runtime_generation.h"
 
 namespace t2mx::eval {
 namespace {
@@ -240,6 +247,92 @@ TEST_F(FeatureExtractorTest, ABodyOnlyRunsHandAndFaceAreNotGeneratedNeverEmptyOr
   EXPECT_NE(json.find("\"hand_gesture\": {\"balanced_accuracy\": \"not generated\""),
             std::string::npos)
       << json;
+}
+
+TEST_F(FeatureExtractorTest, TheRuntimeRowScoresTheConvertedRunAndNoOtherRunsFile) {
+  ASSERT_TRUE(extractor_->save(*folder_ + "/text_motion.extractor").is_ok());
+  // Body and hands (the suite's data has no high-quality face to train a face expert on).
+  models::ModelConfig config = train::tiny_config();
+  config.gpt.face_branch = false;
+  const std::string config_path = *folder_ + "/body_hand.txt";
+  std::ofstream(config_path) << models::config_to_text(config);
+  train::StageRunOptions run;
+  run.data = data_path();
+  run.config = config_path;
+  run.out = *folder_ + "/body_hand";
+  run.steps = 2;
+  run.threads = 1;
+  run.progress = train::TrainingProgress::Mode::kQuiet;
+  const Status trained = train::run_all(run);
+  ASSERT_TRUE(trained.is_ok()) << trained.message();
+  // The run as t2mx-convert model writes it.
+  converter::RunReadOptions read;
+  read.run_dir = run.out;
+  auto source = converter::read_run(read);
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  auto built = converter::build_model_file(*source, {});
+  ASSERT_TRUE(built.ok()) << built.status().message();
+  const std::string model_path = *folder_ + "/body_hand.t2mx";
+  const std::vector<std::uint8_t> bytes = converter::serialize_model(*built->model);
+  std::ofstream(model_path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+
+  auto generator = RuntimeGenerator::open(model_path, run.out);
+  ASSERT_TRUE(generator.ok()) << generator.status().message();
+  GenerationOptions g;
+  g.seed = 4;
+  g.max_tokens = 12;
+  auto a = generator->generate("a person waves the right hand and smiles", g);
+  auto b = generator->generate("a person waves the right hand and smiles", g);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.status().message();
+  EXPECT_GT(a->num_frames, 0);
+  EXPECT_LE(a->body_tokens.size(), 12u);
+  EXPECT_EQ(a->body.size(), static_cast<std::size_t>(a->num_frames) * motion::kBodyFeatureDim);
+  EXPECT_EQ(a->hand.size(), static_cast<std::size_t>(a->num_frames) * motion::kHandFeatureDim);
+  EXPECT_TRUE(a->face.empty());  // the file has no face decoder: the face is at rest
+  EXPECT_FALSE(generator->makes(2));
+  EXPECT_EQ(a->body, b->body);  // one seed, one motion
+  EXPECT_TRUE(
+      std::all_of(a->body.begin(), a->body.end(), [](float v) { return std::isfinite(v); }));
+
+  EvalRunOptions o;
+  o.data = data_path();
+  o.run_dir = run.out;
+  o.extractors = *folder_;
+  o.rows = {"runtime"};
+  o.runtime_model = model_path;
+  o.repeats = 2;
+  o.mm_captions = 2;
+  o.mm_generations = 3;
+  o.generation.max_tokens = 12;
+  o.classifier_options.steps = 10;
+  o.classifier_options.channels = 8;
+  auto report = run_evaluation(o);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  const QualityRow& row = report.value().rows.at(0);
+  EXPECT_EQ(row.name, "runtime");
+  EXPECT_TRUE(row.made[0]);
+  EXPECT_TRUE(row.made[1]);
+  EXPECT_FALSE(row.made[2]);
+  EXPECT_EQ(row.r_precision[0].repetitions, 2);
+  EXPECT_EQ(row.fid.repetitions, 2);
+  EXPECT_EQ(row.multimodality.repetitions, 2);
+  EXPECT_TRUE(std::isfinite(row.fid.mean));
+
+  // Another run's checkpoint: the file is refused.
+  const std::string other = *folder_ + "/other_run";
+  std::filesystem::create_directories(other);
+  std::ofstream(other + "/gpt.ckpt") << "another gpt";
+  auto refused = RuntimeGenerator::open(model_path, other);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(std::string(refused.status().message()).find("not converted from this run"),
+            std::string::npos)
+      << refused.status().message();
+  // The row without a file to run.
+  o.runtime_model.clear();
+  EXPECT_EQ(run_evaluation(o).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

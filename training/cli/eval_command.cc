@@ -19,8 +19,9 @@ constexpr const char* kUsage =
     "The benchmark of Guo et al. and T2M-X on PACKED's held-out split: for every held-out\n"
     "whole-body caption, rows of motions (real: its own motion; vq: that motion through the\n"
     "run's experts, the ceiling; retrieval: the motion of the most similar train caption, the\n"
-    "memorisation baseline; generated: the run's GPT) are scored by R-precision top-1/2/3,\n"
-    "MM-Dist, FID, Diversity and MultiModality in the embedding of a text-motion extractor\n"
+    "memorisation baseline; generated: the run's GPT; runtime: the run's .t2mx on the device\n"
+    "runtime) are scored by R-precision top-1/2/3, MM-Dist, FID, Diversity and\n"
+    "MultiModality in the embedding of a text-motion extractor\n"
     "trained on the train split, and by a per-part label classifier's balanced accuracy\n"
     "(body action with its side, hand gesture per hand, face expression), for all captions and\n"
     "for those showing a label combination the train split never has. Every figure is the mean\n"
@@ -28,7 +29,10 @@ constexpr const char* kUsage =
     "\n"
     "  --run RUN_DIR         trained run: gpt.ckpt and vq_<part>.ckpt\n"
     "  --data PACKED         packed dataset with labels (t2mx-train data synth)\n"
-    "  --rows LIST           rows to score, comma-separated (default real,vq,retrieval,generated)\n"
+    "  --rows LIST           rows to score, comma-separated (default real,vq,retrieval,generated,\n"
+    "                        and runtime with --runtime-model)\n"
+    "  --runtime-model FILE  the run converted by t2mx-convert model: the runtime row scores the\n"
+    "                        device runtime's frames of it, encoded as the data was\n"
     "  --repeats N           repetitions (default 20); generated motions are re-sampled in each\n"
     "  --max-captions N      score at most N held-out captions (default all; >= 32)\n"
     "  --mm-captions N       MultiModality over the first N captions (default 32; 0: skip)\n"
@@ -76,7 +80,8 @@ int run_eval(int argc, char** argv) {
                                          {"--mm-generations", nullptr, true},
                                          {"--pairs", nullptr, false},
                                          {"--extractors", nullptr, true},
-                                         {"--extractor-steps", nullptr, true}};
+                                         {"--extractor-steps", nullptr, true},
+                                         {"--runtime-model", nullptr, true}};
   Arguments args;
   std::string error;
   if (!parse_arguments(argc, argv, specs, &args, &error)) return usage_error(error);
@@ -139,6 +144,10 @@ int run_eval(int argc, char** argv) {
   }
   if (options.max_captions > 0 && options.max_captions < 32)
     return usage_error("--max-captions must be 0 (all) or at least 32 (one R-precision batch)");
+  options.runtime_model = args.get("--runtime-model");
+  if (args.has("--runtime-model") && options.runtime_model.empty())
+    return usage_error("--runtime-model needs a .t2mx file");
+  if (!options.runtime_model.empty()) options.rows.push_back("runtime");
   if (args.has("--rows")) {
     options.rows.clear();
     std::string list = args.get("--rows");
@@ -146,7 +155,8 @@ int run_eval(int argc, char** argv) {
       const std::size_t comma = std::min(list.find(',', start), list.size());
       const std::string row = list.substr(start, comma - start);
       if (!eval::is_quality_row(row))
-        return usage_error("--rows takes real, vq, retrieval and generated, got '" + row + "'");
+        return usage_error("--rows takes real, vq, retrieval, generated and runtime, got '" + row +
+                           "'");
       options.rows.push_back(row);
       start = comma + 1;
     }

@@ -27,7 +27,9 @@ add_library(t2mx_eval STATIC
   label_classifier.cc
   feature_extractor.cc
   generate.cc
+  runtime_generation.cc
   eval_run.cc)
-target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train_stages t2mx_models t2mx_train ${TORCH_LIBRARIES})
+target_link_libraries(t2mx_eval PUBLIC t2mx_eval_core t2mx_train_stages t2mx_models t2mx_train
+  t2mx_session t2mx_platform ${TORCH_LIBRARIES})
 t2mx_warnings(t2mx_eval)
 target_precompile_headers(t2mx_eval PRIVATE <torch/torch.h>)

@@ -1,17 +1,21 @@
 // `t2mx-train eval` (eval_run.h).
 #include "training/eval/eval_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include <torch/torch.h>
 
+#include "runtime/motion/feature_layout.h"
 #include "runtime/text/clip_vocabulary_file.h"
 #include "training/data/preprocess/label_combinations.h"
 #include "training/eval/caption_words.h"
 #include "training/eval/generate.h"
+#include "training/eval/runtime_generation.h"
 #include "training/train/caption_tokens.h"
 #include "training/train/cpu_threads.h"
 #include "training/train/frozen_expert.h"
@@ -213,7 +217,8 @@ void summarize(const RowValues& v, QualityRow* row) {
 }  // namespace
 
 bool is_quality_row(const std::string& name) {
-  return name == "real" || name == "vq" || name == "retrieval" || name == "generated";
+  return name == "real" || name == "vq" || name == "retrieval" || name == "generated" ||
+         name == "runtime";
 }
 
 Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
@@ -221,7 +226,11 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   for (const std::string& r : options.rows) {
     if (!is_quality_row(r)) {
       return Status::error(StatusCode::kInvalidArgument,
-                           "unknown row '%s' (real, vq, retrieval, generated)", r.c_str());
+                           "unknown row '%s' (real, vq, retrieval, generated, runtime)", r.c_str());
+    }
+    if (r == "runtime" && options.runtime_model.empty()) {
+      return Status::error(StatusCode::kInvalidArgument,
+                           "the runtime row needs the run converted to a .t2mx (--runtime-model)");
     }
   }
   if (options.repeats < 1) {
@@ -324,6 +333,19 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
     T2MX_ASSIGN_OR_RETURN(TrainedModels m, load_trained_models(options.run_dir, dims));
     models = std::move(m);
   }
+  std::optional<RuntimeGenerator> runtime;
+  if (std::find(options.rows.begin(), options.rows.end(), "runtime") != options.rows.end()) {
+    if (dims[0] != motion::kBodyFeatureDim || dims[1] != motion::kHandFeatureDim ||
+        dims[2] != motion::kFaceFeatureDim) {
+      return Status::error(StatusCode::kFailedPrecondition,
+                           "%s has features of %d / %d / %d values, the runtime's are %d / %d / %d",
+                           options.data.c_str(), dims[0], dims[1], dims[2], motion::kBodyFeatureDim,
+                           motion::kHandFeatureDim, motion::kFaceFeatureDim);
+    }
+    T2MX_ASSIGN_OR_RETURN(RuntimeGenerator g,
+                          RuntimeGenerator::open(options.runtime_model, options.run_dir));
+    runtime.emplace(std::move(g));
+  }
   Result<text::ClipTokenizer> tokenizer =
       text::load_clip_tokenizer(train::default_clip_merges_path());
   if (!tokenizer.ok()) return tokenizer.status().with_context("CLIP merges");
@@ -354,19 +376,25 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
       }
       for (const OwnedMotion& m : owned_motions) motions.push_back(m.view());
     }
+    // The generated rows: the run's LibTorch models, or the device runtime's file of them.
+    const auto generate_one = [&](const std::string& caption,
+                                  const GenerationOptions& g) -> Result<GeneratedMotion> {
+      if (name == "runtime") return runtime->generate(caption, g);
+      return generate_motion(models, tokenizer.value(), caption, g);
+    };
     for (int repeat = 0; repeat < options.repeats; ++repeat) {
-      if (name == "generated") {
-        for (int p = 0; p < 3; ++p) row.made[p] = !models.vq[p].is_empty();
+      if (name == "generated" || name == "runtime") {
+        for (int p = 0; p < 3; ++p)
+          row.made[p] = name == "runtime" ? runtime->makes(p) : !models.vq[p].is_empty();
         owned_motions.clear();
         motions.clear();
         for (std::size_t i = 0; i < scored.captions.size(); ++i) {
           GenerationOptions g = options.generation;
           g.seed = options.generation.seed + static_cast<std::uint64_t>(repeat) * 1000003u + i;
-          T2MX_ASSIGN_OR_RETURN(GeneratedMotion m,
-                                generate_motion(models, tokenizer.value(), scored.captions[i], g));
+          T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_one(scored.captions[i], g));
           owned_motions.push_back(owned(std::move(m)));
           if (options.progress) {
-            options.progress("generated, repeat " + std::to_string(repeat + 1) + "/" +
+            options.progress(name + ", repeat " + std::to_string(repeat + 1) + "/" +
                                  std::to_string(options.repeats),
                              static_cast<int>(i) + 1, report.captions);
           }
@@ -382,8 +410,7 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
               GenerationOptions g = options.generation;
               g.seed = options.generation.seed + 0x9E3779B9u +
                        (static_cast<std::uint64_t>(repeat) * 4096u + t) * 64u + k;
-              T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_motion(models, tokenizer.value(),
-                                                                       scored.captions[t], g));
+              T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_one(scored.captions[t], g));
               own.push_back(owned(std::move(m)));
             }
             for (const OwnedMotion& m : own) views.push_back(m.view());

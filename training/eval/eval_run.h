@@ -9,7 +9,9 @@
 //              these tokens can reach;
 //   retrieval  the real motion of the train caption most similar to it (TF-IDF, caption_words.h):
 //              the memorisation baseline;
-//   generated  the run's GPT and decoders (generate.h), re-sampled in every repetition.
+//   generated  the run's GPT and decoders (generate.h), re-sampled in every repetition;
+//   runtime    the same run on the device runtime (its int8 .t2mx, runtime_generation.h): the
+//              frames an avatar plays, encoded as the data was, re-sampled in every repetition.
 // Per row and repetition: R-precision top-1/2/3 in batches of 32 without duplicate captions in a
 // batch (metrics.h distinct_caption_order), MM-Dist, FID against the real row's embeddings,
 // Diversity (300 pairs), MultiModality (generated rows: mm_generations motions for each of the
@@ -56,6 +58,9 @@ struct EvalRunOptions {
   int mm_captions = 32;  // 0: no MultiModality
   int mm_generations = 30;
   std::vector<std::string> rows = {"real", "vq", "retrieval", "generated"};
+  // --runtime-model: the run converted to a .t2mx (t2mx-convert model), for the "runtime" row
+  // (runtime_generation.h); its provenance must name the run's gpt.ckpt.
+  std::string runtime_model;
   data::Split split = data::Split::kTest;
   int threads = 0;  // LibTorch threads (0: its default)
   // Called as work advances ("extractor text_motion", "generated", ...); may be empty.
