@@ -562,17 +562,22 @@ Result<FloatModel> RunReader::read() {
   T2MX_RETURN_IF_ERROR(models::validate_config(config).with_context("%s", gpt_path.c_str()));
   const std::string merges_path = o_.merges_path.empty() ? T2MX_CLIP_MERGES : o_.merges_path;
   T2MX_ASSIGN_OR_RETURN(model_.text.merges, text::read_clip_merges(merges_path.c_str()));
-  if (config.text.trainable && !o_.clip_path.empty()) {
+  // The run holds its text encoder when it was trained: with the GPT (text.trainable=1), or by
+  // `t2mx-train text` and then kept frozen under the GPT (text.ckpt beside gpt.ckpt, e.g. a
+  // `gpt --experts-from` run). Otherwise it is frozen CLIP, which is not in the run.
+  const bool text_in_run = config.text.trainable || fs::is_regular_file(path("text.ckpt"));
+  if (text_in_run && !o_.clip_path.empty()) {
     return Status::error(StatusCode::kInvalidArgument,
                          "--clip given, but %s holds the text encoder the GPT was trained with "
-                         "(text.trainable=1): it is used, not CLIP",
+                         "(text.trainable=1, or text.ckpt in the run): it is used, not CLIP",
                          gpt_path.c_str());
   }
-  if (!config.text.trainable && o_.clip_path.empty()) {
-    return Status::error(StatusCode::kInvalidArgument,
-                         "the run's text encoder is frozen CLIP (text.trainable=0) and is not in "
-                         "the run: give --clip CLIP_TEXT.pt (training/models/text_encoder.h says "
-                         "how to export it)");
+  if (!text_in_run && o_.clip_path.empty()) {
+    return Status::error(
+        StatusCode::kInvalidArgument,
+        "the run's text encoder is frozen CLIP (text.trainable=0, no text.ckpt) "
+        "and is not in the run: give --clip CLIP_TEXT.pt (training/models/text_encoder.h says "
+        "how to export it)");
   }
 
   torch::Tensor body_codebook;
@@ -586,7 +591,7 @@ Result<FloatModel> RunReader::read() {
     model_.modalities.push_back(std::move(m));
   }
   T2MX_RETURN_IF_ERROR(gpt(config, gpt_path, body_codebook));
-  if (config.text.trainable) {
+  if (text_in_run) {
     T2MX_RETURN_IF_ERROR(text_from_run(config, gpt_path));
   } else {
     T2MX_RETURN_IF_ERROR(text_from_clip(config));

@@ -157,6 +157,33 @@ TEST_F(ConvertRunTest, Fp32FileHoldsTheCheckpointsValuesExactly) {
   EXPECT_EQ(t.tokenizer()->merges()->size(), 48894u);
 }
 
+// A GPT trained over another run's experts and text encoder (t2mx-train gpt --experts-from): the
+// encoder stayed frozen (text.trainable=0 in the run's config) but is the trained one, in the run.
+TEST_F(ConvertRunTest, AGptOverAnotherRunsFrozenTextEncoderConvertsWithThatEncoder) {
+  train::StageRunOptions gpt;
+  gpt.data = data_path();
+  gpt.config = config_path();
+  gpt.out = test_support::scratch_folder("experts_from");
+  gpt.experts_from = *run_;
+  gpt.steps = 2;
+  gpt.threads = 1;
+  gpt.progress = train::TrainingProgress::Mode::kQuiet;
+  ASSERT_TRUE(train::run_gpt(gpt).is_ok());
+  RunModules m = load_run(gpt.out);
+  ASSERT_FALSE(m.config.text.trainable);
+  const std::string out = test_support::scratch_path("experts_from.t2mx");
+  const CommandResult run = convert("--run " + gpt.out + " -o " + out + " --fp32");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  auto loaded = model::Model::load(out.c_str());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(file_floats(loaded->text_encoder().token_embedding()),
+            values_of(m.text->token_embedding->weight));
+  // It names that encoder, and CLIP is refused for it.
+  const CommandResult clip = convert("--run " + gpt.out + " -o " + out + " --clip x.pt");
+  EXPECT_EQ(clip.exit_code, 2) << clip.output;
+  EXPECT_NE(clip.output.find("text.ckpt in the run"), std::string::npos) << clip.output;
+}
+
 TEST_F(ConvertRunTest, Int8FileIsWithinHalfAQuantizationStepOfTheCheckpoint) {
   const std::string out = test_support::scratch_path("int8.t2mx");
   const CommandResult run = convert("--run " + *run_ + " -o " + out);
