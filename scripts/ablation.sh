@@ -14,7 +14,8 @@
 # CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
 # cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
 # is the jointly trained one), T2MX_TRAIN (the t2mx-train to run, default the host-release
-# build's; point it at a copy to keep rebuilding while the ablation runs).
+# build's; point it at a copy to keep rebuilding while the ablation runs), T2MX_CONVERT (the
+# t2mx-convert that makes each run's int8 .t2mx for its runtime row, eval_runtime.json).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$ROOT"
@@ -27,9 +28,11 @@ ROWS=${ROWS:-with_cl no_cl body_only}
 CL_ROWS=${CL_ROWS-cl_frozen cl_finetuned}
 BIN=build/host-release
 TRAIN=${T2MX_TRAIN:-$BIN/training/cli/t2mx-train}
+CONVERT=${T2MX_CONVERT:-$BIN/converter/t2mx-convert}
 mkdir -p "$WORK"
 log() { echo "[ablation $(date +%H:%M:%S)] $*" >&2; }
-[ -x "$TRAIN" ] || cmake --build --preset host-release --target t2mx-train
+[ -x "$TRAIN" ] && [ -x "$CONVERT" ] ||
+  cmake --build --preset host-release --target t2mx-train t2mx-convert
 
 DATA="$WORK/synth.t2mxdata"
 if [ ! -f "$DATA" ]; then
@@ -78,6 +81,16 @@ train_and_score() {
       --repeats "$REPEATS" --pairs --seed "$seed" --json >"$run/eval.json.tmp"
     mv "$run/eval.json.tmp" "$run/eval.json"
   fi
+  # The same run on the device runtime: converted to int8, scored with the same classifier.
+  if [ ! -f "$run/eval_runtime.json" ]; then
+    log "runtime $row, seed $seed"
+    [ -f "$run/model.t2mx" ] || "$CONVERT" model --run "$run" -o "$run/model.t2mx"
+    "$TRAIN" eval --run "$run" --data "$DATA" --extractors "$WORK" --rows runtime \
+      --runtime-model "$run/model.t2mx" --classifier "$run/label_classifier.ckpt" \
+      --extractor-steps "$EXTRACTOR_STEPS" \
+      --repeats "$REPEATS" --pairs --seed "$seed" --json >"$run/eval_runtime.json.tmp"
+    mv "$run/eval_runtime.json.tmp" "$run/eval_runtime.json"
+  fi
 }
 
 first_seed=$(echo $SEEDS | cut -d' ' -f1)
@@ -99,7 +112,8 @@ if [ ! -f "$WORK/data_rows.json" ]; then
 fi
 # Every row as one report, over seeds, with the paper's ordering checked, and the figure.
 ORDER=${ORDER-body_only,no_cl,with_cl}
-"$TRAIN" eval-report "$WORK/data_rows.json" "$WORK"/*-s*/eval.json ${ORDER:+--order "$ORDER"} \
+"$TRAIN" eval-report "$WORK/data_rows.json" "$WORK"/*-s*/eval.json "$WORK"/*-s*/eval_runtime.json \
+  ${ORDER:+--order "$ORDER"} \
   --plot "$WORK/ablation.png" --title "ablation: $COUNT sequences, unseen label combinations" \
   >"$WORK/ablation.md.tmp"
 mv "$WORK/ablation.md.tmp" "$WORK/ablation.md"

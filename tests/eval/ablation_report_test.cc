@@ -105,6 +105,20 @@ TEST(MergeReports, GeneratedRowsTakeTheirRunsNameAndDataRowsAppearOnce) {
   EXPECT_DOUBLE_EQ(merged.value().seconds, 37.5);
 }
 
+TEST(MergeReports, ARuntimeRowJoinsAnInt8GroupOfItsOwn) {
+  QualityRow runtime = row("runtime", 0.28);
+  Result<EvalRunReport> merged = merge_reports(
+      {{"with_cl-s2", report({row("generated", 0.3), runtime})}, {"demo", report({runtime})}});
+  ASSERT_TRUE(merged.ok()) << merged.status().message();
+  ASSERT_EQ(merged.value().rows.size(), 3u);
+  EXPECT_EQ(merged.value().rows[0].name, "with_cl-s2");
+  EXPECT_EQ(merged.value().rows[1].name, "with_cl-int8-s2");
+  EXPECT_EQ(merged.value().rows[2].name, "demo-int8");
+  const std::vector<SeedGroup> groups = seed_groups(merged.value());
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[1].name, "with_cl-int8");
+}
+
 TEST(MergeReports, ReportsOfOtherDataOrTwoRunsOfOneNameAreRefused) {
   Result<EvalRunReport> other_data = merge_reports(
       {{"a-s1", report({row("generated", 0.3)})}, {"b-s1", report({row("generated", 0.3)}, 300)}});

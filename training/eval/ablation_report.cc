@@ -25,6 +25,14 @@ std::string group_of(const std::string& name) {
   return name.substr(0, dash);
 }
 
+// A report's runtime row: GROUP-int8-sSEED for a report named GROUP-sSEED, NAME-int8 otherwise
+// (beside the same report's generated row, and in a group of its own over seeds).
+std::string runtime_name(const std::string& name) {
+  const std::string group = group_of(name);
+  if (group == name) return name + "-int8";
+  return group + "-int8" + name.substr(group.size());
+}
+
 std::string figure(const MetricSummary& m, bool made = true) {
   if (!made) return "not generated";
   if (m.repetitions == 0) return "-";
@@ -79,6 +87,8 @@ Result<EvalRunReport> merge_reports(const std::vector<NamedReport>& reports) {
       QualityRow copy = row;
       if (row.name == "generated") {
         copy.name = named.name;
+      } else if (row.name == "runtime") {
+        copy.name = runtime_name(named.name);
       } else if (is_data_row(row.name) && names.count(row.name) != 0) {
         continue;  // the same data, scored again by another run's eval
       }

@@ -22,10 +22,11 @@ struct NamedReport {
   EvalRunReport report;
 };
 
-// Every report's rows in order, each "generated" row renamed to its report's name, a data row
-// (real, vq, retrieval) kept once, from the first report that has it. Errors (kInvalidArgument):
-// no reports, reports that scored different captions (counts differ) or classes, two rows of
-// one name.
+// Every report's rows in order, each "generated" row renamed to its report's name (and a
+// "runtime" row to GROUP-int8-sSEED for a report named GROUP-sSEED, NAME-int8 otherwise), a data
+// row (real, vq, retrieval) kept once, from the first report that has it. Errors
+// (kInvalidArgument): no reports, reports that scored different captions (counts differ) or
+// classes, two rows of one name.
 Result<EvalRunReport> merge_reports(const std::vector<NamedReport>& reports);
 
 // Runs of one group (rows named GROUP-sSEED), summarised over seeds.
