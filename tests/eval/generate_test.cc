@@ -1,8 +1,11 @@
 // Host generation with a tiny, seeded-random model (no training): token lists of equal length
-// that never contain END, decoded features of the expected shape, and seeded determinism.
+// that never contain END, decoded features of the expected shape, seeded determinism, and a batch
+// that gives each caption what it gets alone.
 #include "training/eval/generate.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "runtime/text/clip_vocabulary_file.h"
 #include "training/train/caption_tokens.h"
@@ -95,6 +98,38 @@ TEST(Generate, SameSeedSameMotionAndGreedyIgnoresSeed) {
   const auto g2 = generate_motion(m, tok, "a person jumps", greedy);
   ASSERT_TRUE(g1.ok() && g2.ok());
   EXPECT_EQ(g1.value().body_tokens, g2.value().body_tokens);
+}
+
+TEST(Generate, ABatchGivesEveryCaptionWhatItGetsAloneWhateverItsLength) {
+  TrainedModels m = tiny_models();
+  text::ClipTokenizer tok = tokenizer();
+  const std::vector<std::string_view> captions = {"a person jumps", "a person waves the left arm",
+                                                  "someone squats and frowns", "a person jumps"};
+  std::vector<GenerationOptions> options(captions.size());
+  for (std::size_t i = 0; i < options.size(); ++i) options[i].seed = 20 + i;
+  options[1].max_tokens = 3;  // one motion stops early: the others go on without it
+  options[2].sampling.min_tokens = 12;
+  auto batch = generate_motions(m, tok, captions, options);
+  ASSERT_TRUE(batch.ok()) << batch.status().message();
+  ASSERT_EQ(batch.value().size(), captions.size());
+  std::size_t shortest = 1000, longest = 0;
+  for (std::size_t i = 0; i < captions.size(); ++i) {
+    auto alone = generate_motion(m, tok, captions[i], options[i]);
+    ASSERT_TRUE(alone.ok());
+    const GeneratedMotion& b = batch.value()[i];
+    EXPECT_EQ(b.body_tokens, alone.value().body_tokens) << i;
+    EXPECT_EQ(b.hand_tokens, alone.value().hand_tokens) << i;
+    EXPECT_EQ(b.face_tokens, alone.value().face_tokens) << i;
+    ASSERT_EQ(b.body.size(), alone.value().body.size()) << i;
+    for (std::size_t k = 0; k < b.body.size(); ++k)
+      ASSERT_NEAR(b.body[k], alone.value().body[k], 1e-5f) << i << " " << k;
+    shortest = std::min(shortest, b.body_tokens.size());
+    longest = std::max(longest, b.body_tokens.size());
+  }
+  EXPECT_EQ(batch.value()[1].body_tokens.size(), 3u);
+  EXPECT_GE(batch.value()[2].body_tokens.size(), 12u);
+  EXPECT_LT(shortest, longest);
+  EXPECT_FALSE(generate_motions(m, tok, captions, {}).ok());  // lists of unequal length
 }
 
 }  // namespace

@@ -26,6 +26,8 @@ namespace {
 constexpr int kBatch = 32;  // Guo's R-precision batch
 constexpr int kDiversityPairs = 300;
 constexpr int kMultimodalityPairs = 10;
+// Captions generated together by the LibTorch models (generate_motions).
+constexpr std::size_t kGenerationBatch = 32;
 
 // A motion a row owns (vq, generated); rows[p] empty where the part is not made.
 struct OwnedMotion {
@@ -376,11 +378,18 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
       }
       for (const OwnedMotion& m : owned_motions) motions.push_back(m.view());
     }
-    // The generated rows: the run's LibTorch models, or the device runtime's file of them.
-    const auto generate_one = [&](const std::string& caption,
-                                  const GenerationOptions& g) -> Result<GeneratedMotion> {
-      if (name == "runtime") return runtime->generate(caption, g);
-      return generate_motion(models, tokenizer.value(), caption, g);
+    // The generated rows: the run's LibTorch models (in batches), or the device runtime's file
+    // of them (one session, a motion at a time: it is fast).
+    const auto generate_batch =
+        [&](const std::vector<std::string_view>& captions,
+            const std::vector<GenerationOptions>& g) -> Result<std::vector<GeneratedMotion>> {
+      if (name != "runtime") return generate_motions(models, tokenizer.value(), captions, g);
+      std::vector<GeneratedMotion> out;
+      for (std::size_t i = 0; i < captions.size(); ++i) {
+        T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, runtime->generate(captions[i], g[i]));
+        out.push_back(std::move(m));
+      }
+      return out;
     };
     for (int repeat = 0; repeat < options.repeats; ++repeat) {
       if (name == "generated" || name == "runtime") {
@@ -388,15 +397,22 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
           row.made[p] = name == "runtime" ? runtime->makes(p) : !models.vq[p].is_empty();
         owned_motions.clear();
         motions.clear();
-        for (std::size_t i = 0; i < scored.captions.size(); ++i) {
-          GenerationOptions g = options.generation;
-          g.seed = options.generation.seed + static_cast<std::uint64_t>(repeat) * 1000003u + i;
-          T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_one(scored.captions[i], g));
-          owned_motions.push_back(owned(std::move(m)));
+        for (std::size_t first = 0; first < scored.captions.size(); first += kGenerationBatch) {
+          const std::size_t last = std::min(first + kGenerationBatch, scored.captions.size());
+          std::vector<std::string_view> captions;
+          std::vector<GenerationOptions> batch;
+          for (std::size_t i = first; i < last; ++i) {
+            GenerationOptions g = options.generation;
+            g.seed = options.generation.seed + static_cast<std::uint64_t>(repeat) * 1000003u + i;
+            captions.push_back(scored.captions[i]);
+            batch.push_back(g);
+          }
+          T2MX_ASSIGN_OR_RETURN(std::vector<GeneratedMotion> made, generate_batch(captions, batch));
+          for (GeneratedMotion& m : made) owned_motions.push_back(owned(std::move(m)));
           if (options.progress) {
             options.progress(name + ", repeat " + std::to_string(repeat + 1) + "/" +
                                  std::to_string(options.repeats),
-                             static_cast<int>(i) + 1, report.captions);
+                             static_cast<int>(last), report.captions);
           }
         }
         for (const OwnedMotion& m : owned_motions) motions.push_back(m.view());
@@ -404,15 +420,20 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
         if (mm > 0 && options.mm_generations >= 2) {
           std::vector<EmbeddingMatrix> generations;
           for (int t = 0; t < mm; ++t) {
-            std::vector<OwnedMotion> own;
-            std::vector<MotionRows> views;
+            std::vector<std::string_view> captions;
+            std::vector<GenerationOptions> batch;
             for (int k = 0; k < options.mm_generations; ++k) {
               GenerationOptions g = options.generation;
               g.seed = options.generation.seed + 0x9E3779B9u +
                        (static_cast<std::uint64_t>(repeat) * 4096u + t) * 64u + k;
-              T2MX_ASSIGN_OR_RETURN(GeneratedMotion m, generate_one(scored.captions[t], g));
-              own.push_back(owned(std::move(m)));
+              captions.push_back(scored.captions[static_cast<std::size_t>(t)]);
+              batch.push_back(g);
             }
+            T2MX_ASSIGN_OR_RETURN(std::vector<GeneratedMotion> made,
+                                  generate_batch(captions, batch));
+            std::vector<OwnedMotion> own;
+            std::vector<MotionRows> views;
+            for (GeneratedMotion& m : made) own.push_back(owned(std::move(m)));
             for (const OwnedMotion& m : own) views.push_back(m.view());
             generations.push_back(text_motion.embed_motions(views, true));
             if (options.progress) options.progress("multimodality", t + 1, mm);

@@ -5,7 +5,8 @@
 // 2^down_t frames per token).
 //
 // The GPT has no KV cache here: each step re-runs the whole prefix (at most block_size - 1
-// tokens), which is what the host evaluator can afford; the runtime has its own streaming path.
+// tokens); captions are generated in batches instead (generate_motions), which is what the host
+// evaluator can afford; the runtime has its own streaming path.
 //
 // Run folder (training/train): vq_<m>.ckpt (modules "vq_<m>", "norm_<m>"), gpt.ckpt (modules
 // "gpt", "text"; its config text is the run's config). Ownership: TrainedModels owns its modules
@@ -53,8 +54,18 @@ struct GeneratedMotion {
   std::vector<float> body, hand, face;
 };
 
-// Generates one motion for `caption`. Errors: kInternal carrying a LibTorch exception's message.
+// Generates one motion for `caption` (generate_motions of one). Errors: kInternal carrying a
+// LibTorch exception's message.
 Result<GeneratedMotion> generate_motion(TrainedModels& models, text::ClipTokenizer& tokenizer,
                                         std::string_view caption, const GenerationOptions& options);
+
+// One motion per caption, caption i drawn with options[i] (its own seed, sampler and length):
+// the text encoder runs once over the batch and every GPT step is one forward over the motions
+// still running (they all have as many tokens), so a batch costs about what its longest motion
+// does. Each motion is what generate_motion gives alone up to the batched arithmetic's rounding.
+// Errors: kInvalidArgument when the lists differ in length or are empty; kInternal as above.
+Result<std::vector<GeneratedMotion>> generate_motions(
+    TrainedModels& models, text::ClipTokenizer& tokenizer,
+    const std::vector<std::string_view>& captions, const std::vector<GenerationOptions>& options);
 
 }  // namespace t2mx::eval

@@ -34,6 +34,13 @@ using StepLogitsFn = std::function<BranchLogits(const std::vector<std::int64_t>&
 TokenSequences sample_token_sequences(const StepLogitsFn& step_logits, int max_tokens,
                                       gpt::TokenSampler* sampler);
 
+// The same loop a step at a time, for callers that compute many sequences' logits together
+// (generate.h's batches): whether `sequence` is finished (END, or max_tokens tokens), and one
+// step of it from the logits of its last position.
+bool token_sequence_done(const TokenSequences& sequence, int max_tokens);
+void append_token_step(const BranchLogits& logits, gpt::TokenSampler* sampler,
+                       TokenSequences* sequence);
+
 // A sampler with scratch of its own, for host code (the device keeps the scratch in an arena).
 class OwnedTokenSampler {
  public:
