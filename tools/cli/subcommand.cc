@@ -13,8 +13,14 @@ void print_usage(std::FILE* out, const char* program, const char* summary, const
                  std::size_t count) {
   std::fprintf(out, "%s: %s\n\nusage: %s <command> [options]   (%s <command> --help)\n\n", program,
                summary, program, program);
+  // The names' column as wide as the longest name (import-t2mgpt), at least 12.
+  int width = 12;
+  for (std::size_t i = 0; i < count; ++i) {
+    const int length = static_cast<int>(std::strlen(table[i].name));
+    if (length > width) width = length;
+  }
   for (std::size_t i = 0; i < count; ++i)
-    std::fprintf(out, "  %-12s %s\n", table[i].name, table[i].help);
+    std::fprintf(out, "  %-*s %s\n", width, table[i].name, table[i].help);
 }
 
 }  // namespace
