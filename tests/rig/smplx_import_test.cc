@@ -190,7 +190,7 @@ TEST(SmplxImport, MissingKeysAndWrongShapesNameTheKey) {
   const testing::RandomRig random = smplx_sized_random_rig();
   const NpzArchive valid = smplx_archive(random);
   ASSERT_TRUE(converter::import_smplx_npz(valid, {}, nullptr).ok());
-  const std::int64_t V = kVertices;
+  constexpr std::int64_t V = kVertices;  // a constant: lambdas use it uncaptured
   struct Row {
     const char* name;
     std::function<void(NpzArchive&)> corrupt;
@@ -208,41 +208,41 @@ TEST(SmplxImport, MissingKeysAndWrongShapesNameTheKey) {
        },
        "key 'posedirs' is missing"},
       {"weights for 54 joints",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("weights", exporter::make_float32_array({V, 54}, std::vector<float>(V * 54)));
        },
        "key 'weights' has shape (90, 54)"},
       {"regressor for another mesh",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("J_regressor",
                exporter::make_float32_array({55, V + 1}, std::vector<float>(55 * (V + 1))));
        },
        "key 'J_regressor'"},
       {"shapedirs with 30 components",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("shapedirs", exporter::make_float32_array({V, 3, 30}, std::vector<float>(V * 90)));
        },
        "key 'shapedirs' has 30 components"},
       {"posedirs flattened",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("posedirs",
                exporter::make_float32_array({V * 3, 486}, std::vector<float>(V * 3 * 486)));
        },
        "key 'posedirs' has shape"},
       {"template of 2-d points",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("v_template", exporter::make_float32_array({V, 2}, std::vector<float>(V * 2)));
        },
        "key 'v_template'"},
       {"template not finite",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          std::vector<float> values(V * 3, 0.5f);
          values[4] = NAN;
          a.set("v_template", exporter::make_float32_array({V, 3}, values));
        },
        "key 'v_template' element 4 is not finite"},
       {"integer weights",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("weights", exporter::make_int32_array({V, 55}, std::vector<std::int32_t>(V * 55)));
        },
        "key 'weights' has dtype int32"},
@@ -258,7 +258,7 @@ TEST(SmplxImport, MissingKeysAndWrongShapesNameTheKey) {
        },
        "key 'kintree_table' column 20"},
       {"face index out of range",
-       [V](NpzArchive& a) {
+       [](NpzArchive& a) {
          a.set("f", exporter::make_int32_array({1, 3}, {0, 1, static_cast<std::int32_t>(V)}));
        },
        "key 'f' element 2"},
