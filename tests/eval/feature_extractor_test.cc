@@ -62,6 +62,21 @@ class FeatureExtractorTest : public ::testing::Test {
     o.max_frames = 128;  // random crops: a quarter of the work of whole motions
     return o;
   }
+  // `config` trained for 2 steps on the suite's data into FOLDER/name (what the row tests score).
+  static Status train_tiny_run(const std::string& name, const models::ModelConfig& config,
+                               std::string* run_dir) {
+    const std::string config_path = *folder_ + "/" + name + ".txt";
+    std::ofstream(config_path) << models::config_to_text(config);
+    train::StageRunOptions run;
+    run.data = data_path();
+    run.config = config_path;
+    run.out = *folder_ + "/" + name;
+    run.steps = 2;
+    run.threads = 1;
+    run.progress = train::TrainingProgress::Mode::kQuiet;
+    *run_dir = run.out;
+    return train::run_all(run);
+  }
   static std::string* folder_;
   static FeatureExtractor* extractor_;
 };
@@ -207,21 +222,13 @@ TEST_F(FeatureExtractorTest, ABodyOnlyRunsHandAndFaceAreNotGeneratedNeverEmptyOr
   models::ModelConfig config = train::tiny_config();
   config.gpt.hand_branch = false;
   config.gpt.face_branch = false;
-  const std::string config_path = *folder_ + "/body_only.txt";
-  std::ofstream(config_path) << models::config_to_text(config);
-  train::StageRunOptions run;
-  run.data = data_path();
-  run.config = config_path;
-  run.out = *folder_ + "/body_only";
-  run.steps = 2;
-  run.threads = 1;
-  run.progress = train::TrainingProgress::Mode::kQuiet;
-  const Status trained = train::run_all(run);
+  std::string run_dir;
+  const Status trained = train_tiny_run("body_only", config, &run_dir);
   ASSERT_TRUE(trained.is_ok()) << trained.message();
 
   EvalRunOptions o;
   o.data = data_path();
-  o.run_dir = run.out;
+  o.run_dir = run_dir;
   o.extractors = *folder_;
   o.rows = {"vq", "generated"};
   o.repeats = 2;
@@ -254,20 +261,12 @@ TEST_F(FeatureExtractorTest, TheRuntimeRowScoresTheConvertedRunAndNoOtherRunsFil
   // Body and hands (the suite's data has no high-quality face to train a face expert on).
   models::ModelConfig config = train::tiny_config();
   config.gpt.face_branch = false;
-  const std::string config_path = *folder_ + "/body_hand.txt";
-  std::ofstream(config_path) << models::config_to_text(config);
-  train::StageRunOptions run;
-  run.data = data_path();
-  run.config = config_path;
-  run.out = *folder_ + "/body_hand";
-  run.steps = 2;
-  run.threads = 1;
-  run.progress = train::TrainingProgress::Mode::kQuiet;
-  const Status trained = train::run_all(run);
+  std::string run_dir;
+  const Status trained = train_tiny_run("body_hand", config, &run_dir);
   ASSERT_TRUE(trained.is_ok()) << trained.message();
   // The run as t2mx-convert model writes it.
   converter::RunReadOptions read;
-  read.run_dir = run.out;
+  read.run_dir = run_dir;
   auto source = converter::read_run(read);
   ASSERT_TRUE(source.ok()) << source.status().message();
   auto built = converter::build_model_file(*source, {});
@@ -278,7 +277,7 @@ TEST_F(FeatureExtractorTest, TheRuntimeRowScoresTheConvertedRunAndNoOtherRunsFil
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
 
-  auto generator = RuntimeGenerator::open(model_path, run.out);
+  auto generator = RuntimeGenerator::open(model_path, run_dir);
   ASSERT_TRUE(generator.ok()) << generator.status().message();
   GenerationOptions g;
   g.seed = 4;
@@ -298,7 +297,7 @@ TEST_F(FeatureExtractorTest, TheRuntimeRowScoresTheConvertedRunAndNoOtherRunsFil
 
   EvalRunOptions o;
   o.data = data_path();
-  o.run_dir = run.out;
+  o.run_dir = run_dir;
   o.extractors = *folder_;
   o.rows = {"runtime"};
   o.runtime_model = model_path;
