@@ -11,9 +11,9 @@
 # GPT_STEPS (default: the config's), EXTRACTOR_STEPS (default 1500), ROWS (default "with_cl
 # no_cl body_only", every seed), ORDER (the groups the paper ranks, worst first, for
 # eval-report --order; default "body_only,no_cl,with_cl"; empty: no ordering check),
-# CL_ROWS (the consistency extractors' variants, first seed only; default "cl_frozen
-# cl_finetuned": pre-trained on ground-truth token triples, then frozen or fine-tuned; with_cl
-# is the jointly trained one), T2MX_TRAIN (the t2mx-train to run, default the host-release
+# CL_ROWS (the consistency extractors' other variants, first seed only; default "cl_joint
+# cl_frozen": trained with the GPT from the start, and pre-trained on ground-truth token triples
+# then frozen; with_cl is small's default, pre-trained then fine-tuned), T2MX_TRAIN (the t2mx-train to run, default the host-release
 # build's; point it at a copy to keep rebuilding while the ablation runs), T2MX_CONVERT (the
 # t2mx-convert that makes each run's int8 .t2mx for its runtime row, eval_runtime.json).
 set -euo pipefail
@@ -25,7 +25,7 @@ COUNT=${COUNT:-12000}
 REPEATS=${REPEATS:-20}
 EXTRACTOR_STEPS=${EXTRACTOR_STEPS:-1500}
 ROWS=${ROWS:-with_cl no_cl body_only}
-CL_ROWS=${CL_ROWS-cl_frozen cl_finetuned}
+CL_ROWS=${CL_ROWS-cl_joint cl_frozen}
 BIN=build/host-release
 TRAIN=${T2MX_TRAIN:-$BIN/training/cli/t2mx-train}
 CONVERT=${T2MX_CONVERT:-$BIN/converter/t2mx-convert}
@@ -57,10 +57,11 @@ printf 'base=small\nname=small-with-cl\n' >"$WORK/with_cl.txt"
 printf 'base=small\nname=small-no-cl\nconsistency.enabled=0\n' >"$WORK/no_cl.txt"
 printf 'base=small\nname=small-body-only\ngpt.hand_branch=0\ngpt.face_branch=0\n' \
   >"$WORK/body_only.txt"
-printf 'base=small\nname=small-cl-frozen\nconsistency.pretrain_steps=1000\nconsistency.finetune=0\n' \
-  >"$WORK/cl_frozen.txt"
-printf 'base=small\nname=small-cl-finetuned\nconsistency.pretrain_steps=1000\n' \
-  >"$WORK/cl_finetuned.txt"
+# The consistency extractors' other variants (small's default pre-trains them for 1000 steps,
+# then fine-tunes them with the GPT): trained jointly from the start (the paper's), and
+# pre-trained then frozen.
+printf 'base=small\nname=small-cl-joint\nconsistency.pretrain_steps=0\n' >"$WORK/cl_joint.txt"
+printf 'base=small\nname=small-cl-frozen\nconsistency.finetune=0\n' >"$WORK/cl_frozen.txt"
 STEPS=()
 [ -n "${GPT_STEPS:-}" ] && STEPS=(--steps "$GPT_STEPS")
 

@@ -212,6 +212,24 @@ TEST(OrderingTable, ShownOnlyWithSeparatedIntervalsOverSeedsOtherwiseSaysWhy) {
             std::string::npos);
 }
 
+TEST(QualityFigure, ARuntimeGroupTakesItsFloatGroupsColourLighter) {
+  Result<EvalRunReport> merged =
+      merge_reports({{"no_cl-s1", report({row("generated", 0.3), row("runtime", 0.29)})},
+                     {"with_cl-s1", report({row("generated", 0.35), row("runtime", 0.33)})}});
+  ASSERT_TRUE(merged.ok());
+  const plot::Figure figure = quality_figure(merged.value(), "int8");
+  const std::vector<plot::PointSet>& points = figure.panel(1).point_sets();
+  ASSERT_EQ(points.size(), 4u);  // no_cl-s1, no_cl-int8-s1, with_cl-s1, with_cl-int8-s1
+  EXPECT_EQ(points[1].name, "no_cl-int8");
+  for (int i : {0, 2}) {
+    const plot::Color f = points[static_cast<std::size_t>(i)].color;
+    const plot::Color q = points[static_cast<std::size_t>(i) + 1].color;
+    EXPECT_TRUE(f.r == q.r && f.g == q.g && f.b == q.b) << i;
+    EXPECT_LT(q.a, f.a) << i;
+  }
+  EXPECT_FALSE(points[0].color.r == points[2].color.r && points[0].color.g == points[2].color.g);
+}
+
 TEST(QualityFigure, EveryRunIsAPointInItsGroupsColourAndTheLegendNamesEachGroupOnce) {
   Result<EvalRunReport> merged =
       merge_reports({{"data", report({row("real", 0.9), row("vq", 0.8)})},
@@ -235,6 +253,7 @@ TEST(QualityFigure, EveryRunIsAPointInItsGroupsColourAndTheLegendNamesEachGroupO
   EXPECT_TRUE(same(balanced.point_sets()[2].color, balanced.point_sets()[3].color));
   EXPECT_FALSE(same(balanced.point_sets()[1].color, balanced.point_sets()[2].color));
   EXPECT_NEAR(balanced.point_sets()[2].y[1], 0.35, 1e-12);  // no_cl-s1's hand: 0.3 + 0.05
+  EXPECT_EQ(balanced.point_sets()[2].color.a, 1.0);
   // FID: the real row has none, every other row its whole-body FID.
   const plot::Panel& fid = figure.panel(3);
   EXPECT_EQ(fid.y.scale, plot::AxisScale::kLog10);

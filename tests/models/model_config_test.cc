@@ -153,6 +153,19 @@ TEST(ModelConfig, NameOfItsOwnNeedsABaseUnlessEveryKeyIsSet) {
   ASSERT_TRUE(old_file.ok()) << old_file.status().message();
   EXPECT_EQ(old_file.value().consistency.pretrain_steps, 0);
   EXPECT_TRUE(old_file.value().consistency.finetune);
+  // So does one of a run named after its base (small's default pre-trains now), while a short
+  // config on that base takes the base's default.
+  c.name = "small";
+  older.clear();
+  std::istringstream small_lines(config_to_text(c));
+  for (std::string line; std::getline(small_lines, line);)
+    if (line.rfind("consistency.pretrain_steps", 0) != 0) older += line + "\n";
+  Result<ModelConfig> old_small = config_from_text(older);
+  ASSERT_TRUE(old_small.ok()) << old_small.status().message();
+  EXPECT_EQ(old_small.value().consistency.pretrain_steps, 0);
+  Result<ModelConfig> short_small = config_from_text("base=small\nname=mine\n");
+  ASSERT_TRUE(short_small.ok());
+  EXPECT_EQ(short_small.value().consistency.pretrain_steps, 1000);
 
   Result<ModelConfig> bad_base = config_from_text("base=large\n");
   ASSERT_FALSE(bad_base.ok());

@@ -45,6 +45,7 @@ inline models::ModelConfig tiny_config() {
   c.gpt.block_size = 33;
   c.consistency.hidden_dim = 8;
   c.consistency.feature_dim = 8;
+  c.consistency.pretrain_steps = 0;  // tests that pre-train set it (1000 steps is small's)
   c.optim.batch_size = 6;
   for (models::StageOptimConfig* s : {&c.optim.vq, &c.optim.text, &c.optim.gpt}) {
     s->learning_rate = 2e-3f;

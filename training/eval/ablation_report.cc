@@ -305,24 +305,30 @@ void add_row(plot::Panel& panel, const std::vector<MetricSummary>& values,
 plot::Figure quality_figure(const EvalRunReport& merged, const std::string& title) {
   plot::Figure fig(1400, 900, 2, 2);
   fig.title = title;
-  // One colour per group (a data row is its own group), in order of first appearance; the
+  // One colour per group (a data row is its own group), in order of first appearance; a runtime
+  // group (GROUP-int8) takes its float group's colour, lighter, so the pairs read together. The
   // legend names each group once.
   std::map<std::string, int> colour_of;
-  std::vector<int> colours;
+  std::set<std::string> named;
+  std::vector<plot::Color> colours;
   std::vector<std::string> legend_names;
+  const std::string int8 = "-int8";
   for (const QualityRow& row : merged.rows) {
     const std::string group = group_of(row.name);
-    const bool first = colour_of.count(group) == 0;
-    if (first) colour_of[group] = static_cast<int>(colour_of.size());
-    colours.push_back(colour_of[group]);
-    legend_names.push_back(first ? group : "");
+    const bool runtime = group.size() > int8.size() &&
+                         group.compare(group.size() - int8.size(), int8.size(), int8) == 0;
+    const std::string base = runtime ? group.substr(0, group.size() - int8.size()) : group;
+    if (colour_of.count(base) == 0) colour_of[base] = static_cast<int>(colour_of.size());
+    const plot::Color colour = plot::palette_color(colour_of[base]);
+    colours.push_back(runtime ? plot::with_alpha(colour, 0.4) : colour);
+    legend_names.push_back(named.insert(group).second ? group : "");
   }
   // Each row's points in `panel`: the figures `values(row)` gives, those `made(row)` allows.
   const auto add_rows = [&](plot::Panel& panel, bool legend, const auto& values, const auto& made) {
     for (std::size_t i = 0; i < merged.rows.size(); ++i) {
       const QualityRow& row = merged.rows[i];
-      add_row(panel, values(row), made(row), row_offset(i, merged.rows.size()),
-              plot::palette_color(colours[i]), legend ? legend_names[i] : "");
+      add_row(panel, values(row), made(row), row_offset(i, merged.rows.size()), colours[i],
+              legend ? legend_names[i] : "");
     }
   };
   const auto pairs_made = [](const QualityRow& row) {

@@ -299,6 +299,12 @@ ModelConfig paper_config() {
   // where the usual AdamW momentum (0.9) serves, not the GPT's 0.5.
   c.optim.text.beta1 = 0.9f;
   c.optim.text.steps = 5000;
+  // The consistency extractors are pre-trained on ground-truth token triples, then fine-tuned
+  // with the GPT: of jointly trained (the paper's), pre-trained then frozen and pre-trained then
+  // fine-tuned, the last matched the generated parts best (pair-matching R-precision; the
+  // ablation in docs/quality.md). The struct's default (0) is what configs written before the
+  // key existed meant.
+  c.consistency.pretrain_steps = 1000;
   // The GPT: AdamW (0.5, 0.99) and T2M-GPT's step schedule, the defaults of StageOptimConfig.
   return c;
 }
@@ -371,6 +377,7 @@ ModelConfig humanml3d_config() {
   c.gpt.hand_branch = false;
   c.gpt.face_branch = false;
   c.consistency.enabled = false;  // one modality: no pair to be consistent with
+  c.consistency.pretrain_steps = 0;
   c.optim.batch_size = 128;
   c.optim.vq.learning_rate = 2e-4f;  // T2M-GPT's VQ-VAE: AdamW (0.9, 0.99) at 2e-4
   c.optim.gpt.beta1 = 0.5f;
@@ -447,6 +454,13 @@ bool added_later(const std::string& key) {
   return key == "consistency.pretrain_steps" || key == "consistency.finetune";
 }
 
+// What a config written before an added_later() key existed meant by leaving it out (the
+// behaviour of that time, whatever the bases say now).
+void set_value_before_key_existed(const std::string& key, ModelConfig* config) {
+  if (key == "consistency.pretrain_steps") config->consistency.pretrain_steps = 0;
+  if (key == "consistency.finetune") config->consistency.finetune = true;
+}
+
 }  // namespace
 
 Result<ModelConfig> config_from_text(std::string_view text) {
@@ -504,6 +518,17 @@ Result<ModelConfig> config_from_text(std::string_view text) {
                            "base=paper|small|humanml3d (or set all %zu unset keys, e.g. '%s')",
                            name_line->number, name_line->value.c_str(), missing.size(),
                            missing.front().c_str());
+    }
+  }
+  if (base_line == nullptr) {
+    // A complete text (as checkpoints store it) that lacks a key added later was written
+    // before the key existed.
+    bool complete = true;
+    for (const std::string& key : written_keys())
+      complete = complete && (sets_key(lines, key) || added_later(key));
+    if (complete) {
+      for (const std::string& key : written_keys())
+        if (added_later(key) && !sets_key(lines, key)) set_value_before_key_existed(key, &config);
     }
   }
   if (base_line != nullptr && name_line == nullptr) config.name = base_line->value;
