@@ -198,5 +198,28 @@ TEST_F(StagePipelineTest, LaterStagesNameTheMissingExpert) {
   EXPECT_NE(std::string(status.message()).find("vq --modality body"), std::string::npos);
 }
 
+// A stage a signal stopped (its checkpoint written) is not a success: `all` and scripts stop
+// there, and the message says how to go on.
+TEST(StageOutcome, AStageStoppedByASignalFailsNamingItsCheckpointAndResume) {
+  StageRunOptions run;
+  run.out = "runs/r1";
+  TrainingOutcome outcome;
+  outcome.final_step = 7;
+  outcome.interrupted = true;
+  const Status stopped = stage_outcome(outcome, "vq_body", run);
+  ASSERT_FALSE(stopped.is_ok());
+  EXPECT_EQ(stopped.code(), StatusCode::kFailedPrecondition);
+  const std::string message = stopped.message();
+  EXPECT_NE(message.find("step 7"), std::string::npos) << message;
+  EXPECT_NE(message.find("runs/r1/vq_body.ckpt"), std::string::npos) << message;
+  EXPECT_NE(message.find("--resume"), std::string::npos) << message;
+  outcome.interrupted = false;
+  testing::internal::CaptureStderr();
+  EXPECT_TRUE(stage_outcome(outcome, "vq_body", run).is_ok());
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("vq_body: step 7"), std::string::npos);
+  const Result<TrainingOutcome> failed = Status::error(StatusCode::kIoError, "disk full");
+  EXPECT_EQ(stage_outcome(failed, "gpt", run).code(), StatusCode::kIoError);
+}
+
 }  // namespace
 }  // namespace t2mx::train

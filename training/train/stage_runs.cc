@@ -52,19 +52,30 @@ void prepare_torch(const StageRunOptions& run) {
   torch::manual_seed(run.seed);
 }
 
-Status report(const Result<TrainingOutcome>& outcome, const std::string& stage,
-              const StageRunOptions& run) {
+}  // namespace
+
+Status stage_outcome(const Result<TrainingOutcome>& outcome, const std::string& stage,
+                     const StageRunOptions& run) {
   if (!outcome.ok()) return outcome.status();
+  const std::string checkpoint = checkpoint_path(run.out, stage);
+  if (outcome->interrupted) {
+    // Not a success: `all` must not go on to the next stage, nor a script to its next step.
+    return Status::error(StatusCode::kFailedPrecondition,
+                         "%s stopped by a signal at step %lld; %s is written: run the same "
+                         "command with --resume to go on",
+                         stage.c_str(), static_cast<long long>(outcome->final_step),
+                         checkpoint.c_str());
+  }
   double last_train = 0.0;
   for (const LogRow& row : outcome->rows) {
     if (row.phase == "train") last_train = row.values.front();
   }
-  std::fprintf(stderr, "%s: step %lld%s, loss %.6g; %s\n", stage.c_str(),
-               static_cast<long long>(outcome->final_step),
-               outcome->interrupted ? " (interrupted)" : "", last_train,
-               checkpoint_path(run.out, stage).c_str());
+  std::fprintf(stderr, "%s: step %lld, loss %.6g; %s\n", stage.c_str(),
+               static_cast<long long>(outcome->final_step), last_train, checkpoint.c_str());
   return Status::success();
 }
+
+namespace {
 
 // Stage creation builds LibTorch modules, which report errors by exception: keep them a Status
 // (the message without LibTorch's C++ stack).
@@ -190,7 +201,7 @@ Status run_vq(const StageRunOptions& run, models::Modality modality) {
   options.device = prepared.device;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
                         create_stage([&] { return VqStage::create(options); }));
-  return report(
+  return stage_outcome(
       run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kVq)),
       stage->name(), run);
 }
@@ -205,7 +216,7 @@ Status run_text(const StageRunOptions& run) {
   options.device = prepared.device;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<TextStage> stage,
                         create_stage([&] { return TextStage::create(options); }));
-  return report(
+  return stage_outcome(
       run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kText)),
       "text", run);
 }
@@ -232,7 +243,7 @@ Status run_gpt(const StageRunOptions& run) {
                  stage->long_train_motions(), stage->train_motions(),
                  prepared.config.gpt.block_size - 1, prepared.config.gpt.block_size - 1);
   }
-  return report(
+  return stage_outcome(
       run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kGpt)),
       "gpt", run);
 }

@@ -46,6 +46,14 @@ Result<models::ModelConfig> resolve_config(const std::string& name_or_path);
 // cpu, or cuda when LibTorch has it; a clear kInvalidArgument otherwise.
 Status check_device(const std::string& device);
 
+struct TrainingOutcome;  // trainer.h
+
+// What a stage's run_training outcome means for the command: its error; kFailedPrecondition
+// when a signal stopped it (the checkpoint is written; the message says to --resume), so `all`
+// and scripts stop there; success otherwise (the final step and loss are printed).
+Status stage_outcome(const Result<TrainingOutcome>& outcome, const std::string& stage,
+                     const StageRunOptions& options);
+
 Status run_vq(const StageRunOptions& options, models::Modality modality);
 Status run_text(const StageRunOptions& options);
 Status run_gpt(const StageRunOptions& options);
