@@ -25,22 +25,22 @@ std::string group_of(const std::string& name) {
   return name.substr(0, dash);
 }
 
+// What marks the runtime's rows and groups.
+constexpr const char* kRuntimeSuffix = "-int8";
+
 // A report's runtime row: GROUP-int8-sSEED for a report named GROUP-sSEED, NAME-int8 otherwise
 // (beside the same report's generated row, and in a group of its own over seeds).
 std::string runtime_name(const std::string& name) {
   const std::string group = group_of(name);
-  if (group == name) return name + "-int8";
-  return group + "-int8" + name.substr(group.size());
+  if (group == name) return name + kRuntimeSuffix;
+  return group + kRuntimeSuffix + name.substr(group.size());
 }
 
+// summary_cell, but one run (n = 1) is its mean alone: a single seed has no interval.
 std::string figure(const MetricSummary& m, bool made = true) {
-  if (!made) return "not generated";
-  if (m.repetitions == 0) return "-";
-  char buffer[64];
-  if (m.repetitions == 1)
-    std::snprintf(buffer, sizeof buffer, "%.3f", m.mean);
-  else
-    std::snprintf(buffer, sizeof buffer, "%.3f ± %.3f", m.mean, m.confidence95);
+  if (!made || m.repetitions != 1) return summary_cell(m, made);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", m.mean);
   return buffer;
 }
 
@@ -138,16 +138,6 @@ std::vector<SeedGroup> seed_groups(const EvalRunReport& merged) {
   return groups;
 }
 
-namespace {
-
-bool pair_made_by(const SeedGroup& g, int k) {
-  QualityRow parts;
-  std::copy(std::begin(g.made), std::end(g.made), std::begin(parts.made));
-  return pair_made(parts, k);
-}
-
-}  // namespace
-
 std::string seed_table(const std::vector<SeedGroup>& groups) {
   if (groups.empty()) return "";
   std::string out =
@@ -159,7 +149,7 @@ std::string seed_table(const std::vector<SeedGroup>& groups) {
            figure(g.r_precision_top1) + " | " + figure(g.fid);
     for (int p = 0; p < kNumEvalParts; ++p) out += " | " + figure(g.balanced[p], g.made[p]);
     for (int k = 0; k < kNumPairs; ++k)
-      out += " | " + figure(g.pair_r_precision[k], pair_made_by(g, k));
+      out += " | " + figure(g.pair_r_precision[k], pair_made(g.made, k));
     out += " |\n";
   }
   return out;
@@ -194,7 +184,7 @@ Result<std::string> ordering_table(const std::vector<SeedGroup>& groups,
     std::vector<std::pair<const SeedGroup*, MetricSummary>> held;
     std::string skipped;
     for (const SeedGroup* g : chain) {
-      if (metric.pair >= 0 && !pair_made_by(*g, metric.pair)) {
+      if (metric.pair >= 0 && !pair_made(g->made, metric.pair)) {
         skipped += (skipped.empty() ? "" : ", ") + g->name;
         continue;
       }
@@ -312,7 +302,7 @@ plot::Figure quality_figure(const EvalRunReport& merged, const std::string& titl
   std::set<std::string> named;
   std::vector<plot::Color> colours;
   std::vector<std::string> legend_names;
-  const std::string int8 = "-int8";
+  const std::string int8 = kRuntimeSuffix;
   for (const QualityRow& row : merged.rows) {
     const std::string group = group_of(row.name);
     const bool runtime = group.size() > int8.size() &&
@@ -333,7 +323,7 @@ plot::Figure quality_figure(const EvalRunReport& merged, const std::string& titl
   };
   const auto pairs_made = [](const QualityRow& row) {
     std::vector<bool> made;
-    for (int k = 0; k < kNumPairs; ++k) made.push_back(row.has_pairs && pair_made(row, k));
+    for (int k = 0; k < kNumPairs; ++k) made.push_back(row.has_pairs && pair_made(row.made, k));
     return made;
   };
   // A panel is filled before the next is added (add_panel may move the panels).

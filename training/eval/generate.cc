@@ -63,7 +63,8 @@ Result<TrainedModels> load_trained_models(const std::string& run_dir, const int 
 
 namespace {
 
-// Row `row` of the last position's logits of one branch, as floats (undefined: no branch).
+// The last position's logits of one branch for every sequence of the batch, as floats
+// (undefined: no branch).
 torch::Tensor last_logits(const torch::Tensor& branch) {
   if (!branch.defined()) return {};
   return branch.select(1, -1).to(torch::kFloat).contiguous();

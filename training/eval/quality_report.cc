@@ -7,14 +7,12 @@
 
 namespace t2mx::eval {
 
-bool pair_made(const QualityRow& row, int k) {
+bool pair_made(const bool (&made)[kNumEvalParts], int k) {
   const int parts[kNumPairs][2] = {{0, 1}, {0, 2}, {1, 2}};
-  return row.made[parts[k][0]] && row.made[parts[k][1]];
+  return made[parts[k][0]] && made[parts[k][1]];
 }
 
-namespace {
-
-std::string cell(const MetricSummary& m, bool made = true) {
+std::string summary_cell(const MetricSummary& m, bool made) {
   if (!made) return "not generated";
   if (m.repetitions == 0) return "-";
   char buffer[64];
@@ -22,16 +20,15 @@ std::string cell(const MetricSummary& m, bool made = true) {
   return buffer;
 }
 
-}  // namespace
-
 std::string report_table(const EvalRunReport& r) {
   std::string out =
       "| row | R-precision top-1 | top-2 | top-3 | MM-Dist | FID | Diversity | MultiModality |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const QualityRow& row : r.rows) {
-    out += "| " + row.name + " | " + cell(row.r_precision[0]) + " | " + cell(row.r_precision[1]) +
-           " | " + cell(row.r_precision[2]) + " | " + cell(row.mm_dist) + " | " + cell(row.fid) +
-           " | " + cell(row.diversity) + " | " + cell(row.multimodality) + " |\n";
+    out += "| " + row.name + " | " + summary_cell(row.r_precision[0]) + " | " +
+           summary_cell(row.r_precision[1]) + " | " + summary_cell(row.r_precision[2]) + " | " +
+           summary_cell(row.mm_dist) + " | " + summary_cell(row.fid) + " | " +
+           summary_cell(row.diversity) + " | " + summary_cell(row.multimodality) + " |\n";
   }
   char chance[256];
   std::snprintf(chance, sizeof chance,
@@ -47,9 +44,10 @@ std::string report_table(const EvalRunReport& r) {
       "face (unseen) |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const QualityRow& row : r.rows) {
     out += "| " + row.name;
-    for (int p = 0; p < kNumEvalParts; ++p) out += " | " + cell(row.balanced[p], row.made[p]);
     for (int p = 0; p < kNumEvalParts; ++p)
-      out += " | " + cell(row.balanced_by_seen[1][p], row.made[p]);
+      out += " | " + summary_cell(row.balanced[p], row.made[p]);
+    for (int p = 0; p < kNumEvalParts; ++p)
+      out += " | " + summary_cell(row.balanced_by_seen[1][p], row.made[p]);
     out += " |\n";
   }
   if (!r.rows.empty() && r.rows.front().has_pairs) {
@@ -59,10 +57,10 @@ std::string report_table(const EvalRunReport& r) {
     for (const QualityRow& row : r.rows) {
       out += "| " + row.name;
       for (int k = 0; k < kNumPairs; ++k) {
-        out += " | " + (pair_made(row, k)
-                            ? cell(row.pair_r_precision[k]) + " / " + cell(row.pair_mm_dist[k]) +
-                                  " / " + cell(row.pair_fid[k])
-                            : std::string("not generated"));
+        out += " | " + (pair_made(row.made, k) ? summary_cell(row.pair_r_precision[k]) + " / " +
+                                                     summary_cell(row.pair_mm_dist[k]) + " / " +
+                                                     summary_cell(row.pair_fid[k])
+                                               : std::string("not generated"));
       }
       out += " |\n";
     }
@@ -110,7 +108,7 @@ std::string report_json(const EvalRunReport& r) {
       out += ", \"pairs\": {";
       for (int k = 0; k < kNumPairs; ++k) {
         if (k > 0) out += ", ";
-        const bool made = pair_made(row, k);
+        const bool made = pair_made(row.made, k);
         out += std::string("\"") + extractor_kind_name(kPairKinds[k]) +
                "\": {\"r_precision_top1\": " + summary_json(row.pair_r_precision[k], made) +
                ", \"mm_dist\": " + summary_json(row.pair_mm_dist[k], made) +

@@ -41,8 +41,11 @@ struct EvalRunReport {
   std::vector<std::string> extractor_paths;
 };
 
-// Whether the row makes both parts of pair k (kPairKinds order).
-bool pair_made(const QualityRow& row, int k);
+// Whether both parts of pair k (kPairKinds order) are made, given which parts are.
+bool pair_made(const bool (&made)[kNumEvalParts], int k);
+
+// A figure as a table cell: "mean ± ci95", "-" without repetitions, "not generated".
+std::string summary_cell(const MetricSummary& m, bool made = true);
 
 std::string report_table(const EvalRunReport& report);  // markdown
 std::string report_json(const EvalRunReport& report);
