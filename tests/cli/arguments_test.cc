@@ -38,6 +38,12 @@ TEST(Arguments, FloatsMustBeFiniteNumbers) {
   EXPECT_EQ(f, 1e-30f);
 }
 
+TEST(Arguments, ACommaListKeepsEveryItemEmptyOnesIncluded) {
+  EXPECT_EQ(split_comma_list("real,vq"), (std::vector<std::string>{"real", "vq"}));
+  EXPECT_EQ(split_comma_list("a,,b,"), (std::vector<std::string>{"a", "", "b", ""}));
+  EXPECT_EQ(split_comma_list(""), (std::vector<std::string>{""}));
+}
+
 TEST(Arguments, OptionsValuesAndPositionalsInAnyOrder) {
   std::vector<std::string> words = {"import", "--seed=3", "src", "-o", "out", "--quiet"};
   std::vector<char*> argv;

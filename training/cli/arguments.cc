@@ -8,6 +8,17 @@
 
 namespace t2mx::train_cli {
 
+std::vector<std::string> split_comma_list(const std::string& list) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0; start <= list.size();) {
+    std::size_t comma = list.find(',', start);
+    if (comma == std::string::npos) comma = list.size();
+    items.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return items;
+}
+
 std::string Arguments::get(const std::string& name, const std::string& fallback) const {
   const auto it = values.find(name);
   return it == values.end() ? fallback : it->second;

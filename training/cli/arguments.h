@@ -27,6 +27,10 @@ struct Arguments {
 bool parse_arguments(int argc, char** argv, const std::vector<OptionSpec>& specs, Arguments* out,
                      std::string* error);
 
+// "a,b,,c" -> {"a", "b", "", "c"}: every item between commas, empty ones kept (so a caller can
+// refuse "a,,b" or a trailing comma naming the option); "" is one empty item.
+std::vector<std::string> split_comma_list(const std::string& list);
+
 // Parses an unsigned integer (decimal digits only, at most 2^64 - 1: an overflowing --seed is
 // refused, not clamped) / a finite float ("nan", "inf" and overflowing values are refused);
 // false when `text` is not one, leaving `value` as it was.

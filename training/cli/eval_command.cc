@@ -1,6 +1,5 @@
 // `t2mx-train eval --run RUN_DIR --data PACKED [--repeats N] [--json] ...`: the quality
 // benchmark of a run (training/eval/eval_run.h).
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -150,15 +149,11 @@ int run_eval(int argc, char** argv) {
   if (!options.runtime_model.empty()) options.rows.push_back("runtime");
   if (args.has("--rows")) {
     options.rows.clear();
-    std::string list = args.get("--rows");
-    for (std::size_t start = 0; start <= list.size();) {
-      const std::size_t comma = std::min(list.find(',', start), list.size());
-      const std::string row = list.substr(start, comma - start);
+    for (const std::string& row : split_comma_list(args.get("--rows"))) {
       if (!eval::is_quality_row(row))
         return usage_error("--rows takes real, vq, retrieval, generated and runtime, got '" + row +
                            "'");
       options.rows.push_back(row);
-      start = comma + 1;
     }
   }
   options.pairs = args.has("--pairs");

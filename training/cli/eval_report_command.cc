@@ -47,16 +47,6 @@ int failure(const Status& status) {
   return 1;
 }
 
-std::vector<std::string> split_commas(const std::string& list) {
-  std::vector<std::string> out;
-  for (std::size_t start = 0; start <= list.size();) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    out.push_back(list.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 int run_eval_report(int argc, char** argv) {
@@ -74,7 +64,7 @@ int run_eval_report(int argc, char** argv) {
   if (args.positional.empty()) return usage_error("give at least one REPORT.json");
   std::vector<std::string> order;
   if (args.has("--order")) {
-    order = split_commas(args.get("--order"));
+    order = split_comma_list(args.get("--order"));
     for (const std::string& g : order)
       if (g.empty()) return usage_error("--order takes group names separated by commas");
   }
