@@ -450,15 +450,21 @@ namespace {
 // Keys added after checkpoints were first written, whose default reproduces what a file written
 // before them meant: such a file (every other key set, no base) still reads, e.g. a run's
 // gpt.ckpt from before consistency pre-training existed.
-bool added_later(const std::string& key) {
-  return key == "consistency.pretrain_steps" || key == "consistency.finetune";
-}
+// Keys added after configs were first written, each with what a text written before it
+// existed meant by leaving it out (the behaviour of that time, whatever the bases say now).
+struct AddedLater {
+  const char* key;
+  void (*set_meaning_before)(ModelConfig* config);
+};
+const AddedLater kAddedLater[] = {
+    {"consistency.pretrain_steps", [](ModelConfig* c) { c->consistency.pretrain_steps = 0; }},
+    {"consistency.finetune", [](ModelConfig* c) { c->consistency.finetune = true; }},
+};
 
-// What a config written before an added_later() key existed meant by leaving it out (the
-// behaviour of that time, whatever the bases say now).
-void set_value_before_key_existed(const std::string& key, ModelConfig* config) {
-  if (key == "consistency.pretrain_steps") config->consistency.pretrain_steps = 0;
-  if (key == "consistency.finetune") config->consistency.finetune = true;
+const AddedLater* added_later(const std::string& key) {
+  for (const AddedLater& a : kAddedLater)
+    if (key == a.key) return &a;
+  return nullptr;
 }
 
 }  // namespace
@@ -495,6 +501,11 @@ Result<ModelConfig> config_from_text(std::string_view text) {
     if (line.key == "base") base_line = &line;
     if (line.key == "name") name_line = &line;
   }
+  // The written keys the text leaves out, those added later aside: none in a complete text.
+  std::vector<std::string> missing;
+  for (const std::string& key : written_keys()) {
+    if (!sets_key(lines, key) && added_later(key) == nullptr) missing.push_back(key);
+  }
   ModelConfig config = paper_config();
   if (base_line != nullptr) {
     if (!is_named_base(base_line->value)) {
@@ -505,31 +516,20 @@ Result<ModelConfig> config_from_text(std::string_view text) {
     config = named_config(base_line->value).value();
   } else if (name_line != nullptr && is_named_base(name_line->value)) {
     config = named_config(name_line->value).value();
-  } else if (name_line != nullptr) {
+  } else if (name_line != nullptr && !missing.empty()) {
     // A name of its own says nothing about the sizes: the text must say which base, or set
     // every key itself.
-    std::vector<std::string> missing;
-    for (const std::string& key : written_keys()) {
-      if (!sets_key(lines, key) && !added_later(key)) missing.push_back(key);
-    }
-    if (!missing.empty()) {
-      return Status::error(StatusCode::kInvalidArgument,
-                           "config line %d: key 'name' '%s' is no base: add "
-                           "base=paper|small|humanml3d (or set all %zu unset keys, e.g. '%s')",
-                           name_line->number, name_line->value.c_str(), missing.size(),
-                           missing.front().c_str());
-    }
+    return Status::error(StatusCode::kInvalidArgument,
+                         "config line %d: key 'name' '%s' is no base: add "
+                         "base=paper|small|humanml3d (or set all %zu unset keys, e.g. '%s')",
+                         name_line->number, name_line->value.c_str(), missing.size(),
+                         missing.front().c_str());
   }
-  if (base_line == nullptr) {
+  if (base_line == nullptr && missing.empty()) {
     // A complete text (as checkpoints store it) that lacks a key added later was written
     // before the key existed.
-    bool complete = true;
-    for (const std::string& key : written_keys())
-      complete = complete && (sets_key(lines, key) || added_later(key));
-    if (complete) {
-      for (const std::string& key : written_keys())
-        if (added_later(key) && !sets_key(lines, key)) set_value_before_key_existed(key, &config);
-    }
+    for (const AddedLater& a : kAddedLater)
+      if (!sets_key(lines, a.key)) a.set_meaning_before(&config);
   }
   if (base_line != nullptr && name_line == nullptr) config.name = base_line->value;
   for (const ConfigLine& line : lines) {
