@@ -266,6 +266,7 @@ MotionSession& MotionSession::operator=(MotionSession&& other) noexcept {
   blend_done_ = other.blend_done_;
   end_settle_frames_ = other.end_settle_frames_;
   settle_from_ = other.settle_from_;
+  settle_length_ = other.settle_length_;
   // A moved session's generator state does not survive the move: it restarts idle.
   running_ = false;
   begun_ = other.begun_ && !other.running_;
@@ -455,8 +456,7 @@ Status MotionSession::assemble_ready() {
     }
     if (settle_from_ >= 0 && assembled_ >= settle_from_ && assembled_ > 1) {
       motion::settle_end_frame(before_last_frame_, last_frame_, *out,
-                               static_cast<int>(assembled_ - settle_from_), end_settle_frames_,
-                               out);
+                               static_cast<int>(assembled_ - settle_from_), settle_length_, out);
     }
     before_last_frame_ = last_frame_;
     last_frame_ = *out;
@@ -491,14 +491,16 @@ Status MotionSession::step(StepResult* result) {
         if (!status.is_ok()) break;
         if (part.humanml3d) part.humanml3d->finish(&MotionSession::on_body_row, this);
       }
-      // Every frame left is released now: the last end_settle_frames_ of them settle.
+      // Every frame left is released now: the last end_settle_frames_ of them settle, of those
+      // not assembled yet (a frame the app may have taken never changes).
       long long final_frames = -1;
       for (const PartState& part : parts_) {
         if (part.stream && (final_frames < 0 || part.released < final_frames))
           final_frames = part.released;
       }
       if (end_settle_frames_ > 0 && final_frames > 0) {
-        settle_from_ = std::max(0LL, final_frames - end_settle_frames_);
+        settle_from_ = std::max({0LL, final_frames - end_settle_frames_, assembled_});
+        settle_length_ = static_cast<int>(final_frames - settle_from_);
       }
       running_ = false;
       result->motion_ended = true;

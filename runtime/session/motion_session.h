@@ -99,8 +99,8 @@ struct SessionOptions {
   // frames would otherwise jump). 0..60; 0: no easing.
   int seam_blend_frames = 10;
   // When a motion ends, its last this-many frames come to rest (runtime/motion/end_settle.h)
-  // instead of ending on the decoders' tail, whose last frame jumps. 0..60; 0: the frames as
-  // decoded.
+  // instead of ending on the decoders' tail, whose last frame jumps: at most the frames its last
+  // step releases (frames already released never change). 0..60; 0: the frames as decoded.
   int end_settle_frames = 3;
   motion::AssemblerOptions assembler;
 };
@@ -219,9 +219,11 @@ class MotionSession {
   motion::SmplxFrame last_frame_{}, before_last_frame_{};  // the last two frames assembled
   motion::SmplxFrame seam_frame_{}, seam_previous_{};      // where the next sentence eases from
   int blend_total_ = 0, blend_done_ = 0;
-  // The end of the motion (SessionOptions::end_settle_frames): frames from settle_from_ on.
+  // The end of the motion (SessionOptions::end_settle_frames): the settle_length_ frames from
+  // settle_from_ on.
   int end_settle_frames_ = 0;
   long long settle_from_ = -1;
+  int settle_length_ = 0;
 };
 
 }  // namespace t2mx::session

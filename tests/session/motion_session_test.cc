@@ -267,6 +267,71 @@ TEST(MotionSession, AMotionsLastFramesComeToRestAndNoOthersChange) {
   EXPECT_EQ(validate_session_options(bad).code(), StatusCode::kInvalidArgument);
 }
 
+// The tiny model with causal decoders that look 8 frames ahead: frames are released all along a
+// motion, and only the last few with its end.
+const MotionModel& causal_motion_model() {
+  static const MotionModel* model = [] {
+    auto source = converter::make_example_float_model(converter::example_config("tiny"), 1);
+    EXPECT_TRUE(source.ok()) << source.status().message();
+    converter::FloatModel m = std::move(source).value();
+    for (converter::FloatModality& modality : m.modalities) {
+      modality.decoder.padding_mode = fb::PaddingMode::CAUSAL;
+      modality.decoder.lookahead_frames = 1;  // the last frames wait for the end
+    }
+    auto built = converter::build_model_file(m, converter::WriteOptions{});
+    EXPECT_TRUE(built.ok()) << built.status().message();
+    static const gpt::testing::LoadedModel loaded(converter::serialize_model(*built->model));
+    EXPECT_TRUE(loaded.ok()) << loaded.error();
+    const motion::Skeleton skeleton = standin_skeleton();
+    auto prepared = MotionModel::prepare(loaded.model(), &skeleton);
+    EXPECT_TRUE(prepared.ok()) << prepared.status().message();
+    return prepared.value().release();
+  }();
+  return *model;
+}
+
+// More settle frames than the last step releases: frames released before it never change (the
+// app may have shown them), and the last step's frames come to rest over their own length (a
+// ramp over 60 would start part-way up, itself a jump).
+TEST(MotionSession, ALongEndSettleNeverChangesFramesReleasedBeforeTheLastStep) {
+  const MotionModel& model = causal_motion_model();
+  std::vector<motion::SmplxFrame> frames[2];
+  int last_step_frames = 0;
+  for (int settle : {0, 60}) {
+    auto session = MotionSession::create(model, nullptr);
+    ASSERT_TRUE(session.ok()) << session.status().message();
+    SessionOptions o = options(3);
+    o.end_settle_frames = settle;
+    o.sampling.min_tokens = o.sampling.max_tokens = 24;  // long enough to release frames early
+    std::vector<motion::SmplxFrame>& out = frames[settle == 0 ? 0 : 1];
+    ASSERT_TRUE(session->begin(kSentence, o).is_ok());
+    std::vector<motion::SmplxFrame> buffer(static_cast<std::size_t>(session->queue_capacity()));
+    StepResult step;
+    do {
+      ASSERT_TRUE(session->step(&step).is_ok());
+      const int n = session->take_frames(buffer.data(), static_cast<int>(buffer.size()));
+      out.insert(out.end(), buffer.begin(), buffer.begin() + n);
+    } while (!step.motion_ended);
+    last_step_frames = step.frames_released;
+  }
+  const std::vector<motion::SmplxFrame>& decoded = frames[0];
+  const std::vector<motion::SmplxFrame>& settled = frames[1];
+  ASSERT_EQ(decoded.size(), settled.size());
+  const std::size_t n = decoded.size();
+  ASSERT_GE(last_step_frames, 3) << n;
+  ASSERT_LT(last_step_frames, 60) << n;  // so the settle is cut to the last step's frames
+  const std::size_t first_settled = n - static_cast<std::size_t>(last_step_frames);
+  ASSERT_GE(first_settled, 2u);
+  for (std::size_t f = 0; f < n; ++f) {
+    const bool same = std::memcmp(&decoded[f], &settled[f], sizeof decoded[f]) == 0;
+    EXPECT_EQ(same, f < first_settled) << "frame " << f;
+  }
+  // The ramp runs over those frames alone: the decode settled over the last step's length.
+  std::vector<motion::SmplxFrame> expected = decoded;
+  motion::settle_motion_end(expected.data(), static_cast<int>(n), last_step_frames);
+  expect_same_frames(settled, expected);
+}
+
 TEST(MotionSession, ACallersBufferGivesTheSameFramesAsOneAllocation) {
   const MotionModel& model = motion_model();
   const std::size_t bytes = MotionSession::required_bytes(model);

@@ -182,7 +182,8 @@ typedef struct t2mx_generation_options {
    * from the old motion into the new (0..60; 0: none) */
   uint32_t seam_blend_frames;
   /* [3] when the motion ends, its last frames ease into the motion coming to rest instead of
-   * ending on the decoders' tail (0..60; 0: the frames as decoded) */
+   * ending on the decoders' tail (0..60; 0: the frames as decoded); only frames the motion's
+   * last step releases: a frame already released never changes */
   uint32_t end_settle_frames;
 } t2mx_generation_options;
 
