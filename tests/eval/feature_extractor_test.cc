@@ -329,6 +329,11 @@ TEST_F(FeatureExtractorTest, TheRuntimeRowScoresTheConvertedRunAndNoOtherRunsFil
   EXPECT_NE(std::string(refused.status().message()).find("not converted from this run"),
             std::string::npos)
       << refused.status().message();
+  // ... and the evaluation refuses it before training any judge (no classifier is written).
+  o.run_dir = other;
+  EXPECT_EQ(run_evaluation(o).status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_FALSE(std::filesystem::exists(other + "/label_classifier.ckpt"));
+  o.run_dir = run_dir;
   // The row without a file to run.
   o.runtime_model.clear();
   EXPECT_EQ(run_evaluation(o).status().code(), StatusCode::kInvalidArgument);

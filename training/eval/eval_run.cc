@@ -244,6 +244,23 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   }
   train::configure_cpu_threads(options.threads);
   T2MX_ASSIGN_OR_RETURN(data::PackedDataset dataset, data::PackedDataset::open(options.data));
+  const data::PackedHeader& header = dataset.header();
+  const int dims[3] = {static_cast<int>(header.body_dim), static_cast<int>(header.hand_dim),
+                       static_cast<int>(header.face_dim)};
+  // The runtime's file is checked (its run, the data's layout) before minutes of judge training.
+  std::optional<RuntimeGenerator> runtime;
+  if (std::find(options.rows.begin(), options.rows.end(), "runtime") != options.rows.end()) {
+    if (dims[0] != motion::kBodyFeatureDim || dims[1] != motion::kHandFeatureDim ||
+        dims[2] != motion::kFaceFeatureDim) {
+      return Status::error(StatusCode::kFailedPrecondition,
+                           "%s has features of %d / %d / %d values, the runtime's are %d / %d / %d",
+                           options.data.c_str(), dims[0], dims[1], dims[2], motion::kBodyFeatureDim,
+                           motion::kHandFeatureDim, motion::kFaceFeatureDim);
+    }
+    T2MX_ASSIGN_OR_RETURN(RuntimeGenerator g,
+                          RuntimeGenerator::open(options.runtime_model, options.run_dir));
+    runtime.emplace(std::move(g));
+  }
   EvalRunReport report;
   report.repeats = options.repeats;
 
@@ -324,9 +341,6 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
         side_by_side(pairs[k].embed_motions(real, false), pairs[k].embed_motions(real, true));
   }
 
-  const data::PackedHeader& header = dataset.header();
-  const int dims[3] = {static_cast<int>(header.body_dim), static_cast<int>(header.hand_dim),
-                       static_cast<int>(header.face_dim)};
   bool needs_models = false;
   for (const std::string& r : options.rows)
     needs_models = needs_models || r == "vq" || r == "generated";
@@ -334,19 +348,6 @@ Result<EvalRunReport> run_evaluation(const EvalRunOptions& options) {
   if (needs_models) {
     T2MX_ASSIGN_OR_RETURN(TrainedModels m, load_trained_models(options.run_dir, dims));
     models = std::move(m);
-  }
-  std::optional<RuntimeGenerator> runtime;
-  if (std::find(options.rows.begin(), options.rows.end(), "runtime") != options.rows.end()) {
-    if (dims[0] != motion::kBodyFeatureDim || dims[1] != motion::kHandFeatureDim ||
-        dims[2] != motion::kFaceFeatureDim) {
-      return Status::error(StatusCode::kFailedPrecondition,
-                           "%s has features of %d / %d / %d values, the runtime's are %d / %d / %d",
-                           options.data.c_str(), dims[0], dims[1], dims[2], motion::kBodyFeatureDim,
-                           motion::kHandFeatureDim, motion::kFaceFeatureDim);
-    }
-    T2MX_ASSIGN_OR_RETURN(RuntimeGenerator g,
-                          RuntimeGenerator::open(options.runtime_model, options.run_dir));
-    runtime.emplace(std::move(g));
   }
   Result<text::ClipTokenizer> tokenizer =
       text::load_clip_tokenizer(train::default_clip_merges_path());
