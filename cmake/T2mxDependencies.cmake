@@ -38,4 +38,12 @@ endif()
 
 if(T2MX_WITH_TORCH)
   find_package(Torch REQUIRED)
+  # Data-parallel training uses LibTorch's c10d Gloo group; its header needs Gloo's
+  # (Debian's libgloo-dev, whose library LibTorch itself links).
+  find_path(T2MX_GLOO_INCLUDE_DIR gloo/config.h)
+  find_library(T2MX_GLOO_LIBRARY gloo)
+  if(NOT T2MX_GLOO_INCLUDE_DIR OR NOT T2MX_GLOO_LIBRARY)
+    message(FATAL_ERROR "t2mx: Gloo headers not found (apt install libgloo-dev, or run "
+                        "scripts/install-deps.sh)")
+  endif()
 endif()

@@ -22,6 +22,8 @@ fi
 # Cairo, its text in DejaVu Sans. clang-14: the host-clang-synth preset (GCC and Clang must
 # build the same synthetic benchmark) and, with libclang-rt-14-dev, the `fuzz` preset
 # (libFuzzer, scripts/fuzz.sh).
+# libgloo-dev: the headers LibTorch's c10d ProcessGroupGloo.hpp includes (data-parallel
+# training; LibTorch already links the library).
 # nlohmann-json3-dev: the JSON parser the tests check every --json output with; libzip-dev and
 # libcli11-dev: what the parser decisions were measured against (docs/untrusted-input.md).
 HOST_PACKAGES=(
@@ -34,6 +36,7 @@ HOST_PACKAGES=(
   g++-aarch64-linux-gnu qemu-user
   libclang-rt-14-dev
   nlohmann-json3-dev libzip-dev libcli11-dev
+  libgloo-dev
 )
 # Multiarch-safe arm64 packages for the cross build (installed after the host
 # set: they move the host libc6 to the same Debian revision).

@@ -30,3 +30,14 @@ t2mx_add_test(train_stages_test HOST_ONLY WRITES_FILES
 if(TARGET train_stages_test)
   target_precompile_headers(train_stages_test PRIVATE <torch/torch.h>)
 endif()
+
+# Data-parallel training: t2mx-train processes as ranks on this machine (FileStore rendezvous
+# in each test's own folder).
+t2mx_add_test(data_parallel_test HOST_ONLY TORCH WRITES_FILES
+  SOURCES data_parallel_test.cc
+  LIBS t2mx_train_stages t2mx_synth)
+if(TARGET data_parallel_test)
+  target_precompile_headers(data_parallel_test PRIVATE <torch/torch.h>)
+  add_dependencies(data_parallel_test t2mx-train)
+  target_compile_definitions(data_parallel_test PRIVATE T2MX_TRAIN_EXE="$<TARGET_FILE:t2mx-train>")
+endif()

@@ -2,6 +2,7 @@
 #include "training/cli/train_stage_arguments.h"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace t2mx::train_cli {
 
@@ -21,12 +22,23 @@ const char* const kTrainOptionsHelp =
     "  --validate-every N   validation interval in steps (default steps / 10)\n"
     "  --checkpoint-every N checkpoint interval in steps (default steps / 10)\n"
     "  --quiet              no progress line\n"
+    "  --optimizer NAME     adamw (default), or sgd: plain SGD at the stage's learning rate\n"
     "  -h, --help           this help\n"
     "\n"
     "Each stage has its own optimiser (optim.vq.*, optim.text.*, optim.gpt.*). The config\n"
     "and a batch that cannot fit in memory are refused before training starts.\n"
     "Progress goes to stderr (redrawn on a terminal, plain lines otherwise). SIGINT/SIGTERM\n"
     "writes a checkpoint and stops; --resume continues with identical losses.\n"
+    "\n"
+    "Data-parallel training (t2mx-train vq; one process per rank, docs/data-parallel.md):\n"
+    "  --world-size N       processes in the run (default 1, or $WORLD_SIZE)\n"
+    "  --rank R             this process, 0..N-1 (default 0, or $RANK); rank 0 writes RUN_DIR\n"
+    "  --master HOST:PORT   rank 0's address, where it listens (or $MASTER_ADDR:$MASTER_PORT)\n"
+    "  --store-file PATH    instead of --master: a fresh file every rank sees (one machine or a\n"
+    "                       shared filesystem)\n"
+    "  --interface IFACE    network interface for the ranks' traffic (or $GLOO_SOCKET_IFNAME)\n"
+    "  --peer-timeout S     seconds to wait for another rank before stopping (default 300)\n"
+    "\n"
     "Exit status: 0 trained, 1 failure, 2 usage error.\n";
 
 std::vector<OptionSpec> train_option_specs(const std::vector<OptionSpec>& extra) {
@@ -41,10 +53,69 @@ std::vector<OptionSpec> train_option_specs(const std::vector<OptionSpec>& extra)
                                    {"--validate-every", nullptr, true},
                                    {"--checkpoint-every", nullptr, true},
                                    {"--quiet", nullptr, false},
+                                   {"--optimizer", nullptr, true},
+                                   {"--world-size", nullptr, true},
+                                   {"--rank", nullptr, true},
+                                   {"--master", nullptr, true},
+                                   {"--store-file", nullptr, true},
+                                   {"--interface", nullptr, true},
+                                   {"--peer-timeout", nullptr, true},
                                    {"--help", "-h", false}};
   specs.insert(specs.end(), extra.begin(), extra.end());
   return specs;
 }
+
+namespace {
+
+// The option's value, else the environment variable's (torchrun's names), else "".
+std::string option_or_environment(const Arguments& args, const char* option, const char* variable) {
+  if (args.has(option)) return args.get(option);
+  const char* value = std::getenv(variable);
+  return value != nullptr ? value : "";
+}
+
+bool read_parallel_options(const Arguments& args, train::ProcessGroupOptions* parallel,
+                           std::string* error) {
+  const std::pair<const char*, const char*> counts[] = {{"--world-size", "WORLD_SIZE"},
+                                                        {"--rank", "RANK"}};
+  for (const auto& [option, variable] : counts) {
+    const std::string text = option_or_environment(args, option, variable);
+    if (text.empty()) continue;
+    unsigned long long value = 0;
+    if (!parse_uint64(text, &value) || value > 4096) {
+      *error = std::string(option) + " '" + text + "' is not a rank count (from " +
+               (args.has(option) ? "the command line" : std::string("$") + variable) + ")";
+      return false;
+    }
+    (std::string(option) == "--rank" ? parallel->rank : parallel->world_size) =
+        static_cast<int>(value);
+  }
+  parallel->master = args.get("--master");
+  const char* address = std::getenv("MASTER_ADDR");
+  const char* port = std::getenv("MASTER_PORT");
+  if (parallel->master.empty() && !args.has("--store-file") && address != nullptr &&
+      port != nullptr && parallel->world_size > 1) {
+    parallel->master = std::string(address) + ":" + port;
+  }
+  parallel->store_file = args.get("--store-file");
+  parallel->interface = option_or_environment(args, "--interface", "GLOO_SOCKET_IFNAME");
+  if (args.has("--peer-timeout")) {
+    unsigned long long value = 0;
+    if (!parse_uint64(args.get("--peer-timeout"), &value) || value == 0 || value > 86400) {
+      *error = "--peer-timeout '" + args.get("--peer-timeout") + "' is not 1..86400 seconds";
+      return false;
+    }
+    parallel->timeout_seconds = static_cast<int>(value);
+  }
+  const Status valid = train::check_process_group_options(*parallel);
+  if (!valid.is_ok()) {
+    *error = valid.message();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 bool read_train_options(const Arguments& args, train::StageRunOptions* options,
                         std::string* error) {
@@ -94,7 +165,14 @@ bool read_train_options(const Arguments& args, train::StageRunOptions* options,
     *error = "--device '" + options->device + "' is not cpu or cuda";
     return false;
   }
-  return true;
+  const std::string optimizer = args.get("--optimizer", "adamw");
+  if (optimizer != "adamw" && optimizer != "sgd") {
+    *error = "--optimizer '" + optimizer + "' is not adamw or sgd";
+    return false;
+  }
+  options->optimizer =
+      optimizer == "sgd" ? train::OptimizerKind::kSgd : train::OptimizerKind::kAdamW;
+  return read_parallel_options(args, &options->parallel, error);
 }
 
 int handle_usage(const char* command, const char* usage, int argc, char** argv,

@@ -130,13 +130,24 @@ torch::Tensor EmaQuantizerImpl::dequantize(const torch::Tensor& codes) const {
   return F::embedding(codes, codebook);
 }
 
+torch::Tensor EmaQuantizerImpl::global_rows(const torch::Tensor& local) const {
+  return collective_ != nullptr ? collective_->gather_rows(local) : local;
+}
+
+void EmaQuantizerImpl::global_sum(torch::Tensor& tensor) const {
+  if (collective_ != nullptr) collective_->sum(tensor);
+}
+
 void EmaQuantizerImpl::update_codebook(const torch::Tensor& flat, const torch::Tensor& codes) {
   torch::NoGradGuard no_grad;
   const torch::Tensor one_hot = torch::zeros({codebook_size_, flat.size(0)}, flat.options())
                                     .scatter_(0, codes.view({1, -1}), 1.0);
-  const torch::Tensor batch_sum = one_hot.matmul(flat);  // (K, d)
-  const torch::Tensor batch_count = one_hot.sum(1);      // (K)
-  const torch::Tensor tiled = tile(flat);
+  torch::Tensor batch_sum = one_hot.matmul(flat);  // (K, d)
+  torch::Tensor batch_count = one_hot.sum(1);      // (K)
+  global_sum(batch_sum);
+  global_sum(batch_count);
+  // Every process draws the same replacements from the same global rows and generator state.
+  const torch::Tensor tiled = tile(global_rows(flat));
   const torch::Tensor random_latents = tiled.index_select(
       0, torch::randperm(tiled.size(0), codes.options()).slice(0, 0, codebook_size_));
   code_sum.mul_(decay_).add_(batch_sum, 1.0 - decay_);
@@ -157,9 +168,12 @@ QuantizerOutput EmaQuantizerImpl::forward(const torch::Tensor& latents,
     valid_flat =
         latents.detach().index_select(0, index).permute({0, 2, 1}).reshape({-1, code_dim_});
   }
+  // Per-process masks would give the processes different row counts to gather.
+  TORCH_CHECK(collective_ == nullptr || !sample_mask.defined(),
+              "a data-parallel quantizer takes no sample mask");
   if (is_training() && valid_flat.size(0) > 0 && initialized.item<float>() == 0.0f) {
     torch::NoGradGuard no_grad;
-    codebook.copy_(tile(valid_flat).slice(0, 0, codebook_size_));
+    codebook.copy_(tile(global_rows(valid_flat)).slice(0, 0, codebook_size_));
     code_sum.copy_(codebook);
     code_count.fill_(1.0);
     initialized.fill_(1.0);
@@ -182,8 +196,8 @@ QuantizerOutput EmaQuantizerImpl::forward(const torch::Tensor& latents,
   if (is_training() && valid_codes.numel() > 0) update_codebook(valid_flat, valid_codes);
   {
     torch::NoGradGuard no_grad;
-    const torch::Tensor histogram =
-        torch::bincount(valid_codes, {}, codebook_size_).to(torch::kFloat);
+    torch::Tensor histogram = torch::bincount(valid_codes, {}, codebook_size_).to(torch::kFloat);
+    if (is_training()) global_sum(histogram);
     const torch::Tensor probability = histogram / histogram.sum().clamp_min(1.0);
     out.perplexity = torch::exp(-(probability * torch::log(probability + 1e-7)).sum());
     out.active_codes = (code_count >= 1.0).sum().to(torch::kFloat);

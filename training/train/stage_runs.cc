@@ -13,6 +13,7 @@
 #include "training/models/memory_estimate.h"
 #include "training/train/cpu_threads.h"
 #include "training/train/gpt_stage.h"
+#include "training/train/process_group.h"
 #include "training/train/stage_data.h"
 #include "training/train/text_stage.h"
 #include "training/train/torch_errors.h"
@@ -43,6 +44,7 @@ TrainerOptions trainer_options(const StageRunOptions& run, const models::ModelCo
   options.checkpoint_every = run.checkpoint_every > 0 ? run.checkpoint_every : tenth;
   options.resume = run.resume;
   options.progress = run.progress;
+  options.optimizer = run.optimizer;
   return options;
 }
 
@@ -72,6 +74,14 @@ Status stage_outcome(const Result<TrainingOutcome>& outcome, const std::string& 
   }
   std::fprintf(stderr, "%s: step %lld, loss %.6g; %s\n", stage.c_str(),
                static_cast<long long>(outcome->final_step), last_train, checkpoint.c_str());
+  if (outcome->world_size > 1) {
+    const std::int64_t steps = std::max<std::int64_t>(
+        1, outcome->final_step - (outcome->rows.empty() ? 0 : outcome->rows.front().step));
+    std::fprintf(stderr, "%s: rank %d of %d, %.3f s in collectives (%.2f ms per step)\n",
+                 stage.c_str(), run.parallel.rank, outcome->world_size,
+                 outcome->communication_seconds,
+                 1e3 * outcome->communication_seconds / static_cast<double>(steps));
+  }
   return Status::success();
 }
 
@@ -156,6 +166,16 @@ Status copy_experts(const std::string& from, const std::string& out) {
   return Status::success();
 }
 
+// The stages whose batches are not yet split over ranks (their per-token losses, dropout and
+// token corruption must be drawn per global sample first): one process, said plainly.
+Status single_process_only(const StageRunOptions& run, const char* command) {
+  if (run.parallel.world_size == 1) return Status::success();
+  return Status::error(StatusCode::kInvalidArgument,
+                       "--world-size %d: `t2mx-train %s` trains on one process; data-parallel "
+                       "training is `t2mx-train vq` so far (docs/data-parallel.md)",
+                       run.parallel.world_size, command);
+}
+
 }  // namespace
 
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
@@ -192,21 +212,27 @@ Status check_device(const std::string& device) {
 }
 
 Status run_vq(const StageRunOptions& run, models::Modality modality) {
+  T2MX_RETURN_IF_ERROR(check_process_group_options(run.parallel));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, ProcessGroup::connect(run.parallel));
   VqStageOptions options;
   options.modality = modality;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;
   options.seed = run.seed;
   options.device = prepared.device;
+  options.rank = group->rank();
+  options.world_size = group->world_size();
+  options.collective = group.get();
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
                         create_stage([&] { return VqStage::create(options); }));
-  return stage_outcome(
-      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kVq)),
-      stage->name(), run);
+  TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kVq);
+  trainer.group = group.get();
+  return stage_outcome(run_training(*stage, trainer), stage->name(), run);
 }
 
 Status run_text(const StageRunOptions& run) {
+  T2MX_RETURN_IF_ERROR(single_process_only(run, "text"));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kText));
   TextStageOptions options;
   options.dataset = prepared.dataset.get();
@@ -222,6 +248,7 @@ Status run_text(const StageRunOptions& run) {
 }
 
 Status run_gpt(const StageRunOptions& run) {
+  T2MX_RETURN_IF_ERROR(single_process_only(run, "gpt"));
   if (!run.experts_from.empty()) T2MX_RETURN_IF_ERROR(copy_experts(run.experts_from, run.out));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kGpt));
   // Reused experts and text encoder stay as they are, so runs that share them differ in the
@@ -249,6 +276,7 @@ Status run_gpt(const StageRunOptions& run) {
 }
 
 Status run_all(const StageRunOptions& run) {
+  T2MX_RETURN_IF_ERROR(single_process_only(run, "all"));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
   // Every stage's batch is checked before the first one trains for half an hour.
   for (models::TrainingStageKind stage :

@@ -17,6 +17,8 @@
 
 #include "runtime/core/result.h"
 #include "training/models/model_config.h"
+#include "training/train/optimizer_kind.h"
+#include "training/train/process_group_options.h"
 #include "training/train/training_progress.h"
 
 namespace t2mx::train {
@@ -37,6 +39,10 @@ struct StageRunOptions {
   // and keep the text encoder frozen, so GPT runs of an ablation share experts and encoder.
   std::string experts_from;
   TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
+  OptimizerKind optimizer = OptimizerKind::kAdamW;  // --optimizer adamw | sgd
+  // --world-size / --rank / --master / --store-file / --peer-timeout: data-parallel ranks
+  // (process_group.h); `vq` trains data-parallel, the other stages refuse a world size > 1.
+  ProcessGroupOptions parallel;
 };
 
 // The config by name or file (a file's name= or base= picks the base its keys override), checked
@@ -50,7 +56,8 @@ struct TrainingOutcome;  // trainer.h
 
 // What a stage's run_training outcome means for the command: its error; kFailedPrecondition
 // when a signal stopped it (the checkpoint is written; the message says to --resume), so `all`
-// and scripts stop there; success otherwise (the final step and loss are printed).
+// and scripts stop there; success otherwise (the final step and loss are printed, and with
+// several ranks the time spent in collectives).
 Status stage_outcome(const Result<TrainingOutcome>& outcome, const std::string& stage,
                      const StageRunOptions& options);
 

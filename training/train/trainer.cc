@@ -14,6 +14,7 @@
 #include "platform/clock.h"
 #include "training/models/model_config.h"
 #include "training/train/loss_curve_plot.h"
+#include "training/train/process_group.h"
 #include "training/train/torch_errors.h"
 
 namespace t2mx::train {
@@ -168,17 +169,65 @@ std::string loss_curve_path(const std::string& out_dir, const std::string& stage
   return out_dir + "/" + stage + "_loss.png";
 }
 
+namespace {
+
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(std::vector<torch::Tensor> parameters,
+                                                        const TrainerOptions& options) {
+  if (options.optimizer == OptimizerKind::kSgd) {
+    return std::make_unique<torch::optim::SGD>(std::move(parameters),
+                                               torch::optim::SGDOptions(options.learning_rate));
+  }
+  return std::make_unique<torch::optim::AdamW>(std::move(parameters),
+                                               torch::optim::AdamWOptions(options.learning_rate)
+                                                   .betas({options.beta1, options.beta2})
+                                                   .weight_decay(options.weight_decay));
+}
+
+std::string note_or(const std::map<std::string, std::string>& notes, const char* key,
+                    const char* fallback) {
+  const auto found = notes.find(key);
+  return found == notes.end() ? fallback : found->second;
+}
+
+// Every rank reports whether its setup worked and the step it starts from; a rank that failed,
+// or ranks that would start from different steps, stop all of them before the first collective
+// of a step could wait for a rank that is not coming.
+Status agree_on_start(ProcessGroup& group, const Status& own, std::int64_t first_step) {
+  if (group.world_size() == 1) return own;
+  torch::Tensor report =
+      torch::tensor({own.is_ok() ? std::int64_t{0} : std::int64_t{1}, first_step, -first_step});
+  T2MX_RETURN_IF_ERROR(group.all_reduce_max(report, "the start agreement"));
+  if (!own.is_ok()) return own;
+  if (report[0].item<std::int64_t>() != 0) {
+    return Status::error(StatusCode::kFailedPrecondition,
+                         "%s: another rank failed to start (its output says why)",
+                         group.describe().c_str());
+  }
+  const std::int64_t latest = report[1].item<std::int64_t>();
+  const std::int64_t earliest = -report[2].item<std::int64_t>();
+  if (latest != earliest) {
+    return Status::error(StatusCode::kFailedPrecondition,
+                         "%s: the ranks would resume from steps %lld to %lld: every rank must "
+                         "read the same checkpoint (RUN_DIR on a shared filesystem, or copied)",
+                         group.describe().c_str(), static_cast<long long>(earliest),
+                         static_cast<long long>(latest));
+  }
+  return Status::success();
+}
+
+}  // namespace
+
 Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions& options) {
   if (options.steps <= 0) {
     return Status::error(StatusCode::kInvalidArgument, "--steps %lld must be positive",
                          static_cast<long long>(options.steps));
   }
-  std::error_code error;
-  std::filesystem::create_directories(options.out_dir, error);
-  if (error) {
-    return Status::error(StatusCode::kIoError, "cannot create --out %s: %s",
-                         options.out_dir.c_str(), error.message().c_str());
+  std::unique_ptr<ProcessGroup> single;
+  if (options.group == nullptr) {
+    T2MX_ASSIGN_OR_RETURN(single, ProcessGroup::connect(ProcessGroupOptions{}));
   }
+  ProcessGroup& group = options.group != nullptr ? *options.group : *single;
+  const bool leader = group.leader();
   const std::string name = stage.name();
   const std::string checkpoint = checkpoint_path(options.out_dir, name);
   const std::string log = log_path(options.out_dir, name);
@@ -188,65 +237,100 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
   T2MX_RETURN_IF_ERROR(check_units(name, names, units));
   const std::string header = csv_header(names);
   const std::string curve_title = name + " losses (" + options.out_dir + ")";
+  const std::string world_size = std::to_string(group.world_size());
 
   try {
-    torch::optim::AdamW optimizer(stage.parameters(),
-                                  torch::optim::AdamWOptions(options.learning_rate)
-                                      .betas({options.beta1, options.beta2})
-                                      .weight_decay(options.weight_decay));
+    std::unique_ptr<torch::optim::Optimizer> optimizer =
+        make_optimizer(stage.parameters(), options);
     CheckpointParts parts;
     stage.add_checkpoint_parts(&parts);
-    parts.optimizers.emplace_back("main", &optimizer);
+    parts.optimizers.emplace_back("main", optimizer.get());
 
     TrainingOutcome outcome;
+    outcome.world_size = group.world_size();
     double elapsed_before = 0.0;
-    const bool have_checkpoint = std::filesystem::exists(checkpoint);
-    if (have_checkpoint && !options.resume) {
-      return Status::error(StatusCode::kInvalidArgument,
-                           "%s exists: pass --resume to continue it or choose another --out",
-                           checkpoint.c_str());
-    }
-    if (have_checkpoint) {
-      T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(checkpoint, parts, name));
-      T2MX_RETURN_IF_ERROR(stage.restore_notes(meta.notes));
-      if (meta.seed != options.seed || !same_config(meta.config_text, options.config_text)) {
+    std::FILE* log_file = nullptr;
+    struct FileCloser {
+      std::FILE** file;
+      ~FileCloser() {
+        if (*file != nullptr) std::fclose(*file);
+      }
+    } closer{&log_file};
+    // Reads the checkpoint (every rank) and prepares the files (rank 0).
+    const auto set_up = [&]() -> Status {
+      if (leader) {
+        std::error_code error;
+        std::filesystem::create_directories(options.out_dir, error);
+        if (error) {
+          return Status::error(StatusCode::kIoError, "cannot create --out %s: %s",
+                               options.out_dir.c_str(), error.message().c_str());
+        }
+      }
+      const bool have_checkpoint = std::filesystem::exists(checkpoint);
+      if (have_checkpoint && !options.resume) {
         return Status::error(StatusCode::kInvalidArgument,
-                             "%s was trained with another seed or config; resume with the same "
-                             "--seed and --config",
+                             "%s exists: pass --resume to continue it or choose another --out",
                              checkpoint.c_str());
       }
-      outcome.first_step = meta.step;
-      const auto elapsed = meta.notes.find("elapsed_seconds");
-      if (elapsed != meta.notes.end())
-        elapsed_before = std::strtod(elapsed->second.c_str(), nullptr);
-      T2MX_ASSIGN_OR_RETURN(outcome.rows, read_log(log, header, names.size(), meta.step));
-    }
-    T2MX_RETURN_IF_ERROR(
-        write_text_file(options.out_dir + "/" + name + "_config.txt", options.config_text));
-    {
+      if (have_checkpoint) {
+        T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(checkpoint, parts, name));
+        T2MX_RETURN_IF_ERROR(stage.restore_notes(meta.notes));
+        if (meta.seed != options.seed || !same_config(meta.config_text, options.config_text)) {
+          return Status::error(StatusCode::kInvalidArgument,
+                               "%s was trained with another seed or config; resume with the same "
+                               "--seed and --config",
+                               checkpoint.c_str());
+        }
+        const std::string saved_optimizer = note_or(meta.notes, "optimizer", "adamw");
+        const std::string saved_world = note_or(meta.notes, "world_size", "1");
+        if (saved_optimizer != optimizer_name(options.optimizer) || saved_world != world_size) {
+          return Status::error(StatusCode::kInvalidArgument,
+                               "%s was trained with --optimizer %s on --world-size %s; resume "
+                               "with the same",
+                               checkpoint.c_str(), saved_optimizer.c_str(), saved_world.c_str());
+        }
+        outcome.first_step = meta.step;
+        elapsed_before = std::strtod(note_or(meta.notes, "elapsed_seconds", "0").c_str(), nullptr);
+        if (leader) {
+          T2MX_ASSIGN_OR_RETURN(outcome.rows, read_log(log, header, names.size(), meta.step));
+        }
+      }
+      if (!leader) return Status::success();
+      T2MX_RETURN_IF_ERROR(
+          write_text_file(options.out_dir + "/" + name + "_config.txt", options.config_text));
       std::string text = header + "\n";
       for (const LogRow& row : outcome.rows) text += csv_line(row) + "\n";
       T2MX_RETURN_IF_ERROR(write_text_file(log, text));
-    }
-    std::FILE* log_file = std::fopen(log.c_str(), "a");
-    if (log_file == nullptr) {
-      return Status::error(StatusCode::kIoError, "cannot append to %s", log.c_str());
-    }
-    struct FileCloser {
-      std::FILE* file;
-      ~FileCloser() { std::fclose(file); }
-    } closer{log_file};
+      log_file = std::fopen(log.c_str(), "a");
+      if (log_file == nullptr) {
+        return Status::error(StatusCode::kIoError, "cannot append to %s", log.c_str());
+      }
+      return Status::success();
+    };
+    const auto set_up_status = [&]() -> Status {
+      try {
+        return set_up();
+      } catch (const std::exception& e) {  // the other ranks must hear of it too
+        return Status::error(StatusCode::kInternal, "reading %s: %.160s", checkpoint.c_str(),
+                             torch_error_message(e).c_str());
+      }
+    };
+    T2MX_RETURN_IF_ERROR(agree_on_start(group, set_up_status(), outcome.first_step));
 
     const std::int64_t start_ns = platform::monotonic_ns();
+    const double communication_before = group.communication_seconds();
     const auto seconds_now = [&] {
       return elapsed_before + (platform::monotonic_ns() - start_ns) * 1e-9;
     };
     const auto append_row = [&](LogRow row) {
-      std::fprintf(log_file, "%s\n", csv_line(row).c_str());
-      std::fflush(log_file);
+      if (log_file != nullptr) {
+        std::fprintf(log_file, "%s\n", csv_line(row).c_str());
+        std::fflush(log_file);
+      }
       outcome.rows.push_back(std::move(row));
     };
     const auto save = [&](std::int64_t step) -> Status {
+      if (!leader) return Status::success();
       CheckpointMeta meta;
       meta.stage = name;
       meta.step = step;
@@ -257,15 +341,19 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
       std::snprintf(number, sizeof(number), "%.3f", seconds_now());
       meta.notes["elapsed_seconds"] = number;
       meta.notes["threads"] = std::to_string(torch::get_num_threads());
+      meta.notes["optimizer"] = optimizer_name(options.optimizer);
+      meta.notes["world_size"] = world_size;
       T2MX_RETURN_IF_ERROR(save_checkpoint(checkpoint, meta, parts));
       return write_loss_curve_png(curve, curve_title, curves(names, units, outcome.rows));
     };
 
     StopSignals signals;
-    TrainingProgress progress(outcome.first_step, options.steps, options.progress);
+    TrainingProgress progress(outcome.first_step, options.steps,
+                              leader ? options.progress : TrainingProgress::Mode::kQuiet);
     if (outcome.first_step > 0) {
       progress.message("resumed " + name + " at step " + std::to_string(outcome.first_step));
     }
+    // Every rank validates on the whole validation set (the same batches, so the same values).
     const auto validate = [&](std::int64_t at_step, double lr) {
       stage.set_training(false);
       LossTerms validation;
@@ -292,31 +380,37 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
     std::int64_t step = outcome.first_step;
     while (step < options.steps) {
       const double lr = learning_rate_at(options, step);
-      for (auto& group : optimizer.param_groups()) {
-        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-      }
+      for (auto& group_options : optimizer->param_groups()) group_options.options().set_lr(lr);
       stage.set_training(true);
       const LossTerms terms = stage.train_losses();
       if (terms.size() != names.size()) {
         return Status::error(StatusCode::kInternal, "stage %s returned %zu loss terms, not %zu",
                              name.c_str(), terms.size(), names.size());
       }
-      optimizer.zero_grad();
+      optimizer->zero_grad();
       terms.front().second.backward();
+      T2MX_RETURN_IF_ERROR(group.average_gradients(parameters));
       if (options.grad_clip_norm > 0) {
         torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip_norm);
       }
-      optimizer.step();
+      optimizer->step();
       ++step;
 
+      // The ranks' mean losses, and whether any rank was asked to stop, in one all-reduce.
+      std::vector<double> reported;
+      for (const auto& term : terms) reported.push_back(term.second.item<double>());
+      reported.push_back(g_stop_requested != 0 ? 1.0 : 0.0);
+      torch::Tensor reduced = torch::tensor(reported, torch::kFloat64);
+      T2MX_RETURN_IF_ERROR(group.all_reduce_sum(reduced, "the loss all-reduce"));
       LogRow row;
       row.step = step;
       row.phase = "train";
-      for (const auto& term : terms) {
-        const double value = term.second.item<double>();
+      for (std::size_t i = 0; i < terms.size(); ++i) {
+        const double value = reduced[static_cast<std::int64_t>(i)].item<double>() /
+                             static_cast<double>(group.world_size());
         if (!std::isfinite(value)) {
           return Status::error(StatusCode::kInternal, "loss '%s' is not finite at step %lld",
-                               term.first.c_str(), static_cast<long long>(step));
+                               terms[i].first.c_str(), static_cast<long long>(step));
         }
         row.values.push_back(value);
       }
@@ -328,7 +422,7 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
       progress.update(step, summary);
 
       const bool last = step == options.steps;
-      const bool stop = g_stop_requested != 0;
+      const bool stop = reduced[static_cast<std::int64_t>(terms.size())].item<double>() > 0.0;
       if (last || (options.validate_every > 0 && step % options.validate_every == 0)) {
         validate(step, lr);
       }
@@ -343,15 +437,16 @@ Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions&
       }
     }
     progress.finish();
-    if (outcome.first_step >= options.steps) {
+    if (leader && outcome.first_step >= options.steps) {
       // Nothing to do (already trained that far); keep the image in step with the log.
       T2MX_RETURN_IF_ERROR(
           write_loss_curve_png(curve, curve_title, curves(names, units, outcome.rows)));
     }
     outcome.final_step = step;
+    outcome.communication_seconds = group.communication_seconds() - communication_before;
     return outcome;
   } catch (const std::exception& e) {
-    return Status::error(StatusCode::kInternal, "training %s: %.180s", name.c_str(),
+    return Status::error(StatusCode::kInternal, "training %s: %.200s", name.c_str(),
                          torch_error_message(e).c_str());
   }
 }

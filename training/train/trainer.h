@@ -14,6 +14,14 @@
 // (they were logged after the last checkpoint and will be recomputed identically) and goes on
 // to `steps`. Same seed, machine and thread count give the same losses as an uninterrupted run.
 // Without `resume` an existing S.ckpt is an error (no run is overwritten by accident).
+//
+// Data-parallel (`group` with more than one rank, process_group.h): the stage computes the
+// losses of its rank's slice of the global batch; after backward the gradients are averaged over
+// the ranks, so every rank takes the same optimizer step as one process with the whole batch.
+// The logged losses are the ranks' mean and a stop request on any rank stops all at the same
+// step. Rank 0 alone writes the files; every rank reads the checkpoint to resume (RUN_DIR on a
+// filesystem they share, or copied), and all must resume from the same step with the world size
+// the checkpoint was written with (note "world_size").
 #pragma once
 
 #include <cstdint>
@@ -21,10 +29,13 @@
 #include <vector>
 
 #include "runtime/core/result.h"
+#include "training/train/optimizer_kind.h"
 #include "training/train/training_progress.h"
 #include "training/train/training_stage.h"
 
 namespace t2mx::train {
+
+class ProcessGroup;
 
 struct TrainerOptions {
   std::string out_dir;      // created if missing
@@ -43,6 +54,8 @@ struct TrainerOptions {
   std::int64_t checkpoint_every = 0;  // 0: only at the end
   bool resume = false;
   TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
+  OptimizerKind optimizer = OptimizerKind::kAdamW;  // saved as the note "optimizer"
+  ProcessGroup* group = nullptr;  // borrowed; nullptr: one process (as a world of one)
 };
 
 // One CSV row.
@@ -58,7 +71,9 @@ struct TrainingOutcome {
   std::int64_t first_step = 0;  // step the run started from (0, or the checkpoint's)
   std::int64_t final_step = 0;
   bool interrupted = false;  // stopped by SIGINT/SIGTERM (checkpoint written)
-  std::vector<LogRow> rows;  // every row of the CSV after the run
+  int world_size = 1;
+  double communication_seconds = 0.0;  // this run's time in collectives (world size > 1)
+  std::vector<LogRow> rows;            // every row of the CSV after the run
 };
 
 // lr at 0-based step `step` under `options`' warm-up and step schedule.
@@ -69,8 +84,11 @@ std::string checkpoint_path(const std::string& out_dir, const std::string& stage
 std::string log_path(const std::string& out_dir, const std::string& stage);
 std::string loss_curve_path(const std::string& out_dir, const std::string& stage);
 
-// Runs the loop. Errors: kInvalidArgument (steps <= 0, existing checkpoint without resume),
-// checkpoint and I/O errors naming the file, kInternal for a LibTorch exception (its message).
+// Runs the loop. Errors: kInvalidArgument (steps <= 0, existing checkpoint without resume,
+// another seed, config, optimizer or world size than the checkpoint's), checkpoint and I/O errors
+// naming the file, kIoError naming the collective a lost rank broke, kFailedPrecondition when
+// another rank failed to start or would resume from another step, kInternal for a LibTorch
+// exception (its message).
 Result<TrainingOutcome> run_training(TrainingStage& stage, const TrainerOptions& options);
 
 }  // namespace t2mx::train

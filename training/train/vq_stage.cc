@@ -17,6 +17,14 @@ Result<std::unique_ptr<VqStage>> VqStage::create(const VqStageOptions& options) 
                          "optim.window_frames %d must be a positive multiple of 2^down_t = %d",
                          window, unit);
   }
+  const int batch = options.config.optim.batch_size;
+  if (options.world_size < 1 || batch % options.world_size != 0 ||
+      (options.world_size > 1 && options.collective == nullptr)) {
+    return Status::error(StatusCode::kInvalidArgument,
+                         "optim.batch_size %d is not a multiple of --world-size %d (each rank "
+                         "trains on an equal slice of the batch)",
+                         batch, options.world_size);
+  }
   const data::PackedDataset& dataset = *options.dataset;
   const std::size_t dim = modality_dim(dataset.header(), modality);
   if (static_cast<int>(dim) != vq.input_dim) {
@@ -55,6 +63,7 @@ VqStage::VqStage(const VqStageOptions& options, BatchSampler sampler)
       sampler_(std::move(sampler)),
       crop_(options.seed ^ 0x7f4a7c159e3779b9ull) {
   model_->to(options.device);
+  model_->quantizer->set_collective(options.collective);
 }
 
 std::string VqStage::name() const {
@@ -93,12 +102,16 @@ LossTerms VqStage::losses(const torch::Tensor& motion) {
 
 LossTerms VqStage::train_losses() {
   const std::vector<std::size_t> batch = sampler_.next_batch();
+  const std::size_t slice = batch.size() / static_cast<std::size_t>(options_.world_size);
+  const std::size_t first = slice * static_cast<std::size_t>(options_.rank);
   std::vector<torch::Tensor> crops;
-  crops.reserve(batch.size());
-  for (std::size_t index : batch) {
-    const data::PackedSampleView sample = options_.dataset->sample(index);
+  crops.reserve(slice);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const data::PackedSampleView sample = options_.dataset->sample(batch[i]);
+    // Every rank draws every crop (the generator stays the same on all); it reads its own.
     const int begin = static_cast<int>(
         uniform_below(crop_, static_cast<std::size_t>(sample.num_frames - window_ + 1)));
+    if (i < first || i >= first + slice) continue;
     crops.push_back(copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
   }
   return losses(torch::stack(crops));

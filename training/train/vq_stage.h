@@ -7,7 +7,13 @@
 // Checkpoint (stage "vq_<modality>"): modules "vq_<modality>" (models::VqVae, EMA state in its
 // buffers) and "norm_<modality>" (feature_normalizer.h), generator "crop", note "sampler".
 //
-// Ownership: borrows the PackedDataset (it must outlive the stage); owns its modules.
+// Data-parallel (world_size > 1): every rank draws the same global batch of optim.batch_size
+// samples and crops, and encodes only its slice (rows [rank * B / W, (rank + 1) * B / W)); the
+// quantizer's statistics are the global batch's (through `collective`), so with the trainer's
+// gradient averaging every rank follows the single-process run with the whole batch.
+//
+// Ownership: borrows the PackedDataset and the collective (they must outlive the stage); owns
+// its modules.
 #pragma once
 
 #include <memory>
@@ -28,13 +34,16 @@ struct VqStageOptions {
   std::uint64_t seed = 1;
   torch::Device device = torch::kCPU;
   int max_validation_batches = 8;
+  int rank = 0;
+  int world_size = 1;
+  const models::BatchCollective* collective = nullptr;  // required when world_size > 1
 };
 
 class VqStage : public TrainingStage {
  public:
   // Errors: kInvalidArgument naming what is missing (no qualifying train sample, a window that
   // is not a multiple of 2^down_t, statistics of the wrong size, a dataset dim that is not the
-  // config's input_dim).
+  // config's input_dim, a batch that the world size does not divide).
   static Result<std::unique_ptr<VqStage>> create(const VqStageOptions& options);
 
   std::string name() const override;

@@ -1,0 +1,191 @@
+// Data-parallel processes on c10d's Gloo group (see process_group.h).
+#include "training/train/process_group.h"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include <torch/csrc/distributed/c10d/FileStore.hpp>
+#include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
+#include <torch/csrc/distributed/c10d/TCPStore.hpp>
+
+#include "platform/clock.h"
+#include "training/train/torch_errors.h"
+
+namespace t2mx::train {
+namespace {
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host.rfind("127.", 0) == 0 || host == "::1";
+}
+
+// Gloo's message without its "[./gloo/transport/tcp/pair.cc:589] " source prefix (the part
+// that fits in a Status is the part a user can act on).
+std::string gloo_message(const std::exception& error) {
+  std::string text = torch_error_message(error);
+  const std::size_t end = text.find("] ");
+  if (!text.empty() && text[0] == '[' && end != std::string::npos) text.erase(0, end + 2);
+  return text;
+}
+
+}  // namespace
+
+struct ProcessGroup::Connection {
+  c10::intrusive_ptr<c10d::Store> store;
+  c10::intrusive_ptr<c10d::ProcessGroupGloo> group;
+};
+
+Result<std::unique_ptr<ProcessGroup>> ProcessGroup::connect(const ProcessGroupOptions& options) {
+  T2MX_RETURN_IF_ERROR(check_process_group_options(options));
+  if (options.world_size == 1) {
+    return std::unique_ptr<ProcessGroup>(new ProcessGroup(options, nullptr));
+  }
+  const std::chrono::milliseconds timeout(std::int64_t{options.timeout_seconds} * 1000);
+  auto connection = std::make_unique<Connection>();
+  const std::string where = options.store_file.empty() ? "--master " + options.master
+                                                       : "--store-file " + options.store_file;
+  try {
+    HostPort address;
+    if (options.store_file.empty()) {
+      parse_host_port(options.master, &address);
+      c10d::TCPStoreOptions store;
+      store.port = static_cast<std::uint16_t>(address.port);
+      store.isServer = options.rank == 0;
+      store.numWorkers = static_cast<std::size_t>(options.world_size);
+      store.waitWorkers = true;
+      store.timeout = timeout;
+      connection->store = c10::make_intrusive<c10d::TCPStore>(address.host, store);
+    } else {
+      connection->store =
+          c10::make_intrusive<c10d::FileStore>(options.store_file, options.world_size);
+      connection->store->setTimeout(timeout);
+    }
+    auto gloo = c10d::ProcessGroupGloo::Options::create(timeout);
+    if (!options.interface.empty()) {
+      gloo->devices.push_back(c10d::ProcessGroupGloo::createDeviceForInterface(options.interface));
+    } else if (!options.store_file.empty() || is_loopback(address.host)) {
+      gloo->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
+    } else {
+      gloo->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
+    }
+    connection->group = c10::make_intrusive<c10d::ProcessGroupGloo>(connection->store, options.rank,
+                                                                    options.world_size, gloo);
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::kIoError,
+                         "rank %d of %d: joining the group through %s failed (every rank must "
+                         "start within --peer-timeout %d s): %.100s",
+                         options.rank, options.world_size, where.c_str(), options.timeout_seconds,
+                         gloo_message(e).c_str());
+  }
+  return std::unique_ptr<ProcessGroup>(new ProcessGroup(options, std::move(connection)));
+}
+
+ProcessGroup::ProcessGroup(const ProcessGroupOptions& options,
+                           std::unique_ptr<Connection> connection)
+    : rank_(options.rank),
+      world_size_(options.world_size),
+      timeout_seconds_(options.timeout_seconds),
+      connection_(std::move(connection)) {}
+
+ProcessGroup::~ProcessGroup() = default;
+
+std::string ProcessGroup::describe() const {
+  return "rank " + std::to_string(rank_) + " of " + std::to_string(world_size_);
+}
+
+Status ProcessGroup::reduce(torch::Tensor& tensor, bool max, const char* what) const {
+  if (connection_ == nullptr) return Status::success();
+  const std::int64_t start = platform::monotonic_ns();
+  try {
+    // Gloo reduces CPU tensors here (Debian's LibTorch has no CUDA); other devices go through a
+    // CPU copy.
+    std::vector<torch::Tensor> buffer = {tensor.device().is_cpu() ? tensor.contiguous()
+                                                                  : tensor.to(torch::kCPU)};
+    c10d::AllreduceOptions options;
+    options.reduceOp = max ? c10d::ReduceOp::MAX : c10d::ReduceOp::SUM;
+    connection_->group->allreduce(buffer, options)->wait();
+    if (!buffer[0].is_same(tensor)) tensor.copy_(buffer[0]);
+  } catch (const std::exception& e) {
+    communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
+    return Status::error(StatusCode::kIoError,
+                         "%s: %s failed, another rank died or stopped answering "
+                         "(--peer-timeout %d s): %.90s",
+                         describe().c_str(), what, timeout_seconds_, gloo_message(e).c_str());
+  }
+  communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
+  return Status::success();
+}
+
+Status ProcessGroup::all_reduce_sum(torch::Tensor& tensor, const char* what) {
+  return reduce(tensor, /*max=*/false, what);
+}
+
+Status ProcessGroup::all_reduce_max(torch::Tensor& tensor, const char* what) {
+  return reduce(tensor, /*max=*/true, what);
+}
+
+Status ProcessGroup::average_gradients(const std::vector<torch::Tensor>& parameters) {
+  if (connection_ == nullptr) return Status::success();
+  torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> gradients;
+  gradients.reserve(parameters.size());
+  for (const torch::Tensor& parameter : parameters) {
+    torch::Tensor& gradient = const_cast<torch::Tensor&>(parameter).mutable_grad();
+    // A part this rank's rows did not reach still takes the others' gradient.
+    if (!gradient.defined()) gradient = torch::zeros_like(parameter);
+    gradients.push_back(gradient);
+  }
+  std::size_t first = 0;
+  while (first < gradients.size()) {
+    // A bucket: consecutive gradients of one dtype and device, up to the byte limit.
+    std::size_t end = first;
+    std::size_t bytes = 0;
+    while (end < gradients.size() &&
+           gradients[end].scalar_type() == gradients[first].scalar_type() &&
+           gradients[end].device() == gradients[first].device() &&
+           (end == first || bytes + gradients[end].nbytes() <= kGradientBucketBytes)) {
+      bytes += gradients[end].nbytes();
+      ++end;
+    }
+    std::vector<torch::Tensor> flat;
+    for (std::size_t i = first; i < end; ++i) flat.push_back(gradients[i].reshape({-1}));
+    torch::Tensor bucket = torch::cat(flat);
+    T2MX_RETURN_IF_ERROR(reduce(bucket, /*max=*/false, "the gradient all-reduce"));
+    bucket.div_(world_size_);
+    std::int64_t offset = 0;
+    for (std::size_t i = first; i < end; ++i) {
+      const std::int64_t count = gradients[i].numel();
+      gradients[i].copy_(bucket.slice(0, offset, offset + count).view_as(gradients[i]));
+      offset += count;
+    }
+    first = end;
+  }
+  return Status::success();
+}
+
+void ProcessGroup::sum(torch::Tensor& tensor) const {
+  const Status status = reduce(tensor, /*max=*/false, "the quantizer's all-reduce");
+  if (!status.is_ok()) throw std::runtime_error(status.message());
+}
+
+torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
+  if (connection_ == nullptr) return rows;
+  const std::int64_t start = platform::monotonic_ns();
+  try {
+    std::vector<torch::Tensor> input = {rows.detach().to(torch::kCPU).contiguous()};
+    std::vector<std::vector<torch::Tensor>> output(1);
+    for (int r = 0; r < world_size_; ++r) output[0].push_back(torch::empty_like(input[0]));
+    connection_->group->allgather(output, input)->wait();
+    communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
+    return torch::cat(output[0]).to(rows.device());
+  } catch (const std::exception& e) {
+    char message[Status::kMessageCapacity];
+    std::snprintf(message, sizeof(message),
+                  "%s: the quantizer's latent all-gather failed, another rank died or stopped "
+                  "answering (--peer-timeout %d s): %.90s",
+                  describe().c_str(), timeout_seconds_, gloo_message(e).c_str());
+    throw std::runtime_error(message);
+  }
+}
+
+}  // namespace t2mx::train
