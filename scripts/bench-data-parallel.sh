@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Measures data-parallel VQ training on this machine: the same global batch trained by one
-# process and by N ranks (FileStore rendezvous), each for STEPS optimizer steps, and prints
+# Measures data-parallel training of one stage on this machine (STAGE=vq: the body expert;
+# STAGE=gpt: the GPT, on experts trained first for 20 steps): the same global batch trained by
+# one process and by N ranks (FileStore rendezvous), each for STEPS optimizer steps, and prints
 #   ranks  threads/rank  steps/s  ratio  collectives ms/step  share of the step
 # The ranks share this machine's cores (on the 2-core host, 2 ranks of 1 thread against one
 # process of 2 threads), so the ratio measures the overhead of splitting a step, not a speed-up
 # across machines. steps/s comes from the run's CSV (seconds column, after the first WARMUP
 # steps); the collectives from what rank 0 prints.
-#   scripts/bench-data-parallel.sh [WORK_DIR]   (env: CONFIG=small STEPS=40 WARMUP=5 RANKS=2
-#                                                COUNT=400 T2MX_TRAIN=build/host-release/...)
+#   scripts/bench-data-parallel.sh [WORK_DIR]   (env: STAGE=vq CONFIG=small STEPS=40 WARMUP=5
+#                                                RANKS=2 COUNT=400 T2MX_TRAIN=...)
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 WORK=${1:-$(mktemp -d /tmp/t2mx-bench-dp.XXXXXX)}
 TRAIN=${T2MX_TRAIN:-$ROOT/build/host-release/training/cli/t2mx-train}
+STAGE=${STAGE:-vq}
 CONFIG=${CONFIG:-small}
 STEPS=${STEPS:-40}
 WARMUP=${WARMUP:-5}
@@ -29,11 +31,27 @@ rate() {
        END { if (k > 0 && t1 > t0) printf "%.3f", k / (t1 - t0); else print "nan" }' "$1"
 }
 
-common=(vq --modality body --data "$DATA" --config "$CONFIG" --steps "$STEPS" --quiet
-        --validate-every 100000 --checkpoint-every 100000)
+case $STAGE in
+  vq) command=(vq --modality body); log=vq_body_log.csv ;;
+  gpt) command=(gpt); log=gpt_log.csv ;;
+  *) echo "bench-data-parallel: STAGE=$STAGE is not vq or gpt" >&2; exit 2 ;;
+esac
 rm -rf "$WORK/one" "$WORK/ranks" "$WORK/store"
+mkdir -p "$WORK/one" "$WORK/ranks"
+if [ "$STAGE" = gpt ]; then
+  # The GPT needs experts (and, for `small`, trains its text encoder from its initialisation).
+  for m in body hand face; do
+    [ -f "$WORK/experts/vq_$m.ckpt" ] ||
+      "$TRAIN" vq --modality "$m" --data "$DATA" --config "$CONFIG" --out "$WORK/experts" \
+        --steps 20 --quiet --threads "$CORES" 2>>"$WORK/experts.log"
+    cp "$WORK/experts/vq_$m.ckpt" "$WORK/one/"
+    cp "$WORK/experts/vq_$m.ckpt" "$WORK/ranks/"
+  done
+fi
+common=("${command[@]}" --data "$DATA" --config "$CONFIG" --steps "$STEPS" --quiet
+        --validate-every 100000 --checkpoint-every 100000)
 "$TRAIN" "${common[@]}" --out "$WORK/one" --threads "$CORES" 2>"$WORK/one.log"
-one=$(rate "$WORK/one/vq_body_log.csv")
+one=$(rate "$WORK/one/$log")
 
 per_rank=$(( CORES / RANKS > 0 ? CORES / RANKS : 1 ))
 pids=()
@@ -43,10 +61,10 @@ for ((r = RANKS - 1; r >= 0; r--)); do
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p" || { cat "$WORK"/rank*.log >&2; exit 1; }; done
-many=$(rate "$WORK/ranks/vq_body_log.csv")
+many=$(rate "$WORK/ranks/$log")
 collective_ms=$(sed -n 's/.*rank 0 of [0-9]*, .* (\([0-9.]*\) ms per step).*/\1/p' "$WORK/rank0.log")
 
-echo "data-parallel vq_body, config $CONFIG, $STEPS steps, $CORES cores shared by all ranks"
+echo "data-parallel $STAGE, config $CONFIG, $STEPS steps, $CORES cores shared by all ranks"
 printf '%-6s %-13s %-9s %-7s %-21s %s\n' ranks threads/rank steps/s ratio "collectives ms/step" \
   "share of the step"
 printf '%-6s %-13s %-9s %-7s %-21s %s\n' 1 "$CORES" "$one" 1.00 - -

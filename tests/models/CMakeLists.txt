@@ -3,7 +3,7 @@ t2mx_add_test(models_config_test SOURCES model_config_test.cc LIBS t2mx_model_co
 
 t2mx_add_test(models_test WRITES_FILES
   SOURCES vq_vae_test.cc gpt_test.cc consistency_test.cc text_encoder_test.cc
-          parameter_names_test.cc memory_estimate_test.cc
+          parameter_names_test.cc memory_estimate_test.cc row_dropout_test.cc
   LIBS t2mx_models
   HOST_ONLY TORCH)
 if(TARGET models_test)

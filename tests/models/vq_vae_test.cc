@@ -97,6 +97,27 @@ TEST(EmaQuantizer, DeadCodeIsReplacedByALatentOfTheBatch) {
   EXPECT_TRUE(torch::allclose(q->codebook[0], (q->code_sum[0] / q->code_count[0])));
 }
 
+TEST(EmaQuantizer, RepeatedCodewordsTakeTheFirstCopyWhateverTheRounding) {
+  EmaQuantizer q(5, 3, 0.99f);
+  q->codebook.copy_(torch::tensor(
+      {{1.f, 2.f, 3.f}, {4.f, 4.f, 4.f}, {1.f, 2.f, 3.f}, {1.f, 2.f, 3.f}, {9.f, 0.f, 0.f}}));
+  // The same latent, perturbed in its last bits as another batch split or thread count would
+  // compute it, and alone or among other rows (a matrix of another shape).
+  const torch::Tensor latent = torch::tensor({{1.f, 2.f, 3.f}});
+  for (float nudge : {0.f, 1e-7f, -1e-7f, 3e-7f}) {
+    const torch::Tensor x = latent + nudge;
+    EXPECT_EQ(q->quantize(x).item<int64_t>(), 0) << nudge;
+    const torch::Tensor many = torch::cat({torch::randn({37, 3}) * 5.0, x, torch::randn({6, 3})});
+    EXPECT_EQ(q->quantize(many)[37].item<int64_t>(), 0) << nudge;
+  }
+  // A copy that differs from the first in its last bits, and the latent is that copy exactly.
+  q->codebook[3].copy_(torch::tensor({1.f, 2.f, 3.f}) + 2.5e-7f);
+  EXPECT_EQ(q->quantize(q->codebook[3].unsqueeze(0)).item<int64_t>(), 0);
+  // A code that is nearer by more than rounding still wins.
+  EXPECT_EQ(q->quantize(torch::tensor({{3.9f, 4.f, 4.f}})).item<int64_t>(), 1);
+  EXPECT_EQ(q->quantize(torch::tensor({{8.f, 0.5f, 0.f}})).item<int64_t>(), 4);
+}
+
 TEST(EmaQuantizer, FirstTrainingBatchInitialisesTheCodebookFromLatents) {
   torch::manual_seed(1);
   EmaQuantizer q(6, 3, 0.99f);

@@ -13,8 +13,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -26,6 +28,8 @@
 #include "tests/train/tiny_run_fixture.h"
 #include "training/models/vq_vae.h"
 #include "training/train/checkpoint.h"
+#include "training/train/gpt_stage.h"
+#include "training/train/vq_stage.h"
 
 extern char** environ;
 
@@ -86,14 +90,28 @@ int finish(const Child& child, double seconds) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// Whether `path` exists within `seconds` (a rank's first checkpoint: training is under way).
+bool appears(const std::string& path, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!std::filesystem::exists(path) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return std::filesystem::exists(path);
+}
+
 class DataParallelTest : public TinyRunTest {
  protected:
   // SGD with a learning rate that moves the weights well beyond the 1e-5 the runs must agree to.
-  static std::string sgd_config() {
+  static std::string sgd_config(int batch_size = 6) {
     models::ModelConfig config = tiny_config();
-    config.optim.vq.learning_rate = 0.05f;
-    config.optim.vq.warmup_steps = 0;
-    const std::string path = test_support::scratch_path("sgd_config.txt");
+    for (models::StageOptimConfig* stage :
+         {&config.optim.vq, &config.optim.text, &config.optim.gpt}) {
+      stage->learning_rate = 0.05f;
+      stage->warmup_steps = 0;
+    }
+    config.optim.batch_size = batch_size;
+    const std::string path =
+        test_support::scratch_path("sgd_config_" + std::to_string(batch_size) + ".txt");
     std::ofstream(path) << models::config_to_text(config);
     return path;
   }
@@ -167,13 +185,7 @@ TEST_F(DataParallelTest, TwoRanksTrainTheWeightsOfOneProcessWithTheWholeBatch) {
   EXPECT_LE(max_difference(one, two), 1e-5);
 
   // The comparison can fail: a run on one rank's share of the batch ends elsewhere.
-  models::ModelConfig half_batch = tiny_config();
-  half_batch.optim.vq.learning_rate = 0.05f;
-  half_batch.optim.vq.warmup_steps = 0;
-  half_batch.optim.batch_size = 3;
-  const std::string half_config = test_support::scratch_path("half_config.txt");
-  std::ofstream(half_config) << models::config_to_text(half_batch);
-  ASSERT_EQ(train_alone(vq_args(half, half_config, "sgd", 20), half + "/log"), 0)
+  ASSERT_EQ(train_alone(vq_args(half, sgd_config(3), "sgd", 20), half + "/log"), 0)
       << read_text(half + "/log");
   models::VqVae other = load_expert(half);
   EXPECT_GT(max_difference(one, other), 1e-3);
@@ -219,43 +231,158 @@ TEST_F(DataParallelTest, TorchrunVariablesMeetAtRankZerosTcpAddress) {
   EXPECT_LE(max_difference(one, two), 1e-5);
 }
 
-TEST_F(DataParallelTest, FirstAdamWStepAveragesTheGradientsOfTheWholeBatch) {
+// Every tensor of a checkpoint's modules (parameters and buffers), by "module_<name>.<path>".
+void collect_tensors(torch::serialize::InputArchive& archive, const std::string& prefix,
+                     std::map<std::string, torch::Tensor>* out) {
+  for (const std::string& key : archive.keys()) {
+    torch::Tensor tensor;
+    if (archive.try_read(key, tensor)) {
+      (*out)[prefix + key] = tensor;
+      continue;
+    }
+    torch::serialize::InputArchive child;
+    if (archive.try_read(key, child)) collect_tensors(child, prefix + key + ".", out);
+  }
+}
+
+std::map<std::string, torch::Tensor> module_tensors(const std::string& checkpoint) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(checkpoint);
+  std::map<std::string, torch::Tensor> tensors;
+  for (const std::string& key : archive.keys()) {
+    if (key.rfind("module_", 0) != 0) continue;
+    torch::serialize::InputArchive module;
+    archive.read(key, module);
+    collect_tensors(module, key + ".", &tensors);
+  }
+  return tensors;
+}
+
+TEST_F(DataParallelTest, AllStagesOnTwoRanksTrainWhatOneProcessTrains) {
+  const std::string config = sgd_config();
   const std::string alone = test_support::scratch_folder("alone");
   const std::string ranks = test_support::scratch_folder("ranks");
-  ASSERT_EQ(train_alone(vq_args(alone, config_path(), "adamw", 1), alone + "/log"), 0)
-      << read_text(alone + "/log");
-  train_two_ranks(vq_args(ranks, config_path(), "adamw", 1), "ranks");
-
-  // After one step AdamW's first moment is (1 - beta1) * the gradient it was given.
-  const auto first_moments = [](const std::string& run) {
-    models::VqVae expert(tiny_config().body);
-    torch::optim::AdamW optimizer(expert->parameters());
-    CheckpointParts parts;
-    parts.modules.emplace_back("vq_body", expert.ptr().get());
-    parts.optimizers.emplace_back("main", &optimizer);
-    parts.torch_cpu_generator = false;
-    const Result<CheckpointMeta> meta = load_checkpoint(run + "/vq_body.ckpt", parts, "vq_body");
-    EXPECT_TRUE(meta.ok()) << meta.status().message();
-    std::vector<torch::Tensor> moments;
-    for (const torch::Tensor& parameter : expert->parameters()) {
-      const auto found =
-          optimizer.state().find(c10::guts::to_string(parameter.unsafeGetTensorImpl()));
-      if (found == optimizer.state().end()) {
-        ADD_FAILURE() << "no AdamW state for a parameter";
-        continue;
-      }
-      moments.push_back(static_cast<torch::optim::AdamWParamState&>(*found->second).exp_avg());
-    }
-    return moments;
+  const auto all_args = [&](const std::string& out) {
+    return std::vector<std::string>{"all",   "--data",    data_path(), "--config", config,
+                                    "--out", out,         "--steps",   "6",        "--optimizer",
+                                    "sgd",   "--threads", "1",         "--quiet"};
   };
-  const std::vector<torch::Tensor> one = first_moments(alone), two = first_moments(ranks);
-  ASSERT_EQ(one.size(), two.size());
-  ASSERT_FALSE(one.empty());
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    const double norm = one[i].norm().item<double>();
-    ASSERT_GT(norm, 0.0) << "parameter " << i << " had no gradient";
-    EXPECT_LE((one[i] - two[i]).norm().item<double>() / norm, 1e-5) << "parameter " << i;
+  ASSERT_EQ(train_alone(all_args(alone), alone + "/log"), 0) << read_text(alone + "/log");
+  train_two_ranks(all_args(ranks), "ranks");
+  // The tiny config trains the text encoder, the GPT with dropout, token corruption and the
+  // consistency loss (InfoNCE across the batch), hand and face branches with masks.
+  for (const char* stage : {"vq_body", "vq_hand", "vq_face", "text", "gpt"}) {
+    const std::map<std::string, torch::Tensor> one = module_tensors(alone + "/" + stage + ".ckpt");
+    const std::map<std::string, torch::Tensor> two = module_tensors(ranks + "/" + stage + ".ckpt");
+    ASSERT_EQ(one.size(), two.size()) << stage;
+    ASSERT_FALSE(one.empty()) << stage;
+    double worst = 0.0;
+    std::string where;
+    for (const auto& [name, tensor] : one) {
+      ASSERT_EQ(two.count(name), 1u) << name;
+      if (tensor.numel() == 0) continue;
+      const double difference =
+          (tensor.to(torch::kDouble) - two.at(name).to(torch::kDouble)).abs().max().item<double>();
+      if (difference > worst) {
+        worst = difference;
+        where = name;
+      }
+    }
+    EXPECT_LE(worst, 1e-5) << stage << ": " << where;
   }
+}
+
+// AdamW's first moment after one step is (1 - beta1) times the gradient it was given: read
+// from a checkpoint into the stage's own parameters (the trainer's order).
+template <typename Stage>
+std::vector<torch::Tensor> first_moments(Stage& stage, const std::string& checkpoint) {
+  torch::optim::AdamW optimizer(stage.parameters());
+  CheckpointParts parts;
+  stage.add_checkpoint_parts(&parts);
+  parts.optimizers.emplace_back("main", &optimizer);
+  parts.torch_cpu_generator = false;
+  const Result<CheckpointMeta> meta = load_checkpoint(checkpoint, parts, stage.name());
+  EXPECT_TRUE(meta.ok()) << meta.status().message();
+  std::vector<torch::Tensor> moments;
+  for (const torch::Tensor& parameter : stage.parameters()) {
+    const auto found =
+        optimizer.state().find(c10::guts::to_string(parameter.unsafeGetTensorImpl()));
+    if (found == optimizer.state().end()) {
+      ADD_FAILURE() << "no AdamW state for a parameter of " << stage.name();
+      continue;
+    }
+    moments.push_back(
+        static_cast<torch::optim::AdamWParamState&>(*found->second).exp_avg().clone());
+  }
+  return moments;
+}
+
+// Relative to each parameter's gradient, floored at a thousandth of the whole gradient: some
+// gradients are exactly zero in exact arithmetic (an attention key's bias: softmax ignores a
+// shift) and rounding noise in floating point, which two batch splits round differently.
+void expect_same_gradients(const std::vector<torch::Tensor>& one,
+                           const std::vector<torch::Tensor>& two, const char* stage) {
+  ASSERT_EQ(one.size(), two.size()) << stage;
+  ASSERT_FALSE(one.empty()) << stage;
+  double total = 0.0, difference = 0.0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    total += one[i].pow(2).sum().item<double>();
+    difference += (one[i] - two[i]).pow(2).sum().item<double>();
+  }
+  total = std::sqrt(total);
+  ASSERT_GT(total, 0.0) << stage;
+  EXPECT_LE(std::sqrt(difference) / total, 1e-5) << stage;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const double scale = std::max(one[i].norm().item<double>(), 1e-3 * total);
+    EXPECT_LE((one[i] - two[i]).norm().item<double>() / scale, 1e-5) << stage << " parameter " << i;
+  }
+}
+
+TEST_F(DataParallelTest, FirstAdamWStepAveragesTheGradientsOfTheWholeBatch) {
+  const std::string experts = test_support::scratch_folder("experts");
+  for (const char* modality : {"body", "hand", "face"}) {
+    std::vector<std::string> args = vq_args(experts, config_path(), "adamw", 2);
+    args[2] = modality;
+    ASSERT_EQ(train_alone(args, experts + "/log"), 0) << read_text(experts + "/log");
+  }
+  const std::string alone = test_support::scratch_folder("alone");
+  const std::string ranks = test_support::scratch_folder("ranks");
+  for (const std::string& run : {alone, ranks}) {
+    for (const char* modality : {"body", "hand", "face"}) {
+      std::filesystem::copy_file(experts + "/vq_" + modality + ".ckpt",
+                                 run + "/vq_" + modality + ".ckpt");
+    }
+  }
+  const auto gpt_args = [&](const std::string& out) {
+    return std::vector<std::string>{"gpt",   "--data",    data_path(), "--config", config_path(),
+                                    "--out", out,         "--steps",   "1",        "--optimizer",
+                                    "adamw", "--threads", "1",         "--quiet"};
+  };
+  ASSERT_EQ(train_alone(gpt_args(alone), alone + "/log"), 0) << read_text(alone + "/log");
+  train_two_ranks(gpt_args(ranks), "gpt");
+  const std::string vq_alone = test_support::scratch_folder("vq_alone");
+  const std::string vq_ranks = test_support::scratch_folder("vq_ranks");
+  ASSERT_EQ(train_alone(vq_args(vq_alone, config_path(), "adamw", 1), vq_alone + "/log"), 0);
+  train_two_ranks(vq_args(vq_ranks, config_path(), "adamw", 1), "vq");
+
+  Result<data::PackedDataset> dataset = data::PackedDataset::open(data_path());
+  ASSERT_TRUE(dataset.ok()) << dataset.status().message();
+  VqStageOptions vq;
+  vq.dataset = &dataset.value();
+  vq.config = tiny_config();
+  Result<std::unique_ptr<VqStage>> vq_stage = VqStage::create(vq);
+  ASSERT_TRUE(vq_stage.ok()) << vq_stage.status().message();
+  expect_same_gradients(first_moments(**vq_stage, vq_alone + "/vq_body.ckpt"),
+                        first_moments(**vq_stage, vq_ranks + "/vq_body.ckpt"), "vq_body");
+
+  GptStageOptions gpt;
+  gpt.dataset = &dataset.value();
+  gpt.config = tiny_config();
+  gpt.run_dir = alone;
+  Result<std::unique_ptr<GptStage>> gpt_stage = GptStage::create(gpt);
+  ASSERT_TRUE(gpt_stage.ok()) << gpt_stage.status().message();
+  expect_same_gradients(first_moments(**gpt_stage, alone + "/gpt.ckpt"),
+                        first_moments(**gpt_stage, ranks + "/gpt.ckpt"), "gpt");
 }
 
 TEST_F(DataParallelTest, KillingOneRankStopsTheOtherWithAMessageAndKeepsTheCheckpoint) {
@@ -266,11 +393,7 @@ TEST_F(DataParallelTest, KillingOneRankStopsTheOtherWithAMessageAndKeepsTheCheck
   const Child rank1 = start(rank_args(args, 1, store), test_support::scratch_path("1.log"));
   const Child rank0 = start(rank_args(args, 0, store), test_support::scratch_path("0.log"));
   const std::string checkpoint = run + "/vq_body.ckpt";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!std::filesystem::exists(checkpoint) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(std::filesystem::exists(checkpoint)) << read_text(rank0.log);
+  ASSERT_TRUE(appears(checkpoint, 120)) << read_text(rank0.log);
   kill(rank1.pid, SIGKILL);
   finish(rank1, 30);
 
@@ -285,6 +408,47 @@ TEST_F(DataParallelTest, KillingOneRankStopsTheOtherWithAMessageAndKeepsTheCheck
   EXPECT_GE(meta->step, 3);
   EXPECT_EQ(meta->notes.at("world_size"), "2");
   load_expert(run);  // the parts load (EXPECTs inside)
+}
+
+TEST_F(DataParallelTest, AHungRankMakesTheOtherStopAfterThePeerTimeout) {
+  const std::string run = test_support::scratch_folder("run");
+  const std::string store = test_support::scratch_path("hang.store");
+  std::vector<std::string> args = vq_args(run, config_path(), "adamw", 1000000);
+  args.insert(args.end(), {"--checkpoint-every", "3", "--validate-every", "1000000"});
+  const auto with_timeout = [](std::vector<std::string> a) {
+    a.back() = "3";  // --peer-timeout 3
+    return a;
+  };
+  const Child rank1 =
+      start(with_timeout(rank_args(args, 1, store)), test_support::scratch_path("1.log"));
+  const Child rank0 =
+      start(with_timeout(rank_args(args, 0, store)), test_support::scratch_path("0.log"));
+  const std::string checkpoint = run + "/vq_body.ckpt";
+  ASSERT_TRUE(appears(checkpoint, 120)) << read_text(rank0.log);
+  kill(rank1.pid, SIGSTOP);  // alive, connected, silent
+  EXPECT_EQ(finish(rank0, 60), 1);
+  kill(rank1.pid, SIGKILL);
+  finish(rank1, 30);
+  const std::string message = read_text(rank0.log);
+  EXPECT_NE(message.find("rank 0 of 2"), std::string::npos) << message;
+  EXPECT_NE(message.find("(--peer-timeout 3 s)"), std::string::npos) << message;
+  EXPECT_TRUE(read_checkpoint_meta(checkpoint).ok());
+}
+
+TEST_F(DataParallelTest, ResumingOnTheSameRanksGoesOnAsOneUninterruptedRun) {
+  const std::string config = sgd_config();
+  const std::string alone = test_support::scratch_folder("alone");
+  const std::string ranks = test_support::scratch_folder("ranks");
+  ASSERT_EQ(train_alone(vq_args(alone, config, "sgd", 8), alone + "/log"), 0);
+  train_two_ranks(vq_args(ranks, config, "sgd", 3), "first");
+  std::vector<std::string> more = vq_args(ranks, config, "sgd", 8);
+  more.push_back("--resume");
+  train_two_ranks(more, "second");
+  models::VqVae one = load_expert(alone), two = load_expert(ranks);
+  EXPECT_LE(max_difference(one, two), 1e-5);
+  const std::string log = read_text(ranks + "/vq_body_log.csv");
+  EXPECT_NE(log.find("\n8,train,"), std::string::npos) << log;
+  EXPECT_EQ(log.find("\n9,train,"), std::string::npos) << log;
 }
 
 TEST_F(DataParallelTest, ARankWhosePeerNeverComesStopsAfterThePeerTimeout) {
@@ -324,21 +488,12 @@ TEST_F(DataParallelTest, OptionsThatCannotMakeAGroupAreUsageErrors) {
   EXPECT_EQ(train_alone(args, log), 2);
   EXPECT_NE(read_text(log).find("--rank 2 is not in [0, 2)"), std::string::npos) << read_text(log);
 
-  args = {"gpt",
-          "--data",
-          data_path(),
-          "--out",
-          run,
-          "--config",
-          config_path(),
-          "--world-size",
-          "2",
-          "--rank",
-          "0",
-          "--store-file",
-          test_support::scratch_path("gpt.store")};
+  // Refused before waiting for three peers that would never get an equal share.
+  args = vq_args(run, config_path(), "adamw", 2);
+  args.insert(args.end(), {"--world-size", "4", "--rank", "0", "--store-file",
+                           test_support::scratch_path("four.store")});
   EXPECT_EQ(train_alone(args, log), 1);
-  EXPECT_NE(read_text(log).find("data-parallel training is `t2mx-train vq` so far"),
+  EXPECT_NE(read_text(log).find("optim.batch_size 6 is not a multiple of --world-size 4"),
             std::string::npos)
       << read_text(log);
 }

@@ -30,7 +30,7 @@ const char* const kTrainOptionsHelp =
     "Progress goes to stderr (redrawn on a terminal, plain lines otherwise). SIGINT/SIGTERM\n"
     "writes a checkpoint and stops; --resume continues with identical losses.\n"
     "\n"
-    "Data-parallel training (t2mx-train vq; one process per rank, docs/data-parallel.md):\n"
+    "Data-parallel training (one process per rank; docs/data-parallel.md):\n"
     "  --world-size N       processes in the run (default 1, or $WORLD_SIZE)\n"
     "  --rank R             this process, 0..N-1 (default 0, or $RANK); rank 0 writes RUN_DIR\n"
     "  --master HOST:PORT   rank 0's address, where it listens (or $MASTER_ADDR:$MASTER_PORT)\n"

@@ -13,6 +13,7 @@ add_library(t2mx_models STATIC
   vq_vae.cc
   text_encoder.cc
   gpt.cc
+  row_dropout.cc
   consistency.cc)
 target_link_libraries(t2mx_models PUBLIC t2mx_model_config t2mx_text ${TORCH_LIBRARIES})
 t2mx_warnings(t2mx_models)

@@ -45,8 +45,8 @@ CausalSelfAttentionImpl::CausalSelfAttentionImpl(const GptConfig& c) : heads_(c.
   query = register_module("query", torch::nn::Linear(c.embed_dim, c.embed_dim));
   value = register_module("value", torch::nn::Linear(c.embed_dim, c.embed_dim));
   proj = register_module("proj", torch::nn::Linear(c.embed_dim, c.embed_dim));
-  attn_drop = register_module("attn_drop", torch::nn::Dropout(c.dropout));
-  resid_drop = register_module("resid_drop", torch::nn::Dropout(c.dropout));
+  attn_drop = register_module("attn_drop", RowDropout(c.dropout));
+  resid_drop = register_module("resid_drop", RowDropout(c.dropout));
 }
 
 torch::Tensor CausalSelfAttentionImpl::forward(torch::Tensor x) {
@@ -73,7 +73,7 @@ GptBlockImpl::GptBlockImpl(const GptConfig& c) {
       "mlp", torch::nn::Sequential(torch::nn::Linear(c.embed_dim, c.ff_multiplier * c.embed_dim),
                                    torch::nn::GELU(),
                                    torch::nn::Linear(c.ff_multiplier * c.embed_dim, c.embed_dim),
-                                   torch::nn::Dropout(c.dropout)));
+                                   RowDropout(c.dropout)));
 }
 
 torch::Tensor GptBlockImpl::forward(torch::Tensor x) {
@@ -108,7 +108,7 @@ GptBaseImpl::GptBaseImpl(const GptConfig& c) : config_(c) {
   cond_emb = register_module("cond_emb", torch::nn::Linear(c.condition_dim, c.embed_dim));
   pos_embed = register_module("pos_embed", SinusoidalPosition(c.block_size, c.embed_dim));
   blocks = register_module("blocks", make_blocks(c, c.base_layers));
-  drop = register_module("drop", torch::nn::Dropout(c.dropout));
+  drop = register_module("drop", RowDropout(c.dropout));
   init_gpt_weights(*this);
 }
 

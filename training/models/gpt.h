@@ -19,6 +19,7 @@
 #include <torch/torch.h>
 
 #include "training/models/model_config.h"
+#include "training/models/row_dropout.h"
 
 namespace t2mx::models {
 
@@ -28,7 +29,7 @@ class CausalSelfAttentionImpl : public torch::nn::Module {
   torch::Tensor forward(torch::Tensor x);  // (B, L, E), eq. (5) with the causal mask M
 
   torch::nn::Linear key{nullptr}, query{nullptr}, value{nullptr}, proj{nullptr};
-  torch::nn::Dropout attn_drop{nullptr}, resid_drop{nullptr};
+  RowDropout attn_drop{nullptr}, resid_drop{nullptr};
 
  private:
   int heads_;
@@ -76,7 +77,7 @@ class GptBaseImpl : public torch::nn::Module {
   torch::nn::Linear cond_emb{nullptr};
   SinusoidalPosition pos_embed{nullptr};
   torch::nn::Sequential blocks{nullptr};
-  torch::nn::Dropout drop{nullptr};
+  RowDropout drop{nullptr};
 
  private:
   GptConfig config_;
@@ -106,6 +107,9 @@ class MultiIndexGptImpl : public torch::nn::Module {
   GptLogits forward(const torch::Tensor& text_features, const torch::Tensor& body_tokens);
 
   const GptConfig& config() const { return config_; }
+  // Data-parallel training: the batch forward() sees is `rows` of a global batch, so every
+  // dropout mask is the global batch's (row_dropout.h). Borrowed; nullptr: the whole batch.
+  void set_batch_rows(const BatchRows* rows) { set_dropout_rows(*this, rows); }
   int end_token() const { return config_.codebook_size; }
   int pad_token() const { return config_.codebook_size + 1; }
 

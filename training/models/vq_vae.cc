@@ -121,33 +121,28 @@ torch::Tensor EmaQuantizerImpl::tile(const torch::Tensor& flat) const {
 
 torch::Tensor EmaQuantizerImpl::quantize(const torch::Tensor& flat) const {
   // ||x - c||^2 = ||x||^2 - 2 x.c + ||c||^2; the ||x||^2 term does not change the argmin.
-  const torch::Tensor distance =
-      -2.0 * flat.matmul(codebook.t()) + codebook.pow(2).sum(1).unsqueeze(0);
-  return distance.argmin(1);
+  const torch::Tensor code_norms = codebook.pow(2).sum(1);
+  const torch::Tensor distance = -2.0 * flat.matmul(codebook.t()) + code_norms.unsqueeze(0);
+  // Among codes equally near up to rounding, the first: repeated codewords (a first batch or a
+  // reset that draws repeated latents, e.g. still frames) would otherwise be chosen by the last
+  // bits of the product, which change with the matrix's shape (a batch split over processes) and
+  // decide which copy counts as used.
+  const torch::Tensor nearest = std::get<0>(distance.min(1, /*keepdim=*/true));
+  const torch::Tensor tolerance = 1e-5 * (flat.pow(2).sum(1, true) + code_norms.max());
+  return (distance <= nearest + tolerance).to(torch::kFloat).argmax(1);
 }
 
 torch::Tensor EmaQuantizerImpl::dequantize(const torch::Tensor& codes) const {
   return F::embedding(codes, codebook);
 }
 
-torch::Tensor EmaQuantizerImpl::global_rows(const torch::Tensor& local) const {
-  return collective_ != nullptr ? collective_->gather_rows(local) : local;
-}
-
-void EmaQuantizerImpl::global_sum(torch::Tensor& tensor) const {
-  if (collective_ != nullptr) collective_->sum(tensor);
-}
-
 void EmaQuantizerImpl::update_codebook(const torch::Tensor& flat, const torch::Tensor& codes) {
   torch::NoGradGuard no_grad;
   const torch::Tensor one_hot = torch::zeros({codebook_size_, flat.size(0)}, flat.options())
                                     .scatter_(0, codes.view({1, -1}), 1.0);
-  torch::Tensor batch_sum = one_hot.matmul(flat);  // (K, d)
-  torch::Tensor batch_count = one_hot.sum(1);      // (K)
-  global_sum(batch_sum);
-  global_sum(batch_count);
-  // Every process draws the same replacements from the same global rows and generator state.
-  const torch::Tensor tiled = tile(global_rows(flat));
+  const torch::Tensor batch_sum = one_hot.matmul(flat);  // (K, d)
+  const torch::Tensor batch_count = one_hot.sum(1);      // (K)
+  const torch::Tensor tiled = tile(flat);
   const torch::Tensor random_latents = tiled.index_select(
       0, torch::randperm(tiled.size(0), codes.options()).slice(0, 0, codebook_size_));
   code_sum.mul_(decay_).add_(batch_sum, 1.0 - decay_);
@@ -162,42 +157,50 @@ QuantizerOutput EmaQuantizerImpl::forward(const torch::Tensor& latents,
   const int64_t batch = latents.size(0);
   const int64_t steps = latents.size(2);
   const torch::Tensor flat = latents.permute({0, 2, 1}).reshape({-1, code_dim_});  // (B*T', d)
-  torch::Tensor valid_flat = flat.detach();
+  // Per-process masks would give the processes different row counts to gather.
+  TORCH_CHECK(collective_ == nullptr || !sample_mask.defined(),
+              "a data-parallel quantizer takes no sample mask");
+  // Data-parallel training: every process gathers the global batch's latents (one collective),
+  // quantizes them and updates the codebook from them exactly as one process with the whole
+  // batch does; this process's rows take their codes.
+  const bool global = collective_ != nullptr && is_training();
+  torch::Tensor valid_flat = global ? collective_->gather_rows(flat.detach()) : flat.detach();
   if (sample_mask.defined()) {
     const torch::Tensor index = sample_mask.nonzero().view({-1});
     valid_flat =
         latents.detach().index_select(0, index).permute({0, 2, 1}).reshape({-1, code_dim_});
   }
-  // Per-process masks would give the processes different row counts to gather.
-  TORCH_CHECK(collective_ == nullptr || !sample_mask.defined(),
-              "a data-parallel quantizer takes no sample mask");
   if (is_training() && valid_flat.size(0) > 0 && initialized.item<float>() == 0.0f) {
     torch::NoGradGuard no_grad;
-    codebook.copy_(tile(global_rows(valid_flat)).slice(0, 0, codebook_size_));
+    codebook.copy_(tile(valid_flat).slice(0, 0, codebook_size_));
     code_sum.copy_(codebook);
     code_count.fill_(1.0);
     initialized.fill_(1.0);
   }
   QuantizerOutput out;
-  torch::Tensor codes;
+  torch::Tensor all_codes;  // of valid_flat when global, else of this batch's rows
   {
     torch::NoGradGuard no_grad;
-    codes = quantize(flat.detach());
+    all_codes = quantize(global ? valid_flat : flat.detach());
   }
+  const int64_t rows = flat.size(0);
+  const torch::Tensor codes =
+      global ? all_codes.slice(0, collective_->rank() * rows, (collective_->rank() + 1) * rows)
+             : all_codes;
   out.codes = codes.view({batch, steps});
   out.codewords = dequantize(out.codes).permute({0, 2, 1}).detach();  // before the update (T2M-GPT)
   out.latents = latents;
   out.quantized = latents + (out.codewords - latents).detach();
 
-  torch::Tensor valid_codes = out.codes;
+  torch::Tensor valid_codes = global ? all_codes : out.codes;
   if (sample_mask.defined())
     valid_codes = out.codes.index_select(0, sample_mask.nonzero().view({-1}));
   valid_codes = valid_codes.reshape({-1});
   if (is_training() && valid_codes.numel() > 0) update_codebook(valid_flat, valid_codes);
   {
     torch::NoGradGuard no_grad;
-    torch::Tensor histogram = torch::bincount(valid_codes, {}, codebook_size_).to(torch::kFloat);
-    if (is_training()) global_sum(histogram);
+    const torch::Tensor histogram =
+        torch::bincount(valid_codes, {}, codebook_size_).to(torch::kFloat);
     const torch::Tensor probability = histogram / histogram.sum().clamp_min(1.0);
     out.perplexity = torch::exp(-(probability * torch::log(probability + 1e-7)).sum());
     out.active_codes = (code_count >= 1.0).sum().to(torch::kFloat);

@@ -118,10 +118,11 @@ class EmaQuantizerImpl : public torch::nn::Module {
   torch::Tensor dequantize(const torch::Tensor& codes) const;
   // The EMA update and dead-code reset for latents `flat` (N, d) assigned `codes` (N).
   void update_codebook(const torch::Tensor& flat, const torch::Tensor& codes);
-  // Data-parallel training: in training mode the codebook's initialisation, EMA statistics,
-  // dead-code reset and perplexity are those of the global batch (every process's rows, through
-  // `collective`), so every process keeps the same codebook as one process with the whole
-  // batch. nullptr (the default): this process's rows are the batch. Borrowed.
+  // Data-parallel training: in training mode the latents of the global batch (every process's
+  // rows, through `collective`) are quantized and give the codebook's initialisation, EMA
+  // statistics, dead-code reset and perplexity, so every process keeps the codebook of one
+  // process with the whole batch; this process's rows take their codes. nullptr (the default):
+  // this process's rows are the batch. Borrowed.
   void set_collective(const BatchCollective* collective) { collective_ = collective; }
 
   int codebook_size() const { return codebook_size_; }
@@ -135,11 +136,6 @@ class EmaQuantizerImpl : public torch::nn::Module {
  private:
   // x repeated (with small noise) until it has at least K rows.
   torch::Tensor tile(const torch::Tensor& flat) const;
-
-  // The global batch's rows of `local` (this process's rows when there is no collective).
-  torch::Tensor global_rows(const torch::Tensor& local) const;
-  // Sums `tensor` over the processes (in place; nothing without a collective).
-  void global_sum(torch::Tensor& tensor) const;
 
   int codebook_size_;
   int code_dim_;

@@ -31,6 +31,7 @@ target_precompile_headers(t2mx_train PRIVATE <torch/torch.h>)
 add_library(t2mx_train_stages STATIC
   feature_normalizer.cc
   frozen_expert.cc
+  global_batch.cc
   stage_data.cc
   caption_tokens.cc
   vq_stage.cc

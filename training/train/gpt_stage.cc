@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "training/train/frozen_expert.h"
+#include "training/train/global_batch.h"
 #include "training/train/stage_data.h"
 #include "training/train/validation_batches.h"
 
@@ -24,6 +25,8 @@ std::size_t window_targets(std::size_t codes, int block_size) {
 Result<std::unique_ptr<GptStage>> GptStage::create(const GptStageOptions& options) {
   const models::ModelConfig& config = options.config;
   const data::PackedDataset& dataset = *options.dataset;
+  T2MX_RETURN_IF_ERROR(check_batch_split(config.optim.batch_size, options.world_size,
+                                         options.collective != nullptr));
   const int unit = 1 << config.body.down_t;
   if ((config.gpt.hand_branch && config.hand.down_t != config.body.down_t) ||
       (config.gpt.face_branch && config.face.down_t != config.body.down_t)) {
@@ -128,6 +131,7 @@ GptStage::GptStage(const GptStageOptions& options, CaptionTokens captions)
     extractors_ =
         models::ConsistencyExtractors(options.config.gpt.codebook_size, options.config.consistency);
   }
+  gpt_->set_batch_rows(&rows_);
 }
 
 std::vector<std::string> GptStage::loss_names() const {
@@ -252,14 +256,21 @@ const std::vector<std::int64_t>& GptStage::body_tokens(std::size_t sample) const
 
 LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
   const models::GptConfig& g = options_.config.gpt;
+  const std::int64_t batch = static_cast<std::int64_t>(samples.size());
+  // A training batch is the global one, of which this rank computes its rows; validation is
+  // whole on every rank.
+  rows_ = train ? models::rows_of_rank(batch, options_.rank, options_.world_size)
+                : models::BatchRows{0, batch, batch};
   std::vector<text::ClipContext> contexts;
-  for (std::size_t index : samples) {
-    const std::vector<text::ClipContext>& captions = captions_.of(index);
-    contexts.push_back(captions[train ? uniform_below(crop_, captions.size()) : 0]);
+  for (std::int64_t i = 0; i < batch; ++i) {
+    const std::vector<text::ClipContext>& captions = captions_.of(samples[i]);
+    const text::ClipContext& chosen = captions[train ? uniform_below(crop_, captions.size()) : 0];
+    if (rows_.contains(i)) contexts.push_back(chosen);
   }
   const models::GptTargets targets = batch_targets(samples);
   torch::Tensor inputs = targets.body.slice(1, 0, targets.body.size(1) - 1);
   if (train) inputs = models::corrupt_input_tokens(inputs, g.pkeep, g.codebook_size);
+  inputs = inputs.slice(0, rows_.first, rows_.first + rows_.count);
 
   const models::ClipBatch text = models::clip_batch(contexts);
   torch::Tensor features;
@@ -269,7 +280,11 @@ LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool t
     torch::NoGradGuard no_grad;
     features = text_->forward(text.ids.to(options_.device), text.eot_index.to(options_.device));
   }
-  const models::GptLogits logits = gpt_->forward(features, inputs);
+  const models::GptLogits local = gpt_->forward(features, inputs);
+  models::GptLogits logits;
+  logits.body = global_rows_with_local_gradient(options_.collective, local.body, rows_);
+  logits.hand = global_rows_with_local_gradient(options_.collective, local.hand, rows_);
+  logits.face = global_rows_with_local_gradient(options_.collective, local.face, rows_);
   const models::FinalLoss loss = models::final_loss(
       g, options_.config.consistency, extractors_ ? &extractors_ : nullptr, logits, targets);
   return {{"loss", loss.total},

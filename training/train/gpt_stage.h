@@ -15,6 +15,13 @@
 // visible. Inputs are the targets shifted right and corrupted (T2M-GPT's pkeep), and the loss is
 // eq. (7): models::final_loss over the body, hand and face branches plus consistency.
 //
+// Data-parallel (world_size > 1): every rank draws the same global batch, caption choices,
+// targets (padded to the global batch's longest) and token corruption; it runs the text
+// encoder and the GPT on its rows only, with dropout masks drawn for the global batch
+// (models::RowDropout); the logits are gathered (global_batch.h) and every rank evaluates the
+// loss of the whole batch, so the ranks train what one process with the whole batch would.
+// Validation runs whole on every rank.
+//
 // Checkpoint (stage "gpt"): modules "gpt", "text", "consistency" (when enabled); generator
 // "crop" (caption choices; the name is kept from when it also drew crops); note "sampler".
 // Ownership: borrows the dataset; owns the models and token lists.
@@ -25,6 +32,7 @@
 #include <string>
 
 #include "training/data/packed/packed_dataset.h"
+#include "training/models/batch_collective.h"
 #include "training/models/consistency.h"
 #include "training/models/gpt.h"
 #include "training/models/text_encoder.h"
@@ -45,6 +53,10 @@ struct GptStageOptions {
   std::uint64_t seed = 1;
   torch::Device device = torch::kCPU;
   int max_validation_batches = 4;
+  // Data-parallel (world_size > 1; the collective is then required): see the header comment.
+  int rank = 0;
+  int world_size = 1;
+  const models::BatchCollective* collective = nullptr;
 };
 
 class GptStage : public TrainingStage {
@@ -90,7 +102,8 @@ class GptStage : public TrainingStage {
   std::map<std::size_t, Tokens> tokens_;
   std::unique_ptr<BatchSampler> sampler_;
   std::vector<std::size_t> validation_;
-  std::mt19937_64 crop_;  // caption choice (the checkpoint's generator "crop")
+  std::mt19937_64 crop_;    // caption choice (the checkpoint's generator "crop")
+  models::BatchRows rows_;  // this rank's rows of the current batch (the GPT's dropout reads it)
   std::size_t long_train_motions_ = 0;
 };
 

@@ -163,9 +163,9 @@ Status ProcessGroup::average_gradients(const std::vector<torch::Tensor>& paramet
   return Status::success();
 }
 
-void ProcessGroup::sum(torch::Tensor& tensor) const {
-  const Status status = reduce(tensor, /*max=*/false, "the quantizer's all-reduce");
-  if (!status.is_ok()) throw std::runtime_error(status.message());
+Status ProcessGroup::barrier(const char* what) {
+  torch::Tensor token = torch::zeros({1});
+  return reduce(token, /*max=*/false, what);
 }
 
 torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
@@ -181,7 +181,7 @@ torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
   } catch (const std::exception& e) {
     char message[Status::kMessageCapacity];
     std::snprintf(message, sizeof(message),
-                  "%s: the quantizer's latent all-gather failed, another rank died or stopped "
+                  "%s: the all-gather of the batch's rows failed, another rank died or stopped "
                   "answering (--peer-timeout %d s): %.90s",
                   describe().c_str(), timeout_seconds_, gloo_message(e).c_str());
     throw std::runtime_error(message);

@@ -3,10 +3,10 @@
 // on a filesystem every rank sees). World size 1 is the plain single-process run: no socket, no
 // store, every collective is the identity.
 //
-// What it is used for (trainer.h, vq_stage.h): every rank draws the same global batch and keeps
-// its slice; after backward the gradients are averaged in buckets; the quantizer's statistics go
-// through the BatchCollective calls; the logged losses and the stop flag are all-reduced so every
-// rank stops at the same step.
+// What it is used for (trainer.h, the stages): every rank draws the same global batch and
+// computes its rows; after backward the gradients are averaged in buckets; the quantizer and the
+// losses over the whole batch gather rows (BatchCollective, global_batch.h); the logged losses
+// and the stop flag are all-reduced so every rank stops at the same step.
 //
 // A rank that dies or stops answering: each collective waits at most `timeout_seconds`, then the
 // call fails (a Status for the loop's own calls; the BatchCollective calls throw, as a model's
@@ -36,7 +36,7 @@ class ProcessGroup : public models::BatchCollective {
   static Result<std::unique_ptr<ProcessGroup>> connect(const ProcessGroupOptions& options);
   ~ProcessGroup() override;
 
-  int rank() const { return rank_; }
+  int rank() const override { return rank_; }
   int world_size() const { return world_size_; }
   // Rank 0 writes the run's files (checkpoint, log, images) and shows progress.
   bool leader() const { return rank_ == 0; }
@@ -51,8 +51,10 @@ class ProcessGroup : public models::BatchCollective {
   Status all_reduce_sum(torch::Tensor& tensor, const char* what);
   Status all_reduce_max(torch::Tensor& tensor, const char* what);
 
-  // models::BatchCollective (throw a std::runtime_error with the Status message on failure).
-  void sum(torch::Tensor& tensor) const override;
+  // Returns once every rank has called it (`what` names the wait in a timeout's message).
+  Status barrier(const char* what);
+
+  // models::BatchCollective (throws a std::runtime_error with the Status message on failure).
   torch::Tensor gather_rows(const torch::Tensor& rows) const override;
 
   // Seconds spent in collectives since connect (the communication share of a step).

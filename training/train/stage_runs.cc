@@ -12,6 +12,7 @@
 #include "training/data/packed/packed_dataset.h"
 #include "training/models/memory_estimate.h"
 #include "training/train/cpu_threads.h"
+#include "training/train/global_batch.h"
 #include "training/train/gpt_stage.h"
 #include "training/train/process_group.h"
 #include "training/train/stage_data.h"
@@ -166,16 +167,6 @@ Status copy_experts(const std::string& from, const std::string& out) {
   return Status::success();
 }
 
-// The stages whose batches are not yet split over ranks (their per-token losses, dropout and
-// token corruption must be drawn per global sample first): one process, said plainly.
-Status single_process_only(const StageRunOptions& run, const char* command) {
-  if (run.parallel.world_size == 1) return Status::success();
-  return Status::error(StatusCode::kInvalidArgument,
-                       "--world-size %d: `t2mx-train %s` trains on one process; data-parallel "
-                       "training is `t2mx-train vq` so far (docs/data-parallel.md)",
-                       run.parallel.world_size, command);
-}
-
 }  // namespace
 
 Result<models::ModelConfig> resolve_config(const std::string& name_or_path) {
@@ -211,28 +202,28 @@ Status check_device(const std::string& device) {
                        device.c_str());
 }
 
-Status run_vq(const StageRunOptions& run, models::Modality modality) {
-  T2MX_RETURN_IF_ERROR(check_process_group_options(run.parallel));
+namespace {
+
+// Each stage trains with `group`'s ranks (one process: a world of one).
+Status train_vq(const StageRunOptions& run, models::Modality modality, ProcessGroup& group) {
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
-  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, ProcessGroup::connect(run.parallel));
   VqStageOptions options;
   options.modality = modality;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;
   options.seed = run.seed;
   options.device = prepared.device;
-  options.rank = group->rank();
-  options.world_size = group->world_size();
-  options.collective = group.get();
+  options.rank = group.rank();
+  options.world_size = group.world_size();
+  options.collective = &group;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
                         create_stage([&] { return VqStage::create(options); }));
   TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kVq);
-  trainer.group = group.get();
+  trainer.group = &group;
   return stage_outcome(run_training(*stage, trainer), stage->name(), run);
 }
 
-Status run_text(const StageRunOptions& run) {
-  T2MX_RETURN_IF_ERROR(single_process_only(run, "text"));
+Status train_text(const StageRunOptions& run, ProcessGroup& group) {
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kText));
   TextStageOptions options;
   options.dataset = prepared.dataset.get();
@@ -240,16 +231,24 @@ Status run_text(const StageRunOptions& run) {
   options.run_dir = run.out;
   options.seed = run.seed;
   options.device = prepared.device;
+  options.rank = group.rank();
+  options.world_size = group.world_size();
+  options.collective = &group;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<TextStage> stage,
                         create_stage([&] { return TextStage::create(options); }));
-  return stage_outcome(
-      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kText)),
-      "text", run);
+  TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kText);
+  trainer.group = &group;
+  return stage_outcome(run_training(*stage, trainer), "text", run);
 }
 
-Status run_gpt(const StageRunOptions& run) {
-  T2MX_RETURN_IF_ERROR(single_process_only(run, "gpt"));
-  if (!run.experts_from.empty()) T2MX_RETURN_IF_ERROR(copy_experts(run.experts_from, run.out));
+Status train_gpt(const StageRunOptions& run, ProcessGroup& group) {
+  if (!run.experts_from.empty()) {
+    // Rank 0 copies first, so that ranks sharing RUN_DIR find complete files (their copy then
+    // checks the bytes); a rank with a RUN_DIR of its own copies its own.
+    if (group.leader()) T2MX_RETURN_IF_ERROR(copy_experts(run.experts_from, run.out));
+    T2MX_RETURN_IF_ERROR(group.barrier("waiting for rank 0's copy of --experts-from"));
+    if (!group.leader()) T2MX_RETURN_IF_ERROR(copy_experts(run.experts_from, run.out));
+  }
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kGpt));
   // Reused experts and text encoder stay as they are, so runs that share them differ in the
   // GPT alone.
@@ -261,22 +260,52 @@ Status run_gpt(const StageRunOptions& run) {
   options.clip = run.clip;
   options.seed = run.seed;
   options.device = prepared.device;
+  options.rank = group.rank();
+  options.world_size = group.world_size();
+  options.collective = &group;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<GptStage> stage,
                         create_stage([&] { return GptStage::create(options); }));
-  if (stage->long_train_motions() > 0) {
+  if (stage->long_train_motions() > 0 && group.leader()) {
     std::fprintf(stderr,
                  "gpt: %zu of %zu train motions have more than gpt.block_size - 1 = %d tokens: "
                  "they train on their first %d tokens, without END\n",
                  stage->long_train_motions(), stage->train_motions(),
                  prepared.config.gpt.block_size - 1, prepared.config.gpt.block_size - 1);
   }
-  return stage_outcome(
-      run_training(*stage, trainer_options(run, prepared.config, models::TrainingStageKind::kGpt)),
-      "gpt", run);
+  TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kGpt);
+  trainer.group = &group;
+  return stage_outcome(run_training(*stage, trainer), "gpt", run);
+}
+
+// One group for the whole command (`all` keeps it across its stages: a store is not reused).
+// A batch the ranks cannot share equally is refused before waiting for them.
+Result<std::unique_ptr<ProcessGroup>> join(const StageRunOptions& run) {
+  T2MX_RETURN_IF_ERROR(check_process_group_options(run.parallel));
+  T2MX_ASSIGN_OR_RETURN(const models::ModelConfig config, resolve_config(run.config));
+  const Status split =
+      check_batch_split(config.optim.batch_size, run.parallel.world_size, /*have_collective=*/true);
+  if (!split.is_ok()) return split.with_context("--config %s", run.config.c_str());
+  return ProcessGroup::connect(run.parallel);
+}
+
+}  // namespace
+
+Status run_vq(const StageRunOptions& run, models::Modality modality) {
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, join(run));
+  return train_vq(run, modality, *group);
+}
+
+Status run_text(const StageRunOptions& run) {
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, join(run));
+  return train_text(run, *group);
+}
+
+Status run_gpt(const StageRunOptions& run) {
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, join(run));
+  return train_gpt(run, *group);
 }
 
 Status run_all(const StageRunOptions& run) {
-  T2MX_RETURN_IF_ERROR(single_process_only(run, "all"));
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
   // Every stage's batch is checked before the first one trains for half an hour.
   for (models::TrainingStageKind stage :
@@ -284,22 +313,23 @@ Status run_all(const StageRunOptions& run) {
     if (stage == models::TrainingStageKind::kText && !prepared.config.text.trainable) continue;
     T2MX_RETURN_IF_ERROR(check_memory(run, prepared.config, stage));
   }
+  T2MX_ASSIGN_OR_RETURN(std::unique_ptr<ProcessGroup> group, join(run));
   for (models::Modality modality :
        {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
     const bool wanted = modality == models::Modality::kBody ||
                         (modality == models::Modality::kHand && prepared.config.gpt.hand_branch) ||
                         (modality == models::Modality::kFace && prepared.config.gpt.face_branch);
     if (!wanted) continue;
-    const Status status = run_vq(run, modality);
+    const Status status = train_vq(run, modality, *group);
     if (!status.is_ok()) return status.with_context("vq %s", models::modality_name(modality));
   }
   if (prepared.config.text.trainable) {
-    const Status status = run_text(run);
+    const Status status = train_text(run, *group);
     if (!status.is_ok()) return status.with_context("text");
   } else {
     std::fprintf(stderr, "text: frozen CLIP encoder in this config, stage skipped\n");
   }
-  const Status status = run_gpt(run);
+  const Status status = train_gpt(run, *group);
   if (!status.is_ok()) return status.with_context("gpt");
   return Status::success();
 }

@@ -41,7 +41,7 @@ struct StageRunOptions {
   TrainingProgress::Mode progress = TrainingProgress::Mode::kAuto;
   OptimizerKind optimizer = OptimizerKind::kAdamW;  // --optimizer adamw | sgd
   // --world-size / --rank / --master / --store-file / --peer-timeout: data-parallel ranks
-  // (process_group.h); `vq` trains data-parallel, the other stages refuse a world size > 1.
+  // (process_group.h); every stage trains data-parallel with a world size above 1.
   ProcessGroupOptions parallel;
 };
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "training/models/consistency.h"
+#include "training/train/global_batch.h"
 #include "training/train/stage_data.h"
 
 namespace t2mx::train {
@@ -15,6 +16,8 @@ Result<std::unique_ptr<TextStage>> TextStage::create(const TextStageOptions& opt
                          "the config's text encoder is frozen CLIP (text.trainable=0): nothing "
                          "to train; give the GPT stage --clip");
   }
+  T2MX_RETURN_IF_ERROR(check_batch_split(config.optim.batch_size, options.world_size,
+                                         options.collective != nullptr));
   const std::string path = options.run_dir + "/vq_body.ckpt";
   if (!std::filesystem::exists(path)) {
     return Status::error(StatusCode::kNotFound,
@@ -78,15 +81,23 @@ void TextStage::set_training(bool training) {
 LossTerms TextStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
   const int window = options_.config.optim.window_frames;
   const std::size_t dim = modality_dim(options_.dataset->header(), models::Modality::kBody);
+  const std::int64_t count = static_cast<std::int64_t>(samples.size());
+  // A training batch is the global one (this rank encodes its rows); validation is whole.
+  const models::BatchRows rows =
+      train ? models::rows_of_rank(count, options_.rank, options_.world_size)
+            : models::BatchRows{0, count, count};
   std::vector<torch::Tensor> crops;
   std::vector<text::ClipContext> contexts;
-  for (std::size_t index : samples) {
-    const data::PackedSampleView sample = options_.dataset->sample(index);
+  for (std::int64_t i = 0; i < count; ++i) {
+    const data::PackedSampleView sample = options_.dataset->sample(samples[i]);
     const std::size_t span = static_cast<std::size_t>(sample.num_frames - window + 1);
+    // Every rank draws every crop and caption (the generator stays the same on all).
     const int begin = static_cast<int>(train ? uniform_below(crop_, span) : (span - 1) / 2);
+    const std::vector<text::ClipContext>& captions = captions_.of(samples[i]);
+    const text::ClipContext& chosen = captions[train ? uniform_below(crop_, captions.size()) : 0];
+    if (!rows.contains(i)) continue;
     crops.push_back(copy_frames(sample.body, dim, begin, window));
-    const std::vector<text::ClipContext>& captions = captions_.of(index);
-    contexts.push_back(captions[train ? uniform_below(crop_, captions.size()) : 0]);
+    contexts.push_back(chosen);
   }
   torch::Tensor motion_latents;
   {
@@ -97,13 +108,18 @@ LossTerms TextStage::batch_losses(const std::vector<std::size_t>& samples, bool 
   const models::ClipBatch batch = models::clip_batch(contexts);
   const torch::Tensor text_features =
       text_->forward(batch.ids.to(options_.device), batch.eot_index.to(options_.device));
-  const torch::Tensor e1 = torch::nn::functional::normalize(
-      text_features, torch::nn::functional::NormalizeFuncOptions().dim(-1));
-  const torch::Tensor e2 = torch::nn::functional::normalize(
-      projection_->forward(motion_latents), torch::nn::functional::NormalizeFuncOptions().dim(-1));
+  const torch::Tensor e1 = global_rows_with_local_gradient(
+      options_.collective,
+      torch::nn::functional::normalize(text_features,
+                                       torch::nn::functional::NormalizeFuncOptions().dim(-1)),
+      rows);
+  const torch::Tensor e2 = global_rows_with_local_gradient(
+      options_.collective,
+      torch::nn::functional::normalize(projection_->forward(motion_latents),
+                                       torch::nn::functional::NormalizeFuncOptions().dim(-1)),
+      rows);
   const torch::Tensor valid =
-      torch::ones({static_cast<std::int64_t>(samples.size()), 1},
-                  torch::TensorOptions().dtype(torch::kBool).device(options_.device));
+      torch::ones({count, 1}, torch::TensorOptions().dtype(torch::kBool).device(options_.device));
   const torch::Tensor loss = models::symmetric_info_nce(e1.unsqueeze(1), e2.unsqueeze(1), valid,
                                                         options_.config.consistency.temperature);
   return {{"loss", loss}};

@@ -6,6 +6,10 @@
 // Batches: random crops of optim.window_frames frames of body-bearing train samples and one of
 // their captions at random. The GPT stage then starts from this encoder.
 //
+// Data-parallel (world_size > 1): every rank draws the global batch's crops and captions,
+// encodes its rows, and gathers both embeddings (global_batch.h) for the InfoNCE over the whole
+// batch.
+//
 // Checkpoint (stage "text"): modules "text", "text_motion_projection"; generator "crop"; note
 // "sampler". Ownership: borrows the dataset.
 #pragma once
@@ -14,6 +18,7 @@
 #include <random>
 
 #include "training/data/packed/packed_dataset.h"
+#include "training/models/batch_collective.h"
 #include "training/models/text_encoder.h"
 #include "training/models/vq_vae.h"
 #include "training/train/batch_sampler.h"
@@ -29,6 +34,9 @@ struct TextStageOptions {
   std::string run_dir;
   std::uint64_t seed = 1;
   torch::Device device = torch::kCPU;
+  int rank = 0;
+  int world_size = 1;
+  const models::BatchCollective* collective = nullptr;  // required when world_size > 1
 };
 
 class TextStage : public TrainingStage {

@@ -1,6 +1,7 @@
 // The VQ-VAE expert stage (see vq_stage.h).
 #include "training/train/vq_stage.h"
 
+#include "training/train/global_batch.h"
 #include "training/train/stage_data.h"
 #include "training/train/validation_batches.h"
 
@@ -17,14 +18,8 @@ Result<std::unique_ptr<VqStage>> VqStage::create(const VqStageOptions& options) 
                          "optim.window_frames %d must be a positive multiple of 2^down_t = %d",
                          window, unit);
   }
-  const int batch = options.config.optim.batch_size;
-  if (options.world_size < 1 || batch % options.world_size != 0 ||
-      (options.world_size > 1 && options.collective == nullptr)) {
-    return Status::error(StatusCode::kInvalidArgument,
-                         "optim.batch_size %d is not a multiple of --world-size %d (each rank "
-                         "trains on an equal slice of the batch)",
-                         batch, options.world_size);
-  }
+  T2MX_RETURN_IF_ERROR(check_batch_split(options.config.optim.batch_size, options.world_size,
+                                         options.collective != nullptr));
   const data::PackedDataset& dataset = *options.dataset;
   const std::size_t dim = modality_dim(dataset.header(), modality);
   if (static_cast<int>(dim) != vq.input_dim) {
@@ -102,16 +97,16 @@ LossTerms VqStage::losses(const torch::Tensor& motion) {
 
 LossTerms VqStage::train_losses() {
   const std::vector<std::size_t> batch = sampler_.next_batch();
-  const std::size_t slice = batch.size() / static_cast<std::size_t>(options_.world_size);
-  const std::size_t first = slice * static_cast<std::size_t>(options_.rank);
+  const models::BatchRows rows = models::rows_of_rank(static_cast<std::int64_t>(batch.size()),
+                                                      options_.rank, options_.world_size);
   std::vector<torch::Tensor> crops;
-  crops.reserve(slice);
+  crops.reserve(static_cast<std::size_t>(rows.count));
   for (std::size_t i = 0; i < batch.size(); ++i) {
     const data::PackedSampleView sample = options_.dataset->sample(batch[i]);
     // Every rank draws every crop (the generator stays the same on all); it reads its own.
     const int begin = static_cast<int>(
         uniform_below(crop_, static_cast<std::size_t>(sample.num_frames - window_ + 1)));
-    if (i < first || i >= first + slice) continue;
+    if (!rows.contains(static_cast<std::int64_t>(i))) continue;
     crops.push_back(copy_frames(modality_rows(sample, options_.modality), dim_, begin, window_));
   }
   return losses(torch::stack(crops));
