@@ -12,7 +12,25 @@ namespace {
 using t2mx::capi::report;
 using t2mx::capi::report_error;
 
-t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded, t2mx_model** model,
+// The options as the session layer takes them; kInvalidArgument for an unknown backend.
+t2mx::Result<t2mx::session::MotionModelOptions> motion_options(const t2mx_model_options* options) {
+  t2mx::session::MotionModelOptions o;
+  if (options == nullptr) return o;
+  switch (options->decoder_backend) {
+    case T2MX_DECODER_BACKEND_T2MX:
+      o.decoder_backend = t2mx::vq::DecoderBackend::kT2mx;
+      return o;
+    case T2MX_DECODER_BACKEND_XNNPACK:
+      o.decoder_backend = t2mx::vq::DecoderBackend::kXnnpack;
+      return o;
+  }
+  return t2mx::Status::error(t2mx::StatusCode::kInvalidArgument,
+                             "options.decoder_backend: %d is no backend (0 t2mx, 1 xnnpack)",
+                             static_cast<int>(options->decoder_backend));
+}
+
+t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded,
+                             const t2mx::session::MotionModelOptions& options, t2mx_model** model,
                              t2mx_error* error) {
   if (!loaded.ok()) return report(loaded.status(), error);
   auto* handle = new (std::nothrow) t2mx_model(std::move(loaded).value());
@@ -20,7 +38,7 @@ t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded, t2mx_model
     return report_error(error, t2mx::StatusCode::kOutOfMemory, "model: handle allocation");
   }
   // Prepared once here, against the model's final address (the GPT keeps a pointer to it).
-  auto motion = t2mx::session::MotionModel::prepare(handle->model);
+  auto motion = t2mx::session::MotionModel::prepare(handle->model, nullptr, options);
   if (motion.ok()) {
     handle->motion = std::move(motion).value();
   } else {
@@ -58,22 +76,46 @@ const char* t2mx_status_code_name(t2mx_status_code code) {
   return t2mx::status_code_name(static_cast<t2mx::StatusCode>(code));
 }
 
+void t2mx_model_options_init(t2mx_model_options* options) {
+  if (options != nullptr) options->decoder_backend = T2MX_DECODER_BACKEND_T2MX;
+}
+
 t2mx_status_code t2mx_model_open(const char* path, t2mx_model** model, t2mx_error* error) {
+  return t2mx_model_open_with_options(path, nullptr, model, error);
+}
+
+t2mx_status_code t2mx_model_open_with_options(const char* path, const t2mx_model_options* options,
+                                              t2mx_model** model, t2mx_error* error) {
   if (model == nullptr)
     return report_error(error, t2mx::StatusCode::kInvalidArgument, "model: null");
   *model = nullptr;
   if (path == nullptr) return report_error(error, t2mx::StatusCode::kInvalidArgument, "path: null");
-  return finish_open(t2mx::model::Model::load(path), model, error);
+  auto o = motion_options(options);
+  if (!o.ok()) return report(o.status(), error);
+  return finish_open(t2mx::model::Model::load(path), *o, model, error);
 }
 
 t2mx_status_code t2mx_model_open_bytes(const void* data, size_t size, t2mx_model** model,
                                        t2mx_error* error) {
+  return t2mx_model_open_bytes_with_options(data, size, nullptr, model, error);
+}
+
+t2mx_status_code t2mx_model_open_bytes_with_options(const void* data, size_t size,
+                                                    const t2mx_model_options* options,
+                                                    t2mx_model** model, t2mx_error* error) {
   if (model == nullptr)
     return report_error(error, t2mx::StatusCode::kInvalidArgument, "model: null");
   *model = nullptr;
+  auto o = motion_options(options);
+  if (!o.ok()) return report(o.status(), error);
   return finish_open(
-      t2mx::model::Model::load_from_bytes(static_cast<const std::uint8_t*>(data), size), model,
+      t2mx::model::Model::load_from_bytes(static_cast<const std::uint8_t*>(data), size), *o, model,
       error);
+}
+
+uint64_t t2mx_model_decoder_prepared_bytes(const t2mx_model* model) {
+  if (model == nullptr || model->motion == nullptr) return 0;
+  return model->motion->decoder_prepared_bytes();
 }
 
 t2mx_status_code t2mx_model_close(t2mx_model* model, t2mx_error* error) {

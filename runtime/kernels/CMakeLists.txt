@@ -18,7 +18,9 @@ add_library(t2mx_kernels STATIC
   reference/lookup.cc
   reference/quantize_rows.cc
   reference/upsample.cc
-  xnnpack/qc8_convolution.cc)
+  xnnpack/f32_convolution.cc
+  xnnpack/qc8_convolution.cc
+  xnnpack/xnnpack_memory.cc)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_sources(t2mx_kernels PRIVATE

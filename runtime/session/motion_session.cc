@@ -80,9 +80,17 @@ Status check_skeleton(const MotionModel& model, const motion::Skeleton* skeleton
 
 }  // namespace
 
+std::size_t MotionModel::decoder_prepared_bytes() const {
+  std::size_t n = 0;
+  for (const auto& d : decoders_) n += d ? d->prepared_bytes() : 0;
+  return n;
+}
+
 Result<std::unique_ptr<MotionModel>> MotionModel::prepare(const model::Model& model,
-                                                          const motion::Skeleton* skeleton) {
+                                                          const motion::Skeleton* skeleton,
+                                                          const MotionModelOptions& options) {
   std::unique_ptr<MotionModel> m(new MotionModel());
+  m->decoder_backend_ = options.decoder_backend;
   T2MX_ASSIGN_OR_RETURN(m->gpt_, gpt::GptModel::prepare(model));
   const fb::Model& file = model.file();
   m->decoder_fps_ = static_cast<int>(file.fps());
@@ -104,7 +112,8 @@ Result<std::unique_ptr<MotionModel>> MotionModel::prepare(const model::Model& mo
                            static_cast<double>(motion::kHumanMl3dFps));
     }
     m->humanml3d_body_ = m->humanml3d_body_ || humanml3d;
-    Result<vq::DecoderModel> decoder = vq::DecoderModel::prepare(*modality);
+    Result<vq::DecoderModel> decoder =
+        vq::DecoderModel::prepare(*modality, options.decoder_backend);
     if (!decoder.ok()) return decoder.status().with_context("%s", name);
     const int expected_dim = humanml3d ? motion::kHumanMl3dDim : kPartFeatureDims[p];
     if (decoder->feature_dim() != expected_dim ||
@@ -211,7 +220,7 @@ Result<MotionSession> MotionSession::bind(const MotionModel& model, arena::Arena
     part.decoder = model.decoder(static_cast<Part>(p));
     if (part.decoder == nullptr) continue;
     T2MX_ASSIGN_OR_RETURN(vq::StreamingDecoder stream,
-                          vq::StreamingDecoder::create(*part.decoder, at, l.state[p]));
+                          vq::StreamingDecoder::create(*part.decoder, at, l.state[p], pool));
     part.stream.emplace(std::move(stream));
     at += l.state[p];
     part.ring = reinterpret_cast<float*>(at);

@@ -44,6 +44,15 @@ namespace t2mx::session {
 enum class Part { kBody = 0, kHand = 1, kFace = 2 };
 constexpr int kParts = 3;
 
+// How a MotionModel is prepared.
+struct MotionModelOptions {
+  // Who runs the VQ decoders' convolutions: t2mx's own int8 kernels (weights in place, shared)
+  // or XNNPACK's f32 convolution (opt-in: an fp32 copy of the decoders' weights in the model,
+  // and per-session operators, each with its own packed copy, in the session's arena;
+  // runtime/vq/decoder_conv.h).
+  vq::DecoderBackend decoder_backend = vq::DecoderBackend::kT2mx;
+};
+
 class MotionModel {
  public:
   // Prepares the GPT and every modality's decoder of a verified model. The canonical skeleton
@@ -53,7 +62,13 @@ class MotionModel {
   // HumanML3D 263 at 20 fps, which the session maps to our body feature at 30 fps as it streams
   // (motion/humanml3d_stream.h; hands and face stay at rest). The model must outlive this object.
   static Result<std::unique_ptr<MotionModel>> prepare(const model::Model& model,
-                                                      const motion::Skeleton* skeleton = nullptr);
+                                                      const motion::Skeleton* skeleton = nullptr,
+                                                      const MotionModelOptions& options = {});
+
+  vq::DecoderBackend decoder_backend() const { return decoder_backend_; }
+  // Bytes prepared once for every session besides the file: the decoders' float copies (the
+  // XNNPACK backend's fp32 weights among them). The GPT's are gpt().
+  std::size_t decoder_prepared_bytes() const;
 
   const gpt::GptModel& gpt() const { return *gpt_; }
   // The decoder of `part`, or null when the model has no such modality.
@@ -81,6 +96,7 @@ class MotionModel {
   bool has_skeleton_ = false;
   int fps_ = 30, decoder_fps_ = 30, frames_per_token_ = 4, max_lookahead_ = 0;
   bool humanml3d_body_ = false;
+  vq::DecoderBackend decoder_backend_ = vq::DecoderBackend::kT2mx;
 };
 
 struct SessionOptions {

@@ -22,10 +22,30 @@ kernels::Int8Backend own_backend() {
   return kernels::Int8Backend::kReference;
 }
 
+// The conv's real-valued weight[o][i][j] (int8 files: the dequantized value).
+float real_weight(const model::TensorView& w, const kernels::FileWeightLayout& layout, int o, int i,
+                  int j) {
+  if (w.dtype == fb::DType::INT8) {
+    return static_cast<float>(w.as<std::int8_t>()[layout.offset(o, i, j)]) * w.scales[o];
+  }
+  const std::size_t src =
+      (static_cast<std::size_t>(o) * layout.in_channels + i) * layout.taps + j;  // [out][in][k]
+  return w.dtype == fb::DType::FP16 ? half_to_float(w.as<std::uint16_t>()[src])
+                                    : w.as<float>()[src];
+}
+
 }  // namespace
 
+const char* decoder_backend_name(DecoderBackend backend) {
+  return backend == DecoderBackend::kXnnpack ? "xnnpack" : "t2mx";
+}
+
+std::size_t DecoderConv::prepared_bytes() const {
+  return sizeof(float) * (float_weights_.size() + xnnpack_weights_.size() + static_bias_.size());
+}
+
 Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out, int kernel,
-                                        int dilation, int left, int right) {
+                                        int dilation, int left, int right, DecoderBackend backend) {
   DecoderConv c;
   c.in_ = in;
   c.out_ = out;
@@ -60,6 +80,7 @@ Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out,
       }
     }
     const kernels::FileWeightLayout layout{out, in, kernel};
+    if (backend == DecoderBackend::kXnnpack) return std::move(c).with_xnnpack_weights(w);
     for (int j = 0; j < kernel; ++j) {
       kernels::LinearInt8Spec spec;
       spec.in_features = in;
@@ -77,19 +98,35 @@ Result<DecoderConv> DecoderConv::create(const fb::Conv1d& conv, int in, int out,
     }
     return c;
   }
+  if (backend == DecoderBackend::kXnnpack) return std::move(c).with_xnnpack_weights(w);
   // Float: [out][in][k] (PyTorch) -> [k][out][in], so each tap is a contiguous linear layer.
+  const kernels::FileWeightLayout layout{out, in, kernel};
   c.float_weights_.resize(static_cast<std::size_t>(kernel) * out * in);
   for (int o = 0; o < out; ++o) {
     for (int i = 0; i < in; ++i) {
       for (int j = 0; j < kernel; ++j) {
-        const std::size_t src = (static_cast<std::size_t>(o) * in + i) * kernel + j;
-        const float v = w.dtype == fb::DType::FP16 ? half_to_float(w.as<std::uint16_t>()[src])
-                                                   : w.as<float>()[src];
-        c.float_weights_[(static_cast<std::size_t>(j) * out + o) * in + i] = v;
+        c.float_weights_[(static_cast<std::size_t>(j) * out + o) * in + i] =
+            real_weight(w, layout, o, i, j);
       }
     }
   }
   return c;
+}
+
+DecoderConv DecoderConv::with_xnnpack_weights(const model::TensorView& w) && {
+  const kernels::FileWeightLayout layout{out_, in_, kernel_};
+  xnnpack_weights_.resize(static_cast<std::size_t>(kernel_) * out_ * in_);
+  for (int o = 0; o < out_; ++o) {
+    for (int j = 0; j < kernel_; ++j) {
+      for (int i = 0; i < in_; ++i) {
+        xnnpack_weights_[(static_cast<std::size_t>(o) * kernel_ + j) * in_ + i] =
+            real_weight(w, layout, o, i, j);
+      }
+    }
+  }
+  // The input is fp32 rows now, whatever the file quantized it as.
+  static_input_ = false;
+  return std::move(*this);
 }
 
 void DecoderConv::quantize(const float* x, int frames, std::int8_t* q, float* scales,
@@ -114,6 +151,21 @@ void DecoderConv::pad(int frames, std::int8_t* q, float* scales) const {
 void DecoderConv::run(const std::int8_t* q, const float* scales, const float* xf, int rows,
                       float* y, float* tap_scratch, bool reference) const {
   const std::size_t n = static_cast<std::size_t>(rows) * out_;
+  if (xnnpack()) {
+    // The specification of XNNPACK's conv: bias, then every tap and input in order.
+    for (int r = 0; r < rows; ++r) {
+      for (int o = 0; o < out_; ++o) {
+        float acc = bias_ != nullptr ? bias_[o] : 0.0f;
+        const float* w = xnnpack_weights_.data() + static_cast<std::size_t>(o) * kernel_ * in_;
+        for (int j = 0; j < kernel_; ++j) {
+          const float* x = xf + static_cast<std::size_t>(r + j * dilation_) * in_;
+          for (int i = 0; i < in_; ++i) acc += x[i] * w[static_cast<std::size_t>(j) * in_ + i];
+        }
+        y[static_cast<std::size_t>(r) * out_ + o] = acc;
+      }
+    }
+    return;
+  }
   const kernels::FloatKernels& k =
       reference ? kernels::reference_float_kernels() : kernels::float_kernels();
   for (int j = 0; j < kernel_; ++j) {

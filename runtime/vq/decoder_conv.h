@@ -13,6 +13,14 @@
 //
 // Made once per model (allocates: per-tap operators, float repacks), then read-only: shared by
 // every session and thread. run() computes on the calling thread only and never allocates.
+//
+// DecoderBackend::kXnnpack (opt-in) runs the conv on XNNPACK's f32 convolution instead: Debian's
+// XNNPACK (2022) has no int8 convolution with per-frame input scales or fp32 output, so the
+// conv keeps fp32 weights ([out][tap][in], an int8 file's dequantized: 4x its bytes, once per
+// model) and fp32 activations, and every session makes its own operators from them (XNNPACK
+// packs one more copy per operator and binds it to the session's buffers, in the session's
+// arena: streaming_decoder.h). Its results are the float conv of the dequantized weights, not
+// the int8 path's: run() with `reference` is that conv in plain loops (the specification).
 #pragma once
 
 #include <cstdint>
@@ -22,7 +30,16 @@
 #include "runtime/kernels/linear_int8.h"
 #include "schemas/t2mx_model_generated.h"
 
+namespace t2mx::model {
+struct TensorView;
+}
+
 namespace t2mx::vq {
+
+// Who runs a decoder's convolutions: t2mx's own kernels (the default; weights in place) or
+// XNNPACK's f32 convolution (per-session operators; see above).
+enum class DecoderBackend { kT2mx, kXnnpack };
+const char* decoder_backend_name(DecoderBackend backend);  // "t2mx", "xnnpack"
 
 class DecoderConv {
  public:
@@ -31,7 +48,8 @@ class DecoderConv {
   // (symmetric: padding each; causal: look-ahead min(lookahead_frames, padding) on the right,
   // the rest on the left).
   static Result<DecoderConv> create(const fb::Conv1d& conv, int in, int out, int kernel,
-                                    int dilation, int left, int right);
+                                    int dilation, int left, int right,
+                                    DecoderBackend backend = DecoderBackend::kT2mx);
 
   int in() const { return in_; }
   int out() const { return out_; }
@@ -42,6 +60,13 @@ class DecoderConv {
   // Frames of input one output reads: (kernel - 1) * dilation + 1 = left + right + 1.
   int span() const { return (kernel_ - 1) * dilation_ + 1; }
   bool int8() const { return !taps_.empty(); }
+  // An XNNPACK conv: fp32 input rows; weights() [out][kernel][in] and bias() (fp32 [out] or
+  // null) are what its operators are made of.
+  bool xnnpack() const { return !xnnpack_weights_.empty(); }
+  const float* xnnpack_weights() const { return xnnpack_weights_.data(); }
+  const float* bias() const { return bias_; }
+  // Bytes this conv holds besides the file's (float repacks, XNNPACK's fp32 weights).
+  std::size_t prepared_bytes() const;
 
   bool static_input() const { return static_input_; }
 
@@ -61,9 +86,13 @@ class DecoderConv {
            float* tap_scratch, bool reference = false) const;
 
  private:
+  // The XNNPACK backend's weights from the file's (int8: dequantized), in place of its own.
+  DecoderConv with_xnnpack_weights(const model::TensorView& w) &&;
+
   int in_ = 0, out_ = 0, kernel_ = 1, dilation_ = 1, left_ = 0, right_ = 0;
   std::vector<kernels::LinearInt8> taps_;  // int8: one per tap, weights in place
   std::vector<float> float_weights_;       // float: [tap][out][in]
+  std::vector<float> xnnpack_weights_;     // xnnpack: [out][tap][in], dequantized
   const float* bias_ = nullptr;            // fp32 [out] or null
   std::vector<float> static_bias_;         // static int8: the int32 bias in real units
   bool static_input_ = false;

@@ -3,9 +3,12 @@
 #include "runtime/vq/streaming_decoder.h"
 
 #include <cstring>
+#include <new>
 
 #include "runtime/core/half.h"
 #include "runtime/kernels/int8_layer_spec.h"
+#include "runtime/kernels/xnnpack/f32_convolution.h"
+#include "runtime/kernels/xnnpack/xnnpack_memory.h"
 #include "runtime/model/tensor_view.h"
 
 namespace t2mx::vq {
@@ -23,11 +26,11 @@ void split_padding(const fb::VqDecoder& d, int padding, int* left, int* right) {
 }
 
 Result<int> add_conv(std::vector<DecoderConv>* convs, const fb::VqDecoder& d, const fb::Conv1d* c,
-                     int in, int out, int kernel, int dilation) {
+                     int in, int out, int kernel, int dilation, DecoderBackend backend) {
   int left = 0, right = 0;
   split_padding(d, static_cast<int>(c->padding()), &left, &right);
   T2MX_ASSIGN_OR_RETURN(DecoderConv conv,
-                        DecoderConv::create(*c, in, out, kernel, dilation, left, right));
+                        DecoderConv::create(*c, in, out, kernel, dilation, left, right, backend));
   convs->push_back(std::move(conv));
   return static_cast<int>(convs->size()) - 1;
 }
@@ -40,10 +43,59 @@ void relu(float* x, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) x[i] = x[i] > 0.0f ? x[i] : 0.0f;
 }
 
+kernels::xnnpack::F32Conv1dSpec xnnpack_spec(const DecoderConv& c) {
+  kernels::xnnpack::F32Conv1dSpec spec;
+  spec.in_channels = c.in();
+  spec.out_channels = c.out();
+  spec.kernel_size = c.kernel();
+  spec.dilation = c.dilation();
+  spec.weights = c.xnnpack_weights();
+  spec.bias = c.bias();
+  return spec;
+}
+
+// Input rows a conv's history holds when each push brings at most `rows_in`.
+int history_capacity(const DecoderConv& c, int rows_in) {
+  return c.span() - 1 + rows_in;
+}
+
+// One session's XNNPACK operator for `c`, made and set up in the open arena scope (or, measuring,
+// on the heap) over x [capacity][in] -> y [rows_in][out].
+Result<kernels::xnnpack::XnnpackF32Convolution> make_xnnpack_conv(const DecoderConv& c,
+                                                                  const float* x, int rows_in,
+                                                                  float* y,
+                                                                  platform::ThreadPool* pool) {
+  T2MX_ASSIGN_OR_RETURN(kernels::xnnpack::XnnpackF32Convolution op,
+                        kernels::xnnpack::XnnpackF32Convolution::create(xnnpack_spec(c)));
+  T2MX_RETURN_IF_ERROR(op.setup(x, history_capacity(c, rows_in), y, pool));
+  return op;
+}
+
+// What XNNPACK allocates for one session's operator of `c` (see xnnpack_memory.h: a measuring
+// scope around a probe made exactly as StreamingDecoder::create makes it).
+Result<std::size_t> measure_xnnpack_conv(const DecoderConv& c, int rows_in) {
+  std::vector<float> x(static_cast<std::size_t>(history_capacity(c, rows_in)) * c.in());
+  std::vector<float> y(static_cast<std::size_t>(rows_in) * c.out());
+  kernels::xnnpack::XnnpackArenaScope measure(nullptr, 0);
+  T2MX_ASSIGN_OR_RETURN(kernels::xnnpack::XnnpackF32Convolution probe,
+                        make_xnnpack_conv(c, x.data(), rows_in, y.data(), nullptr));
+  return measure.plan_bytes();
+}
+
 }  // namespace
 
-Result<DecoderModel> DecoderModel::prepare(const fb::Modality& m) {
+std::size_t DecoderModel::prepared_bytes() const {
+  std::size_t n = 0;
+  for (const DecoderConv& c : convs_) n += c.prepared_bytes();
+  return n;
+}
+
+Result<DecoderModel> DecoderModel::prepare(const fb::Modality& m, DecoderBackend backend) {
+  if (backend == DecoderBackend::kXnnpack) {
+    T2MX_RETURN_IF_ERROR(kernels::xnnpack::require_routed_xnnpack_memory());
+  }
   DecoderModel model;
+  model.backend_ = backend;
   const fb::VqDecoder& d = *m.decoder();
   model.feature_dim_ = static_cast<int>(m.feature_dim());
   model.code_dim_ = static_cast<int>(m.code_dim());
@@ -58,33 +110,45 @@ Result<DecoderModel> DecoderModel::prepare(const fb::Modality& m) {
   using Kind = DecoderOp::Kind;
   int rate = 1;
   T2MX_ASSIGN_OR_RETURN(int conv_in,
-                        add_conv(&model.convs_, d, d.conv_in(), model.code_dim_, w, 3, 1));
+                        add_conv(&model.convs_, d, d.conv_in(), model.code_dim_, w, 3, 1, backend));
   model.ops_.push_back({Kind::kConv, conv_in, -1, model.code_dim_, rate});
   model.ops_.push_back({Kind::kRelu, -1, -1, w, rate});
   for (const fb::UpStage* stage : *d.stages()) {
     for (flatbuffers::uoffset_t b = 0; b < stage->res_blocks()->size(); ++b) {
       const fb::ResBlock* r = stage->res_blocks()->Get(b);
       const int dilation = static_cast<int>(d.dilations()->Get(b));
-      T2MX_ASSIGN_OR_RETURN(int c1, add_conv(&model.convs_, d, r->conv1(), w, w, 3, dilation));
-      T2MX_ASSIGN_OR_RETURN(int c2, add_conv(&model.convs_, d, r->conv2(), w, w, 1, 1));
+      T2MX_ASSIGN_OR_RETURN(int c1,
+                            add_conv(&model.convs_, d, r->conv1(), w, w, 3, dilation, backend));
+      T2MX_ASSIGN_OR_RETURN(int c2, add_conv(&model.convs_, d, r->conv2(), w, w, 1, 1, backend));
       model.ops_.push_back({Kind::kResBlock, c1, c2, w, rate});
     }
     model.ops_.push_back({Kind::kUpsample2, -1, -1, w, rate});
     rate *= 2;
-    T2MX_ASSIGN_OR_RETURN(int c, add_conv(&model.convs_, d, stage->conv(), w, w, 3, 1));
+    T2MX_ASSIGN_OR_RETURN(int c, add_conv(&model.convs_, d, stage->conv(), w, w, 3, 1, backend));
     model.ops_.push_back({Kind::kConv, c, -1, w, rate});
   }
-  T2MX_ASSIGN_OR_RETURN(int mid, add_conv(&model.convs_, d, d.conv_mid(), w, w, 3, 1));
+  T2MX_ASSIGN_OR_RETURN(int mid, add_conv(&model.convs_, d, d.conv_mid(), w, w, 3, 1, backend));
   model.ops_.push_back({Kind::kConv, mid, -1, w, rate});
   model.ops_.push_back({Kind::kRelu, -1, -1, w, rate});
-  T2MX_ASSIGN_OR_RETURN(int out,
-                        add_conv(&model.convs_, d, d.conv_out(), w, model.feature_dim_, 3, 1));
+  T2MX_ASSIGN_OR_RETURN(
+      int out, add_conv(&model.convs_, d, d.conv_out(), w, model.feature_dim_, 3, 1, backend));
   model.ops_.push_back({Kind::kConv, out, -1, w, rate});
   // Look-ahead in frames: each conv's right padding at its rate, scaled to output frames.
   for (const DecoderOp& op : model.ops_) {
     if (op.kind == Kind::kConv || op.kind == Kind::kResBlock) {
       model.lookahead_frames_ += model.convs_[static_cast<std::size_t>(op.conv)].right() *
                                  (model.frames_per_token_ / op.rate);
+    }
+  }
+  if (backend == DecoderBackend::kXnnpack) {
+    model.xnnpack_bytes_.assign(model.convs_.size(), 0);
+    for (const DecoderOp& op : model.ops_) {
+      for (int index : {op.conv, op.conv2}) {
+        if (index < 0) continue;
+        T2MX_ASSIGN_OR_RETURN(
+            model.xnnpack_bytes_[static_cast<std::size_t>(index)],
+            measure_xnnpack_conv(model.convs_[static_cast<std::size_t>(index)], op.rate));
+      }
     }
   }
   return model;
@@ -109,6 +173,8 @@ struct StreamingDecoder::ConvState {
   float* out = nullptr;
   int capacity = 0;  // rows the history holds
   int start = 0, rows = 0, produced = 0;
+  // XNNPACK backend: this session's operator over the whole history -> out.
+  kernels::xnnpack::XnnpackF32Convolution* xnn = nullptr;
 };
 
 // Buffers of an op besides its convs': a residual block's pending inputs (the skip path) and
@@ -134,54 +200,96 @@ struct StateLayout {
   }
 };
 
+// One conv's buffers in the layout (see ConvState).
+struct ConvBuffers {
+  std::int8_t* q = nullptr;
+  float* scales = nullptr;
+  float* xf = nullptr;
+  float* out = nullptr;
+  int capacity = 0;
+  void* operator_slot = nullptr;   // XNNPACK backend: the operator object
+  std::uint8_t* region = nullptr;  // and the memory XNNPACK makes it in
+  std::size_t region_bytes = 0;
+};
+
+// One op's own buffers (see OpState); after the last op: tap scratch (skip) and code (sum).
+struct OpBuffers {
+  float* skip = nullptr;
+  float* a = nullptr;
+  float* sum = nullptr;
+};
+
+// The memory of a decoder state, laid out in one walk (state_bytes counts it, create binds it):
+// per op its buffers, per conv its history, output and, for the XNNPACK backend, the operator
+// and the region XNNPACK allocates it in.
+template <typename ConvFn, typename OpFn>
+void lay_out_state(const DecoderModel& model, StateLayout* l, ConvFn on_conv, OpFn on_op) {
+  std::size_t widest = static_cast<std::size_t>(model.code_dim());
+  for (std::size_t i = 0; i < model.ops().size(); ++i) {
+    const DecoderOp& op = model.ops()[i];
+    const std::size_t chunk = static_cast<std::size_t>(op.rate);  // rows per push at this op
+    const std::size_t w = static_cast<std::size_t>(op.width);
+    const auto conv_buffers = [&](int index) {
+      const DecoderConv& c = model.convs()[static_cast<std::size_t>(index)];
+      const std::size_t capacity = static_cast<std::size_t>(history_capacity(c, op.rate));
+      ConvBuffers b;
+      b.capacity = static_cast<int>(capacity);
+      if (c.int8()) {
+        b.q = l->template take<std::int8_t>(capacity * c.in() + kernels::kInt8InputPaddingBytes);
+        b.scales = l->template take<float>(capacity);
+      } else {
+        b.xf = l->template take<float>(capacity * c.in());
+      }
+      b.out = l->template take<float>(chunk * c.out());
+      if (c.xnnpack()) {
+        b.operator_slot = l->template take<kernels::xnnpack::XnnpackF32Convolution>(1);
+        b.region_bytes = model.xnnpack_operator_bytes(index);
+        b.region = l->template take<std::uint8_t>(b.region_bytes);
+      }
+      widest = std::max(widest, chunk * c.out());
+      on_conv(index, op.rate, b);
+    };
+    OpBuffers ob;
+    switch (op.kind) {
+      case DecoderOp::Kind::kConv:
+        conv_buffers(op.conv);
+        break;
+      case DecoderOp::Kind::kResBlock: {
+        conv_buffers(op.conv);
+        conv_buffers(op.conv2);
+        const DecoderConv& c1 = model.convs()[static_cast<std::size_t>(op.conv)];
+        ob.skip = l->template take<float>((static_cast<std::size_t>(c1.right()) + chunk) * w);
+        ob.a = l->template take<float>(chunk * w);    // relu(x)
+        ob.sum = l->template take<float>(chunk * w);  // x + conv2(...)
+        break;
+      }
+      case DecoderOp::Kind::kUpsample2:
+        ob.a = l->template take<float>(2 * chunk * w);
+        break;
+      case DecoderOp::Kind::kRelu:
+        break;
+    }
+    on_op(i, ob);
+  }
+  on_op(model.ops().size(), OpBuffers{l->template take<float>(widest),  // tap scratch
+                                      nullptr,
+                                      l->template take<float>(static_cast<std::size_t>(
+                                          model.code_dim()))});  // a token's code
+}
+
 }  // namespace
 
 std::size_t StreamingDecoder::state_bytes(const DecoderModel& model) {
   StateLayout l;
   l.take<ConvState>(model.convs().size());
   l.take<OpState>(model.ops().size());
-  std::size_t widest = static_cast<std::size_t>(model.code_dim());
-  for (const DecoderOp& op : model.ops()) {
-    const std::size_t chunk = static_cast<std::size_t>(op.rate);  // rows per push at this op
-    const std::size_t w = static_cast<std::size_t>(op.width);
-    const auto conv_buffers = [&](const DecoderConv& c, std::size_t rows_in) {
-      const std::size_t capacity = static_cast<std::size_t>(c.span()) - 1 + rows_in;
-      if (c.int8()) {
-        l.take<std::int8_t>(capacity * c.in() + kernels::kInt8InputPaddingBytes);
-        l.take<float>(capacity);
-      } else {
-        l.take<float>(capacity * c.in());
-      }
-      l.take<float>(rows_in * c.out());
-      widest = std::max(widest, rows_in * c.out());
-    };
-    switch (op.kind) {
-      case DecoderOp::Kind::kConv:
-        conv_buffers(model.convs()[static_cast<std::size_t>(op.conv)], chunk);
-        break;
-      case DecoderOp::Kind::kResBlock: {
-        const DecoderConv& c1 = model.convs()[static_cast<std::size_t>(op.conv)];
-        conv_buffers(c1, chunk);
-        conv_buffers(model.convs()[static_cast<std::size_t>(op.conv2)], chunk);
-        l.take<float>((static_cast<std::size_t>(c1.right()) + chunk) * w);  // skip
-        l.take<float>(chunk * w);                                           // relu(x)
-        l.take<float>(chunk * w);                                           // sum
-        break;
-      }
-      case DecoderOp::Kind::kUpsample2:
-        l.take<float>(2 * chunk * w);
-        break;
-      case DecoderOp::Kind::kRelu:
-        break;
-    }
-  }
-  l.take<float>(widest);                                      // tap scratch
-  l.take<float>(static_cast<std::size_t>(model.code_dim()));  // one token's code vector
+  lay_out_state(
+      model, &l, [](int, int, const ConvBuffers&) {}, [](std::size_t, const OpBuffers&) {});
   return l.used;
 }
 
 Result<StreamingDecoder> StreamingDecoder::create(const DecoderModel& model, void* memory,
-                                                  std::size_t bytes) {
+                                                  std::size_t bytes, platform::ThreadPool* pool) {
   if (memory == nullptr || reinterpret_cast<std::uintptr_t>(memory) % 64 != 0) {
     return Status::error(StatusCode::kInvalidArgument,
                          "decoder memory: null or not 64-byte aligned");
@@ -192,53 +300,49 @@ Result<StreamingDecoder> StreamingDecoder::create(const DecoderModel& model, voi
   }
   StreamingDecoder d;
   d.model_ = &model;
+  d.pool_ = pool;
   StateLayout l{static_cast<std::uint8_t*>(memory), 0};
   d.convs_ = l.take<ConvState>(model.convs().size());
   d.ops_ = l.take<OpState>(model.ops().size());
-  std::size_t widest = static_cast<std::size_t>(model.code_dim());
-  for (std::size_t i = 0; i < model.ops().size(); ++i) {
-    const DecoderOp& op = model.ops()[i];
-    const std::size_t chunk = static_cast<std::size_t>(op.rate);
-    const std::size_t w = static_cast<std::size_t>(op.width);
-    OpState& s = d.ops_[i];
-    s = OpState{};
-    const auto conv_buffers = [&](int index, std::size_t rows_in) {
-      const DecoderConv& c = model.convs()[static_cast<std::size_t>(index)];
-      ConvState& cs = d.convs_[index];
-      cs = ConvState{};
-      cs.capacity = c.span() - 1 + static_cast<int>(rows_in);
-      const std::size_t capacity = static_cast<std::size_t>(cs.capacity);
-      if (c.int8()) {
-        cs.q = l.take<std::int8_t>(capacity * c.in() + kernels::kInt8InputPaddingBytes);
-        cs.scales = l.take<float>(capacity);
-      } else {
-        cs.xf = l.take<float>(capacity * c.in());
-      }
-      cs.out = l.take<float>(rows_in * c.out());
-      widest = std::max(widest, rows_in * c.out());
-    };
-    switch (op.kind) {
-      case DecoderOp::Kind::kConv:
-        conv_buffers(op.conv, chunk);
-        break;
-      case DecoderOp::Kind::kResBlock: {
-        conv_buffers(op.conv, chunk);
-        conv_buffers(op.conv2, chunk);
-        const DecoderConv& c1 = model.convs()[static_cast<std::size_t>(op.conv)];
-        s.skip = l.take<float>((static_cast<std::size_t>(c1.right()) + chunk) * w);
-        s.a = l.take<float>(chunk * w);
-        s.sum = l.take<float>(chunk * w);
-        break;
-      }
-      case DecoderOp::Kind::kUpsample2:
-        s.a = l.take<float>(2 * chunk * w);
-        break;
-      case DecoderOp::Kind::kRelu:
-        break;
-    }
-  }
-  d.tap_scratch_ = l.take<float>(widest);
-  d.code_ = l.take<float>(static_cast<std::size_t>(model.code_dim()));
+  Status made;
+  lay_out_state(
+      model, &l,
+      [&](int index, int rows_in, const ConvBuffers& b) {
+        ConvState& cs = d.convs_[index];
+        cs = ConvState{};
+        cs.q = b.q;
+        cs.scales = b.scales;
+        cs.xf = b.xf;
+        cs.out = b.out;
+        cs.capacity = b.capacity;
+        if (b.operator_slot == nullptr || !made.is_ok()) return;
+        // This session's operator, wholly in its region of the state (no heap, no delete).
+        const DecoderConv& c = model.convs()[static_cast<std::size_t>(index)];
+        std::memset(cs.xf, 0, sizeof(float) * static_cast<std::size_t>(b.capacity) * c.in());
+        kernels::xnnpack::XnnpackArenaScope scope(b.region, b.region_bytes);
+        Result<kernels::xnnpack::XnnpackF32Convolution> op =
+            make_xnnpack_conv(c, cs.xf, rows_in, cs.out, pool);
+        if (!op.ok()) {
+          made = op.status().with_context("decoder conv %d (xnnpack, %zu bytes planned)", index,
+                                          b.region_bytes);
+          return;
+        }
+        cs.xnn =
+            new (b.operator_slot) kernels::xnnpack::XnnpackF32Convolution(std::move(op).value());
+      },
+      [&](std::size_t i, const OpBuffers& b) {
+        if (i == model.ops().size()) {
+          d.tap_scratch_ = b.skip;
+          d.code_ = b.sum;
+          return;
+        }
+        OpState& s = d.ops_[i];
+        s = OpState{};
+        s.skip = b.skip;
+        s.a = b.a;
+        s.sum = b.sum;
+      });
+  T2MX_RETURN_IF_ERROR(made);
   d.reset();
   return d;
 }
@@ -267,7 +371,8 @@ namespace {
 // Appends `n` rows (null: zero padding frames) to a conv's history and computes the outputs
 // that became final; returns how many (in s.out).
 template <typename State>
-int conv_push(const DecoderConv& c, State& s, const float* rows, int n, float* tap_scratch) {
+int conv_push(const DecoderConv& c, State& s, const float* rows, int n, float* tap_scratch,
+              platform::ThreadPool* pool) {
   // Drop the rows no future output reads: outputs from `produced` on read inputs from
   // produced - left on.
   const int keep_from = s.produced - c.left();
@@ -301,6 +406,13 @@ int conv_push(const DecoderConv& c, State& s, const float* rows, int n, float* t
   const int ready = s.start + s.rows - c.right() - s.produced;
   if (ready <= 0) return 0;
   const std::size_t first = static_cast<std::size_t>(s.produced - c.left() - s.start);
+  if (s.xnn != nullptr) {
+    // The operator is bound to the whole history (first is 0: the rows before were dropped);
+    // outputs past `ready` read rows not yet in and are dropped.
+    (void)s.xnn->run(pool);
+    s.produced += ready;
+    return ready;
+  }
   c.run(c.int8() ? s.q + first * c.in() : nullptr, c.int8() ? s.scales + first : nullptr,
         c.int8() ? nullptr : s.xf + first * c.in(), ready, s.out, tap_scratch);
   s.produced += ready;
@@ -329,7 +441,7 @@ void StreamingDecoder::push_rows(int i, const float* rows, int n, FrameSink sink
     case DecoderOp::Kind::kConv: {
       const DecoderConv& c = model_->convs()[static_cast<std::size_t>(op.conv)];
       ConvState& cs = convs_[op.conv];
-      const int m = conv_push(c, cs, rows, n, tap_scratch_);
+      const int m = conv_push(c, cs, rows, n, tap_scratch_, pool_);
       if (m > 0) push_rows(i + 1, cs.out, m, sink, context);
       break;
     }
@@ -353,11 +465,11 @@ void StreamingDecoder::push_rows(int i, const float* rows, int n, FrameSink sink
         a = s.a;
       }
       ConvState& cs1 = convs_[op.conv];
-      const int m1 = conv_push(c1, cs1, a, n, tap_scratch_);
+      const int m1 = conv_push(c1, cs1, a, n, tap_scratch_, pool_);
       if (m1 == 0) break;
       relu(cs1.out, static_cast<std::size_t>(m1) * w);
       ConvState& cs2 = convs_[op.conv2];
-      const int m2 = conv_push(c2, cs2, cs1.out, m1, tap_scratch_);
+      const int m2 = conv_push(c2, cs2, cs1.out, m1, tap_scratch_, pool_);
       const std::size_t done = static_cast<std::size_t>(m2) * w;
       for (std::size_t k = 0; k < done; ++k) s.sum[k] = s.skip[k] + cs2.out[k];
       s.pending -= m2;

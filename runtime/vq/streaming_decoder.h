@@ -10,12 +10,21 @@
 // DecoderModel: one modality's decoder prepared from the file (read-only, shared by every
 // session and thread). StreamingDecoder: one motion's state in caller memory (state_bytes()),
 // heap-free.
+//
+// With DecoderBackend::kXnnpack (decoder_conv.h) each StreamingDecoder makes its own XNNPACK
+// operator per convolution at create(), in its memory (state_bytes() counts what XNNPACK
+// allocates for them, measured when the model was prepared), set up once on the convolution's
+// history window; a push runs the operator over the whole window (span - 1 + rows per push),
+// and the rows not yet final are dropped. The frames are then the float decode of the
+// dequantized weights (reference_decode() of the same DecoderModel), within float rounding,
+// not bit for bit: XNNPACK sums in its own order.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "platform/thread_pool.h"
 #include "runtime/core/result.h"
 #include "runtime/vq/decoder_conv.h"
 #include "schemas/t2mx_model_generated.h"
@@ -35,8 +44,19 @@ struct DecoderOp {
 class DecoderModel {
  public:
   // From a verified modality. Errors: kFailedPrecondition for a quantization the decoders do
-  // not run (int8 convs need dynamic per-frame input and fp32 output).
-  static Result<DecoderModel> prepare(const fb::Modality& modality);
+  // not run (int8 convs need dynamic per-frame input and fp32 output), or for kXnnpack when
+  // XNNPACK cannot run here or its memory cannot be routed into arenas.
+  static Result<DecoderModel> prepare(const fb::Modality& modality,
+                                      DecoderBackend backend = DecoderBackend::kT2mx);
+
+  DecoderBackend backend() const { return backend_; }
+  // Bytes the prepared decoder holds besides the file (float repacks; XNNPACK's fp32 weights).
+  std::size_t prepared_bytes() const;
+  // kXnnpack: the bytes XNNPACK allocates for one session's operator of conv `index` (its packed
+  // weights and indirection buffer), part of StreamingDecoder::state_bytes(); else 0.
+  std::size_t xnnpack_operator_bytes(int index) const {
+    return xnnpack_bytes_.empty() ? 0 : xnnpack_bytes_[static_cast<std::size_t>(index)];
+  }
 
   int feature_dim() const { return feature_dim_; }
   int code_dim() const { return code_dim_; }
@@ -61,6 +81,8 @@ class DecoderModel {
   const float* std_ = nullptr;
   std::vector<DecoderConv> convs_;
   std::vector<DecoderOp> ops_;
+  DecoderBackend backend_ = DecoderBackend::kT2mx;
+  std::vector<std::size_t> xnnpack_bytes_;  // per conv
 };
 
 // Where released frames go: `frames` rows of feature_dim() normalised features (the model's
@@ -72,9 +94,12 @@ class StreamingDecoder {
   // Bytes of state one motion needs (alignment 64).
   static std::size_t state_bytes(const DecoderModel& model);
 
-  // Binds `memory` (state_bytes, 64-byte aligned; borrowed) and starts a motion.
-  static Result<StreamingDecoder> create(const DecoderModel& model, void* memory,
-                                         std::size_t bytes);
+  // Binds `memory` (state_bytes, 64-byte aligned; borrowed) and starts a motion. `pool` (may
+  // be null; borrowed) runs the XNNPACK backend's operators; t2mx's own convs run on the
+  // calling thread. The XNNPACK backend makes its operators here, in `memory`: the only step
+  // that may fail for lack of it besides the size check (kArenaExhausted).
+  static Result<StreamingDecoder> create(const DecoderModel& model, void* memory, std::size_t bytes,
+                                         platform::ThreadPool* pool = nullptr);
 
   // Starts a new motion (the state is reset; nothing is released).
   void reset();
@@ -95,6 +120,7 @@ class StreamingDecoder {
   void emit(const float* rows, int n, FrameSink sink, void* context);
 
   const DecoderModel* model_ = nullptr;
+  platform::ThreadPool* pool_ = nullptr;
   ConvState* convs_ = nullptr;  // one per DecoderModel conv
   OpState* ops_ = nullptr;      // one per op
   float* tap_scratch_ = nullptr;

@@ -1,9 +1,12 @@
 // The session C API (runtime/include/t2mx/t2mx.h) on the tiny example model and the stand-in
 // rig: it gives the frames the C++ session gives, by pull or callback, in a caller's buffer or
 // one allocation; nothing is allocated after create on any thread; four threads sharing one
-// model give what serial runs give; every misuse is a status and closes nothing.
+// model give what serial runs give; every misuse is a status and closes nothing. The opt-in
+// XNNPACK decoder backend: its memory is in the plan, nothing allocates after create, and its
+// frames are the same motion within the int8 activations' rounding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -403,6 +406,95 @@ TEST_F(SessionCapi, NothingClosesWhileASessionUsesIt) {
   EXPECT_FALSE(generate(session, 1).empty());
   t2mx_session_destroy(session);
   t2mx_session_destroy(nullptr);
+}
+
+TEST_F(SessionCapi, TheXnnpackDecoderBackendIsPlannedAndHeapFreeAfterCreate) {
+  t2mx_model_options model_options;
+  t2mx_model_options_init(&model_options);
+  EXPECT_EQ(model_options.decoder_backend, T2MX_DECODER_BACKEND_T2MX);
+  model_options.decoder_backend = T2MX_DECODER_BACKEND_XNNPACK;
+  t2mx_model* xnn_model = nullptr;
+  t2mx_error error;
+  ASSERT_EQ(t2mx_model_open_bytes_with_options(bytes_.data, bytes_.size, &model_options, &xnn_model,
+                                               &error),
+            T2MX_OK)
+      << error.message;
+  // The fp32 copy of the decoders, and per session the operators' packed copies.
+  EXPECT_GT(t2mx_model_decoder_prepared_bytes(xnn_model),
+            t2mx_model_decoder_prepared_bytes(model_));
+  const std::size_t own_bytes = t2mx_session_required_bytes(model_, &config_);
+  const std::size_t xnn_bytes = t2mx_session_required_bytes(xnn_model, &config_);
+  EXPECT_GT(xnn_bytes, own_bytes);
+
+  t2mx_thread_pool* pool = nullptr;
+  ASSERT_EQ(t2mx_thread_pool_create(2, &pool, &error), T2MX_OK);
+  t2mx_session_config config = config_;
+  config.pool = pool;
+  void* buffer = std::aligned_alloc(T2MX_SESSION_ALIGNMENT, xnn_bytes);
+  t2mx_session* session = nullptr;
+  t2mx_status_code created = T2MX_INTERNAL;
+  std::size_t create_allocations = 0, run_allocations = 0;
+  {
+    t2mx::test_support::AllocationCounter counter(t2mx::test_support::CountScope::kAllThreads);
+    created = t2mx_session_create(xnn_model, &config, buffer, xnn_bytes, &session, &error);
+    create_allocations = counter.allocations();
+  }
+  ASSERT_EQ(created, T2MX_OK) << error.message;
+  EXPECT_EQ(create_allocations, 0u) << "XNNPACK's operators live in the caller's buffer";
+  std::vector<t2mx_frame> frames(4096);
+  std::size_t taken = 0;
+  const t2mx_generation_options o = options(4);
+  {
+    t2mx::test_support::AllocationCounter counter(t2mx::test_support::CountScope::kAllThreads);
+    t2mx_status_code begun = t2mx_session_begin(session, kSentence, &o, &error);
+    for (int s = 0; s < 60 && begun == T2MX_OK; ++s) {
+      t2mx_step_info info;
+      if (t2mx_session_step(session, &info, &error) != T2MX_OK) break;
+      taken += t2mx_session_take_frames(session, frames.data() + taken, 64);
+      if (info.motion_ended) break;
+    }
+    t2mx_session_reset(session, nullptr);
+    run_allocations = counter.allocations();
+    EXPECT_EQ(begun, T2MX_OK);
+  }
+  EXPECT_EQ(run_allocations, 0u);
+  frames.resize(taken);
+
+  // The same tokens through the int8 decoders: the same motion, within int8 rounding.
+  t2mx_session* own = create(config_);
+  const std::vector<t2mx_frame> reference = generate(own, 4);
+  t2mx_session_destroy(own);
+  ASSERT_EQ(frames.size(), reference.size());
+  ASSERT_FALSE(frames.empty());
+  double worst_translation = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      worst_translation = std::max(worst_translation, std::fabs(double(frames[f].translation[k]) -
+                                                                reference[f].translation[k]));
+    }
+  }
+  EXPECT_LT(worst_translation, 0.05) << "metres";
+  EXPECT_FALSE(same_frames(frames, reference)) << "the XNNPACK decoders did not run";
+
+  t2mx_session_destroy(session);
+  std::free(buffer);
+  EXPECT_EQ(t2mx_thread_pool_destroy(pool, &error), T2MX_OK);
+  EXPECT_EQ(t2mx_model_close(xnn_model, &error), T2MX_OK);
+}
+
+TEST_F(SessionCapi, AnUnknownDecoderBackendIsRefused) {
+  t2mx_model_options model_options;
+  t2mx_model_options_init(&model_options);
+  model_options.decoder_backend = static_cast<t2mx_decoder_backend>(7);
+  t2mx_model* model = reinterpret_cast<t2mx_model*>(&model_options);  // must be reset to NULL
+  t2mx_error error;
+  EXPECT_EQ(
+      t2mx_model_open_bytes_with_options(bytes_.data, bytes_.size, &model_options, &model, &error),
+      T2MX_INVALID_ARGUMENT);
+  EXPECT_EQ(model, nullptr);
+  EXPECT_NE(std::strstr(error.message, "decoder_backend"), nullptr) << error.message;
+  EXPECT_EQ(t2mx_model_open_with_options("/nonexistent.t2mx", nullptr, &model, &error),
+            T2MX_NOT_FOUND);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -117,6 +118,38 @@ TEST(GenerateCommand, SentencesDoWhatTheyPhraseInTwoOfThreeSeeds) {
   EXPECT_GE(squatted, 2);
 }
 
+TEST(GenerateCommand, TheXnnpackDecoderBackendMakesTheSameMotionWithinFloatRounding) {
+  // The same tokens (the GPT is the same); the decoders keep activations in float instead of
+  // int8: every parameter within a few hundredths, the root within millimetres.
+  const std::string own = test_support::scratch_path("own.npz");
+  const std::string xnn = test_support::scratch_path("xnnpack.npz");
+  const char* text = "a person squats and frowns";
+  ASSERT_EQ(generate({text, "-o", own, "--seed", "2", "--seconds", "3"}).exit_code, 0);
+  const CommandRun r =
+      generate({text, "-o", xnn, "--seed", "2", "--seconds", "3", "--decoder-backend", "xnnpack"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const motion::SmplxSequence a = read_motion(own);
+  const motion::SmplxSequence b = read_motion(xnn);
+  ASSERT_EQ(a.frames.size(), 90u);
+  ASSERT_EQ(b.frames.size(), a.frames.size());
+  double translation = 0, pose = 0;
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      translation = std::max(
+          translation, std::fabs(double(a.frames[f].translation[k]) - b.frames[f].translation[k]));
+    }
+    for (int j = 0; j < 21; ++j) {
+      for (int k = 0; k < 3; ++k) {
+        pose = std::max(
+            pose, std::fabs(double(a.frames[f].body_pose[j][k]) - b.frames[f].body_pose[j][k]));
+      }
+    }
+  }
+  EXPECT_GT(pose, 0.0) << "the XNNPACK decoders did not run";
+  EXPECT_LT(translation, 0.02) << "metres";
+  EXPECT_LT(pose, 0.1) << "radians";
+}
+
 TEST(GenerateCommand, BadArgumentsAreUsageErrorsAndAMissingModelIsNamedWithNothingWritten) {
   const std::string out = test_support::scratch_path("never.bvh");
   const std::string missing = test_support::scratch_path("no_such_model.t2mx");
@@ -138,6 +171,7 @@ TEST(GenerateCommand, BadArgumentsAreUsageErrorsAndAMissingModelIsNamedWithNothi
       {{"a person walks", "-o", out, "--seconds", "600"}, 2, "seconds per sentence"},
       {{"a person walks", "-o", out, "--preview", "x.jpg"}, 2, "--preview writes a .png"},
       {{"a person walks", "-o", out, "--frobnicate"}, 2, "unknown option --frobnicate"},
+      {{"a person walks", "-o", out, "--decoder-backend", "cuda"}, 2, "t2mx or xnnpack, not cuda"},
       {{"a person walks", "again", "-o", out}, 2, "unexpected argument 'again'"},
       {{"   ", "-o", out}, 2, "sentence 1"},
       {{"a person walks", "-o", out, "--model", missing}, 1, missing},
@@ -192,7 +226,7 @@ TEST(GenerateCommand, HelpNamesEveryOption) {
   const CommandRun r = generate({"--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option : {"--then", "--model", "--seed", "--temperature", "--top-k", "--top-p",
-                             "--seconds", "--rig", "--preview", "--json"}) {
+                             "--seconds", "--rig", "--preview", "--json", "--decoder-backend"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }
 }

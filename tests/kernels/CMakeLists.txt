@@ -20,5 +20,5 @@ endif()
 
 # Kept apart: it links the allocation counter (which interposes malloc) into its own binary.
 t2mx_add_test(kernels_no_allocation_test ISA_VARIANTS
-  SOURCES no_heap_allocation_test.cc
+  SOURCES no_heap_allocation_test.cc xnnpack_f32_convolution_test.cc
   LIBS t2mx_kernels t2mx_platform t2mx_test_support)

@@ -1,19 +1,23 @@
 // The streaming VQ decoders: token by token, every released frame equals the reference
 // kernels' whole-sequence decode bit for bit, for symmetric and causal decoders, int8 and fp32
 // files, on every CPU path; frames are released as soon as no future token can change them;
-// nothing is allocated while decoding.
+// nothing is allocated while decoding. The opt-in XNNPACK backend: its frames are the float
+// decode of the dequantized weights within float rounding, its operators live in the decoder's
+// memory, and neither creating nor decoding touches the heap.
 #include "runtime/vq/streaming_decoder.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include "converter/model_writer/example_model.h"
 #include "converter/model_writer/model_file_builder.h"
 #include "converter/model_writer/model_serializer.h"
+#include "platform/thread_pool.h"
 #include "runtime/model/model.h"
 #include "tests/support/allocation_counter.h"
 
@@ -221,6 +225,138 @@ TEST(StreamingDecoder, BadUseGetsAClearStatus) {
   EXPECT_EQ(decoder->finish(nullptr, nullptr).code(), StatusCode::kFailedPrecondition);
   decoder->reset();
   EXPECT_TRUE(decoder->push(0, nullptr, nullptr).is_ok());
+}
+
+// Streams `count` random tokens through a fresh decoder of `model` (on `pool`); the frames.
+std::vector<float> stream_tokens(const DecoderModel& model, const std::vector<int>& tokens,
+                                 platform::ThreadPool* pool) {
+  AlignedState memory(StreamingDecoder::state_bytes(model));
+  auto decoder = StreamingDecoder::create(model, memory.data, memory.size, pool);
+  EXPECT_TRUE(decoder.ok()) << decoder.status().message();
+  if (!decoder.ok()) return {};
+  Collected got;
+  got.feature_dim = model.feature_dim();
+  for (std::size_t t = 0; t < tokens.size(); ++t) {
+    EXPECT_TRUE(decoder->push(tokens[t], collect, &got).is_ok());
+    const int expected =
+        std::max(0, static_cast<int>(t + 1) * model.frames_per_token() - model.lookahead_frames());
+    EXPECT_EQ(decoder->released_frames(), expected) << "after token " << t;
+  }
+  EXPECT_TRUE(decoder->finish(collect, &got).is_ok());
+  return got.frames;
+}
+
+// Largest |a - b| / (1 + |b|).
+double max_relative_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    worst = std::max(worst, std::fabs(double(a[i]) - b[i]) / (1.0 + std::fabs(double(b[i]))));
+  }
+  return worst;
+}
+
+void expect_xnnpack_streaming_near_reference(const ExampleFile& file, fb::ModalityKind kind,
+                                             platform::ThreadPool* pool) {
+  auto model = DecoderModel::prepare(file.modality(kind), DecoderBackend::kXnnpack);
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  ASSERT_EQ(model->backend(), DecoderBackend::kXnnpack);
+  for (int count : {1, 2, 7, 23}) {
+    const std::vector<int> tokens = random_tokens(count, model->codebook_size(), 200 + count);
+    auto offline = reference_decode(*model, tokens.data(), count);
+    ASSERT_TRUE(offline.ok());
+    const std::vector<float> got = stream_tokens(*model, tokens, pool);
+    ASSERT_EQ(got.size(), offline->size()) << count << " tokens";
+    EXPECT_LE(max_relative_difference(got, *offline), 1e-4) << count << " tokens";
+  }
+}
+
+TEST(StreamingDecoder, XnnpackBackendFramesAreTheFloatDecodeOfTheDequantizedWeights) {
+  platform::ThreadPool pool(2);
+  const ExampleFile file(fb::PaddingMode::SYMMETRIC, 0, false);
+  for (auto kind : {fb::ModalityKind::BODY, fb::ModalityKind::HAND, fb::ModalityKind::FACE})
+    expect_xnnpack_streaming_near_reference(file, kind, &pool);
+  for (int lookahead : {0, 1}) {
+    const ExampleFile causal(fb::PaddingMode::CAUSAL, lookahead, false);
+    expect_xnnpack_streaming_near_reference(causal, fb::ModalityKind::BODY, nullptr);
+  }
+  const ExampleFile fp32(fb::PaddingMode::SYMMETRIC, 0, true);
+  expect_xnnpack_streaming_near_reference(fp32, fb::ModalityKind::FACE, &pool);
+  const ExampleFile static_convs(fb::PaddingMode::SYMMETRIC, 0, false, /*static_convs=*/true);
+  expect_xnnpack_streaming_near_reference(static_convs, fb::ModalityKind::HAND, &pool);
+}
+
+// The frames of `count` random tokens through t2mx's and XNNPACK's decoders of one modality.
+struct BothBackends {
+  std::vector<float> own, xnnpack;
+};
+BothBackends decode_with_both_backends(const ExampleFile& file, fb::ModalityKind kind, int count,
+                                       std::uint32_t seed) {
+  auto own = DecoderModel::prepare(file.modality(kind));
+  auto xnn = DecoderModel::prepare(file.modality(kind), DecoderBackend::kXnnpack);
+  EXPECT_TRUE(own.ok() && xnn.ok());
+  if (!own.ok() || !xnn.ok()) return {};
+  const std::vector<int> tokens = random_tokens(count, own->codebook_size(), seed);
+  BothBackends f{stream_tokens(*own, tokens, nullptr), stream_tokens(*xnn, tokens, nullptr)};
+  EXPECT_FALSE(f.own.empty());
+  EXPECT_EQ(f.own.size(), f.xnnpack.size());
+  return f;
+}
+
+TEST(StreamingDecoder, XnnpackBackendOnAnFp32FileDecodesAsTheOwnFloatKernels) {
+  // Same float weights, two implementations: they agree to float rounding, so the XNNPACK
+  // conv's weight layout and bias are the file's.
+  const ExampleFile file(fb::PaddingMode::CAUSAL, 1, true);
+  const BothBackends f = decode_with_both_backends(file, fb::ModalityKind::BODY, 11, 9);
+  EXPECT_LE(max_relative_difference(f.xnnpack, f.own), 1e-4);
+}
+
+TEST(StreamingDecoder, XnnpackBackendOnAnInt8FileStaysNearTheInt8Path) {
+  // XNNPACK keeps the activations in float where the own path quantizes each frame to int8:
+  // close, not equal.
+  const ExampleFile file(fb::PaddingMode::SYMMETRIC, 0, false);
+  const BothBackends f = decode_with_both_backends(file, fb::ModalityKind::HAND, 13, 4);
+  ASSERT_EQ(f.own.size(), f.xnnpack.size());
+  double diff = 0, norm = 0;
+  for (std::size_t i = 0; i < f.own.size(); ++i) {
+    diff += (double(f.own[i]) - f.xnnpack[i]) * (double(f.own[i]) - f.xnnpack[i]);
+    norm += double(f.own[i]) * f.own[i];
+  }
+  const double relative_rms = std::sqrt(diff / norm);
+  EXPECT_GT(relative_rms, 0.0) << "the two paths should differ by int8 activation rounding";
+  EXPECT_LT(relative_rms, 0.05);
+}
+
+TEST(StreamingDecoder, XnnpackBackendCreatesAndDecodesWithoutTheHeap) {
+  const ExampleFile file(fb::PaddingMode::SYMMETRIC, 0, false);
+  auto model =
+      DecoderModel::prepare(file.modality(fb::ModalityKind::BODY), DecoderBackend::kXnnpack);
+  ASSERT_TRUE(model.ok());
+  EXPECT_GT(model->xnnpack_operator_bytes(0), 0u);
+  EXPECT_GT(model->prepared_bytes(), 0u);
+  platform::ThreadPool pool(2);
+  AlignedState memory(StreamingDecoder::state_bytes(*model));
+  EXPECT_EQ(StreamingDecoder::create(*model, memory.data, memory.size - 1, &pool).status().code(),
+            StatusCode::kArenaExhausted);
+  std::optional<StreamingDecoder> decoder;
+  Status created = Status::error(StatusCode::kInternal, "not created");
+  EXPECT_NO_HEAP_ALLOCATION_ON_ANY_THREAD({
+    auto d = StreamingDecoder::create(*model, memory.data, memory.size, &pool);
+    if (d.ok()) {
+      decoder.emplace(std::move(d).value());
+      created = Status::success();
+    }
+  });
+  ASSERT_TRUE(created.is_ok());
+  Status pushed, finished;
+  EXPECT_NO_HEAP_ALLOCATION_ON_ANY_THREAD({
+    for (int t = 0; t < 30; ++t)
+      pushed = decoder->push(t % model->codebook_size(), nullptr, nullptr);
+    finished = decoder->finish(nullptr, nullptr);
+    decoder->reset();
+    pushed = decoder->push(1, nullptr, nullptr);
+  });
+  EXPECT_TRUE(pushed.is_ok() && finished.is_ok());
 }
 
 }  // namespace

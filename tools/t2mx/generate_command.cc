@@ -32,7 +32,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: t2mx generate \"TEXT\" -o OUT.glb|OUT.bvh|OUT.npz|OUT.npy [--then \"NEXT TEXT\"]...\n"
     "                     [--model M] [--seed S] [--temperature T] [--top-k K] [--top-p P]\n"
-    "                     [--seconds S] [--rig R] [--preview OUT.png] [--json]\n";
+    "                     [--seconds S] [--rig R] [--preview OUT.png] [--json]\n"
+    "                     [--decoder-backend t2mx|xnnpack]\n";
 constexpr const char* kHelp =
     "Generates a motion of the body, hands and face from a sentence, on the device runtime.\n"
     "\n"
@@ -51,6 +52,10 @@ constexpr const char* kHelp =
     "--rig R         the rig to pose (default: $T2MX_RIG, else the stand-in rig)\n"
     "--preview PNG   a picture: key frames from the front, both hands, the expression curves\n"
     "--json          print a JSON summary (tokens per part, frames, timings) on stdout\n"
+    "--decoder-backend B\n"
+    "                who runs the VQ decoders' convolutions: t2mx (default; int8 kernels,\n"
+    "                weights in place) or xnnpack (XNNPACK's f32 convolution on the\n"
+    "                dequantized weights; more memory and slower, see the README)\n"
     "Exit status: 0 done, 1 a model, rig or output that cannot be read or written (nothing is\n"
     "left half-written), 2 bad usage.\n";
 
@@ -132,6 +137,7 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   const char* preview_path = nullptr;
   bool json = false;
   session::SessionOptions options;
+  session::MotionModelOptions model_options;
   float seconds = 0.0f;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
@@ -154,6 +160,16 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
       if ((preview_path = value()) == nullptr) return usage_error(err, "--preview needs a file");
     } else if (std::strcmp(a, "--json") == 0) {
       json = true;
+    } else if (std::strcmp(a, "--decoder-backend") == 0) {
+      const char* v = value();
+      if (v != nullptr && std::strcmp(v, "t2mx") == 0) {
+        model_options.decoder_backend = vq::DecoderBackend::kT2mx;
+      } else if (v != nullptr && std::strcmp(v, "xnnpack") == 0) {
+        model_options.decoder_backend = vq::DecoderBackend::kXnnpack;
+      } else {
+        return usage_error(err, std::string("--decoder-backend is t2mx or xnnpack, not ") +
+                                    (v != nullptr ? v : "nothing"));
+      }
     } else if (std::strcmp(a, "--seed") == 0) {
       const char* v = value();
       if (!parse_u64(v, &options.seed))
@@ -231,7 +247,7 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
     return 1;
   }
   Result<std::unique_ptr<session::MotionModel>> motion_model =
-      session::MotionModel::prepare(*model);
+      session::MotionModel::prepare(*model, nullptr, model_options);
   if (!motion_model.ok()) {
     std::fprintf(err, "t2mx generate: model %s: %s\n", model_path.c_str(),
                  motion_model.status().message());

@@ -78,6 +78,35 @@ t2mx_status_code t2mx_model_open(const char* path, t2mx_model** model, t2mx_erro
 t2mx_status_code t2mx_model_open_bytes(const void* data, size_t size, t2mx_model** model,
                                        t2mx_error* error);
 
+/* Who runs the VQ decoders' convolutions of a model's sessions. */
+typedef enum t2mx_decoder_backend {
+  /* t2mx's own int8 kernels: weights used in place from the file, shared by every session. */
+  T2MX_DECODER_BACKEND_T2MX = 0,
+  /* XNNPACK's f32 convolution (opt-in). The model keeps an fp32 copy of the decoders' weights
+   * (an int8 file's dequantized: 4x their bytes; t2mx_model_decoder_prepared_bytes), and every
+   * session makes its own XNNPACK operators, each with XNNPACK's packed copy of its weights,
+   * inside the session's block (t2mx_session_required_bytes counts them). Activations stay
+   * fp32: the frames are the float decode of the dequantized weights, not the int8 path's. */
+  T2MX_DECODER_BACKEND_XNNPACK = 1
+} t2mx_decoder_backend;
+
+/* How a model is opened. Initialise with t2mx_model_options_init, then set fields. */
+typedef struct t2mx_model_options {
+  t2mx_decoder_backend decoder_backend; /* default T2MX_DECODER_BACKEND_T2MX */
+} t2mx_model_options;
+
+/* The defaults. NULL is ignored. */
+void t2mx_model_options_init(t2mx_model_options* options);
+
+/* t2mx_model_open / t2mx_model_open_bytes with `options` (NULL: the defaults). An unknown
+ * decoder backend: T2MX_INVALID_ARGUMENT. A backend that cannot run here (XNNPACK on a CPU it
+ * does not support) opens the model, and session creation reports why. */
+t2mx_status_code t2mx_model_open_with_options(const char* path, const t2mx_model_options* options,
+                                              t2mx_model** model, t2mx_error* error);
+t2mx_status_code t2mx_model_open_bytes_with_options(const void* data, size_t size,
+                                                    const t2mx_model_options* options,
+                                                    t2mx_model** model, t2mx_error* error);
+
 /* Releases the model (and its mapping, if it owns one). NULL is allowed (T2MX_OK). While
  * sessions of the model exist: T2MX_FAILED_PRECONDITION and nothing is released. */
 t2mx_status_code t2mx_model_close(t2mx_model* model, t2mx_error* error);
@@ -88,6 +117,10 @@ uint32_t t2mx_model_fps(const t2mx_model* model);
 uint32_t t2mx_model_downsampling(const t2mx_model* model);
 /* Longest motion, in tokens. 0 for a NULL model. */
 uint32_t t2mx_model_max_tokens(const t2mx_model* model);
+/* Bytes the model prepared at open for its decoders besides the file (float repacks; with the
+ * XNNPACK backend its fp32 weights), shared by every session. 0 for NULL or a model sessions
+ * cannot run. */
+uint64_t t2mx_model_decoder_prepared_bytes(const t2mx_model* model);
 
 /* Modalities, in file order: their count, and for index < count their name ("body", "hand",
  * "face") and feature size (260, 180, 56). Out of range or NULL: NULL / 0. */

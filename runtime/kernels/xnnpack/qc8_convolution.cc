@@ -3,23 +3,11 @@
 
 #include <xnnpack.h>
 
-#include <mutex>
-
 #include "runtime/kernels/aligned_buffer.h"
 #include "runtime/kernels/int8_weight_packing.h"
+#include "runtime/kernels/xnnpack/xnnpack_memory.h"
 
 namespace t2mx::kernels::xnnpack {
-
-Status initialize_xnnpack() {
-  static std::once_flag once;
-  static xnn_status status = xnn_status_uninitialized;
-  std::call_once(once, [] { status = xnn_initialize(/*allocator=*/nullptr); });
-  if (status != xnn_status_success) {
-    return Status::error(StatusCode::kFailedPrecondition, "xnn_initialize failed (status %d)",
-                         static_cast<int>(status));
-  }
-  return Status::success();
-}
 
 Result<XnnpackQc8Convolution> XnnpackQc8Convolution::create(const Conv1dInt8Spec& spec) {
   T2MX_RETURN_IF_ERROR(validate_conv1d_spec(spec));

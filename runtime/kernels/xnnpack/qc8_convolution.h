@@ -19,9 +19,6 @@ struct xnn_operator;
 
 namespace t2mx::kernels::xnnpack {
 
-// Calls xnn_initialize once per process; an error if XNNPACK cannot run on this CPU.
-Status initialize_xnnpack();
-
 class XnnpackQc8Convolution {
  public:
   static Result<XnnpackQc8Convolution> create(const Conv1dInt8Spec& spec);
