@@ -3,6 +3,10 @@
 #   scripts/fuzz.sh ci              corpus replay + 5 s of fuzzing per target, two at a time
 #   scripts/fuzz.sh long SECONDS    SECONDS per target, two at a time; keeps the grown corpus in
 #                                   build/fuzz/corpus/<target>/ (start again from it next time)
+#   scripts/fuzz.sh goal RUNS [CAP]     every target until RUNS executions (libFuzzer -runs;
+#                                   at most CAP seconds each, default 3600), slowest target
+#                                   first, two at a time, corpus kept as in `long`: the run
+#                                   that reaches the documented goal (10000000) at the least cost
 #   scripts/fuzz.sh run TARGET SECONDS   one target
 # Every run starts from the seed corpus (written at build time by the project's writers) and
 # the committed inputs (tests/fuzz/seeds, tests/fuzz/crashes); libFuzzer executes that whole
@@ -24,8 +28,17 @@ mode=${1:-ci}
 case $mode in
   ci) seconds=5; targets=("${TARGETS[@]}") ;;
   long) seconds=${2:?seconds per target}; targets=("${TARGETS[@]}") ;;
+  goal)
+    runs=${2:?executions per target}; seconds=${3:-3600}
+    # Slowest first (exec/s of the long run in docs/untrusted-input.md), so that the two lanes
+    # end together.
+    targets=(tokenizer config bvh torch_save model packed_dataset npz rig npy) ;;
   run) targets=("${2:?target}"); seconds=${3:?seconds} ;;
-  *) echo "usage: scripts/fuzz.sh ci | long SECONDS | run TARGET SECONDS" >&2; exit 2 ;;
+  *) echo "usage: scripts/fuzz.sh ci | long SECONDS | goal RUNS [CAP] | run TARGET SECONDS" >&2
+     exit 2 ;;
+esac
+case ${runs:-0} in
+  ''|*[!0-9]*) echo "fuzz: RUNS must be a whole number, not '$runs'" >&2; exit 2 ;;
 esac
 
 if ! cmake --preset fuzz >"$BUILD.configure.log" 2>&1; then
@@ -49,7 +62,7 @@ run_target() {  # $1 target, $2 seconds; prints the report line
   local t=$1 s=$2 corpus log artifacts
   corpus=$BUILD/corpus/$t
   # CI starts from the seeds alone each time (same work on every machine); long runs grow on.
-  [ "$MODE" = long ] || { corpus=$BUILD/corpus-$MODE/$t; rm -rf "$corpus"; }
+  [ "$MODE" = long ] || [ "$MODE" = goal ] || { corpus=$BUILD/corpus-$MODE/$t; rm -rf "$corpus"; }
   artifacts=$BUILD/artifacts/$t
   log=$BUILD/logs/$t.log
   rm -rf "$artifacts"  # count only what this run finds
@@ -59,7 +72,7 @@ run_target() {  # $1 target, $2 seconds; prints the report line
     [ -d "$d" ] && extra+=("$d")
   done
   "$BUILD/tests/fuzz/fuzz_$t" "$corpus" "$SEEDS/$t" "${extra[@]}" \
-    -max_total_time="$s" -max_len="${MAX_LEN[$t]}" -rss_limit_mb=2048 -timeout=10 \
+    -max_total_time="$s" -runs="${RUNS:--1}" -max_len="${MAX_LEN[$t]}" -rss_limit_mb=2048 -timeout=10 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1
   local rc=$?
   local runs speed rss
@@ -72,7 +85,8 @@ run_target() {  # $1 target, $2 seconds; prints the report line
 }
 export -f run_target
 MODE=$mode
-export BUILD ROOT MODE SEEDS
+RUNS=${runs:-}
+export BUILD ROOT MODE SEEDS RUNS
 export MAX_LEN_SERIALIZED="$(declare -p MAX_LEN)"
 
 report=$BUILD/fuzz-report.txt
@@ -83,6 +97,7 @@ printf '%s\n' "${targets[@]}" |
 status=0
 grep -q 'rc=[^0]' "$report" && status=1
 grep -q 'crashes=[^0]' "$report" && status=1
-echo "fuzz: ${#targets[@]} targets, ${seconds} s each, $((SECONDS - start)) s in all" >&2
+echo "fuzz: ${#targets[@]} targets, ${RUNS:+up to $RUNS executions and }${seconds} s each," \
+  "$((SECONDS - start)) s in all" >&2
 [ $status -eq 0 ] || echo "fuzz: FAILED (see $BUILD/logs, $BUILD/artifacts)" >&2
 exit $status

@@ -25,8 +25,8 @@ t2mx::Result<t2mx::session::MotionModelOptions> motion_options(const t2mx_model_
       return o;
   }
   return t2mx::Status::error(t2mx::StatusCode::kInvalidArgument,
-                             "options.decoder_backend: %d is no backend (0 t2mx, 1 xnnpack)",
-                             static_cast<int>(options->decoder_backend));
+                             "options.decoder_backend: %u is no backend (0 t2mx, 1 xnnpack)",
+                             static_cast<unsigned>(options->decoder_backend));
 }
 
 t2mx_status_code finish_open(t2mx::Result<t2mx::model::Model> loaded,

@@ -411,7 +411,7 @@ TEST_F(SessionCapi, NothingClosesWhileASessionUsesIt) {
 TEST_F(SessionCapi, TheXnnpackDecoderBackendIsPlannedAndHeapFreeAfterCreate) {
   t2mx_model_options model_options;
   t2mx_model_options_init(&model_options);
-  EXPECT_EQ(model_options.decoder_backend, T2MX_DECODER_BACKEND_T2MX);
+  EXPECT_EQ(model_options.decoder_backend, std::uint32_t{T2MX_DECODER_BACKEND_T2MX});
   model_options.decoder_backend = T2MX_DECODER_BACKEND_XNNPACK;
   t2mx_model* xnn_model = nullptr;
   t2mx_error error;
@@ -485,7 +485,7 @@ TEST_F(SessionCapi, TheXnnpackDecoderBackendIsPlannedAndHeapFreeAfterCreate) {
 TEST_F(SessionCapi, AnUnknownDecoderBackendIsRefused) {
   t2mx_model_options model_options;
   t2mx_model_options_init(&model_options);
-  model_options.decoder_backend = static_cast<t2mx_decoder_backend>(7);
+  model_options.decoder_backend = 7;
   t2mx_model* model = reinterpret_cast<t2mx_model*>(&model_options);  // must be reset to NULL
   t2mx_error error;
   EXPECT_EQ(

@@ -92,7 +92,9 @@ typedef enum t2mx_decoder_backend {
 
 /* How a model is opened. Initialise with t2mx_model_options_init, then set fields. */
 typedef struct t2mx_model_options {
-  t2mx_decoder_backend decoder_backend; /* default T2MX_DECODER_BACKEND_T2MX */
+  /* A t2mx_decoder_backend (held as uint32_t: any value a caller stores is defined, and one
+   * that names no backend is refused). Default T2MX_DECODER_BACKEND_T2MX. */
+  uint32_t decoder_backend;
 } t2mx_model_options;
 
 /* The defaults. NULL is ignored. */
