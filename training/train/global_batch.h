@@ -9,6 +9,8 @@
 
 #include <torch/torch.h>
 
+#include <vector>
+
 #include "runtime/core/status.h"
 #include "training/models/batch_collective.h"
 
@@ -23,5 +25,12 @@ Status check_batch_split(int batch, int world, bool have_collective);
 torch::Tensor global_rows_with_local_gradient(const models::BatchCollective* collective,
                                               const torch::Tensor& local,
                                               const models::BatchRows& rows);
+
+// The same for several tensors of the same rows (any shapes past the first dimension, one
+// dtype), in ONE all-gather: each rank's rows are flattened side by side, gathered, and split
+// back. Undefined tensors stay undefined.
+std::vector<torch::Tensor> global_rows_with_local_gradient(
+    const models::BatchCollective* collective, const std::vector<torch::Tensor>& locals,
+    const models::BatchRows& rows);
 
 }  // namespace t2mx::train

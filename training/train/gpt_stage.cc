@@ -281,10 +281,13 @@ LossTerms GptStage::batch_losses(const std::vector<std::size_t>& samples, bool t
     features = text_->forward(text.ids.to(options_.device), text.eot_index.to(options_.device));
   }
   const models::GptLogits local = gpt_->forward(features, inputs);
+  // Every branch's logits of the global batch, in one all-gather.
+  const std::vector<torch::Tensor> global = global_rows_with_local_gradient(
+      options_.collective, {local.body, local.hand, local.face}, rows_);
   models::GptLogits logits;
-  logits.body = global_rows_with_local_gradient(options_.collective, local.body, rows_);
-  logits.hand = global_rows_with_local_gradient(options_.collective, local.hand, rows_);
-  logits.face = global_rows_with_local_gradient(options_.collective, local.face, rows_);
+  logits.body = global[0];
+  logits.hand = global[1];
+  logits.face = global[2];
   const models::FinalLoss loss = models::final_loss(
       g, options_.config.consistency, extractors_ ? &extractors_ : nullptr, logits, targets);
   return {{"loss", loss.total},

@@ -93,9 +93,27 @@ std::string ProcessGroup::describe() const {
   return "rank " + std::to_string(rank_) + " of " + std::to_string(world_size_);
 }
 
+namespace {
+
+// Adds the time from construction to destruction to `seconds`, however the scope is left.
+class CommunicationTimer {
+ public:
+  explicit CommunicationTimer(double* seconds)
+      : seconds_(seconds), start_(platform::monotonic_ns()) {}
+  ~CommunicationTimer() { *seconds_ += (platform::monotonic_ns() - start_) * 1e-9; }
+  CommunicationTimer(const CommunicationTimer&) = delete;
+  CommunicationTimer& operator=(const CommunicationTimer&) = delete;
+
+ private:
+  double* seconds_;
+  std::int64_t start_;
+};
+
+}  // namespace
+
 Status ProcessGroup::reduce(torch::Tensor& tensor, bool max, const char* what) const {
   if (connection_ == nullptr) return Status::success();
-  const std::int64_t start = platform::monotonic_ns();
+  const CommunicationTimer timer(&communication_seconds_);
   try {
     // Gloo reduces CPU tensors here (Debian's LibTorch has no CUDA); other devices go through a
     // CPU copy.
@@ -106,13 +124,11 @@ Status ProcessGroup::reduce(torch::Tensor& tensor, bool max, const char* what) c
     connection_->group->allreduce(buffer, options)->wait();
     if (!buffer[0].is_same(tensor)) tensor.copy_(buffer[0]);
   } catch (const std::exception& e) {
-    communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
     return Status::error(StatusCode::kIoError,
                          "%s: %s failed, another rank died or stopped answering "
                          "(--peer-timeout %d s): %.90s",
                          describe().c_str(), what, timeout_seconds_, gloo_message(e).c_str());
   }
-  communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
   return Status::success();
 }
 
@@ -170,13 +186,12 @@ Status ProcessGroup::barrier(const char* what) {
 
 torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
   if (connection_ == nullptr) return rows;
-  const std::int64_t start = platform::monotonic_ns();
+  const CommunicationTimer timer(&communication_seconds_);
   try {
     std::vector<torch::Tensor> input = {rows.detach().to(torch::kCPU).contiguous()};
     std::vector<std::vector<torch::Tensor>> output(1);
     for (int r = 0; r < world_size_; ++r) output[0].push_back(torch::empty_like(input[0]));
     connection_->group->allgather(output, input)->wait();
-    communication_seconds_ += (platform::monotonic_ns() - start) * 1e-9;
     return torch::cat(output[0]).to(rows.device());
   } catch (const std::exception& e) {
     char message[Status::kMessageCapacity];

@@ -279,8 +279,8 @@ Status train_gpt(const StageRunOptions& run, ProcessGroup& group) {
 
 // One group for the whole command (`all` keeps it across its stages: a store is not reused).
 // A batch the ranks cannot share equally is refused before waiting for them.
+// (ProcessGroup::connect checks the rendezvous options.)
 Result<std::unique_ptr<ProcessGroup>> join(const StageRunOptions& run) {
-  T2MX_RETURN_IF_ERROR(check_process_group_options(run.parallel));
   T2MX_ASSIGN_OR_RETURN(const models::ModelConfig config, resolve_config(run.config));
   const Status split =
       check_batch_split(config.optim.batch_size, run.parallel.world_size, /*have_collective=*/true);

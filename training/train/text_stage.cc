@@ -108,16 +108,15 @@ LossTerms TextStage::batch_losses(const std::vector<std::size_t>& samples, bool 
   const models::ClipBatch batch = models::clip_batch(contexts);
   const torch::Tensor text_features =
       text_->forward(batch.ids.to(options_.device), batch.eot_index.to(options_.device));
-  const torch::Tensor e1 = global_rows_with_local_gradient(
+  const auto unit = torch::nn::functional::NormalizeFuncOptions().dim(-1);
+  // Both embeddings of the global batch, in one all-gather.
+  const std::vector<torch::Tensor> e = global_rows_with_local_gradient(
       options_.collective,
-      torch::nn::functional::normalize(text_features,
-                                       torch::nn::functional::NormalizeFuncOptions().dim(-1)),
+      {torch::nn::functional::normalize(text_features, unit),
+       torch::nn::functional::normalize(projection_->forward(motion_latents), unit)},
       rows);
-  const torch::Tensor e2 = global_rows_with_local_gradient(
-      options_.collective,
-      torch::nn::functional::normalize(projection_->forward(motion_latents),
-                                       torch::nn::functional::NormalizeFuncOptions().dim(-1)),
-      rows);
+  const torch::Tensor& e1 = e[0];
+  const torch::Tensor& e2 = e[1];
   const torch::Tensor valid =
       torch::ones({count, 1}, torch::TensorOptions().dtype(torch::kBool).device(options_.device));
   const torch::Tensor loss = models::symmetric_info_nce(e1.unsqueeze(1), e2.unsqueeze(1), valid,
