@@ -3,10 +3,11 @@
 #   scripts/fuzz.sh ci              corpus replay + 5 s of fuzzing per target, two at a time
 #   scripts/fuzz.sh long SECONDS    SECONDS per target, two at a time; keeps the grown corpus in
 #                                   build/fuzz/corpus/<target>/ (start again from it next time)
-#   scripts/fuzz.sh goal RUNS [CAP]     every target until RUNS executions (libFuzzer -runs;
-#                                   at most CAP seconds each, default 3600), slowest target
-#                                   first, two at a time, corpus kept as in `long`: the run
-#                                   that reaches the documented goal (10000000) at the least cost
+#   scripts/fuzz.sh goal RUNS [CAP [TARGET...]]   every target (or the TARGETs named) until
+#                                   RUNS executions (libFuzzer -runs; at most CAP seconds each,
+#                                   default 3600), slowest target first, two at a time, corpus
+#                                   kept as in `long`: the run that reaches the documented goal
+#                                   (10000000) at the least cost
 #   scripts/fuzz.sh run TARGET SECONDS   one target
 # Every run starts from the seed corpus (written at build time by the project's writers) and
 # the committed inputs (tests/fuzz/seeds, tests/fuzz/crashes); libFuzzer executes that whole
@@ -32,15 +33,30 @@ case $mode in
     runs=${2:?executions per target}; seconds=${3:-3600}
     # Slowest first (exec/s of the long run in docs/untrusted-input.md), so that the two lanes
     # end together.
-    targets=(tokenizer config bvh torch_save model packed_dataset npz rig npy) ;;
+    targets=(tokenizer config bvh torch_save model packed_dataset npz rig npy)
+    if [ $# -gt 3 ]; then
+      named=("${@:4}")
+      for t in "${named[@]}"; do
+        case " ${TARGETS[*]} " in
+          *" $t "*) ;;
+          *) echo "fuzz: no target '$t' (targets: ${TARGETS[*]})" >&2; exit 2 ;;
+        esac
+      done
+      kept=()
+      for t in "${targets[@]}"; do
+        case " ${named[*]} " in *" $t "*) kept+=("$t") ;; esac
+      done
+      targets=("${kept[@]}")
+    fi ;;
   run) targets=("${2:?target}"); seconds=${3:?seconds} ;;
-  *) echo "usage: scripts/fuzz.sh ci | long SECONDS | goal RUNS [CAP] | run TARGET SECONDS" >&2
+  *) echo "usage: scripts/fuzz.sh ci | long SECONDS | goal RUNS [CAP [TARGET...]] | run TARGET SECONDS" >&2
      exit 2 ;;
 esac
 case ${runs:-0} in
   ''|*[!0-9]*) echo "fuzz: RUNS must be a whole number, not '$runs'" >&2; exit 2 ;;
 esac
 
+mkdir -p "$ROOT/build"  # the logs sit beside the build folder, which a fresh clone lacks
 if ! cmake --preset fuzz >"$BUILD.configure.log" 2>&1; then
   cat "$BUILD.configure.log" >&2; echo "fuzz: configure FAILED" >&2; exit 1
 fi

@@ -212,18 +212,24 @@ struct ConvBuffers {
   std::size_t region_bytes = 0;
 };
 
-// One op's own buffers (see OpState); after the last op: tap scratch (skip) and code (sum).
+// One op's own buffers (see OpState).
 struct OpBuffers {
   float* skip = nullptr;
   float* a = nullptr;
   float* sum = nullptr;
 };
 
+// The buffers every op shares, after the last op's.
+struct SharedBuffers {
+  float* tap_scratch = nullptr;  // the widest conv output a push makes
+  float* code = nullptr;         // a token's code vector
+};
+
 // The memory of a decoder state, laid out in one walk (state_bytes counts it, create binds it):
 // per op its buffers, per conv its history, output and, for the XNNPACK backend, the operator
-// and the region XNNPACK allocates it in.
+// and the region XNNPACK allocates it in; then the shared buffers, which it returns.
 template <typename ConvFn, typename OpFn>
-void lay_out_state(const DecoderModel& model, StateLayout* l, ConvFn on_conv, OpFn on_op) {
+SharedBuffers lay_out_state(const DecoderModel& model, StateLayout* l, ConvFn on_conv, OpFn on_op) {
   std::size_t widest = static_cast<std::size_t>(model.code_dim());
   for (std::size_t i = 0; i < model.ops().size(); ++i) {
     const DecoderOp& op = model.ops()[i];
@@ -271,10 +277,10 @@ void lay_out_state(const DecoderModel& model, StateLayout* l, ConvFn on_conv, Op
     }
     on_op(i, ob);
   }
-  on_op(model.ops().size(), OpBuffers{l->template take<float>(widest),  // tap scratch
-                                      nullptr,
-                                      l->template take<float>(static_cast<std::size_t>(
-                                          model.code_dim()))});  // a token's code
+  SharedBuffers shared;
+  shared.tap_scratch = l->template take<float>(widest);
+  shared.code = l->template take<float>(static_cast<std::size_t>(model.code_dim()));
+  return shared;
 }
 
 }  // namespace
@@ -305,7 +311,7 @@ Result<StreamingDecoder> StreamingDecoder::create(const DecoderModel& model, voi
   d.convs_ = l.take<ConvState>(model.convs().size());
   d.ops_ = l.take<OpState>(model.ops().size());
   Status made;
-  lay_out_state(
+  const SharedBuffers shared = lay_out_state(
       model, &l,
       [&](int index, int rows_in, const ConvBuffers& b) {
         ConvState& cs = d.convs_[index];
@@ -331,11 +337,6 @@ Result<StreamingDecoder> StreamingDecoder::create(const DecoderModel& model, voi
             new (b.operator_slot) kernels::xnnpack::XnnpackF32Convolution(std::move(op).value());
       },
       [&](std::size_t i, const OpBuffers& b) {
-        if (i == model.ops().size()) {
-          d.tap_scratch_ = b.skip;
-          d.code_ = b.sum;
-          return;
-        }
         OpState& s = d.ops_[i];
         s = OpState{};
         s.skip = b.skip;
@@ -343,6 +344,8 @@ Result<StreamingDecoder> StreamingDecoder::create(const DecoderModel& model, voi
         s.sum = b.sum;
       });
   T2MX_RETURN_IF_ERROR(made);
+  d.tap_scratch_ = shared.tap_scratch;
+  d.code_ = shared.code;
   d.reset();
   return d;
 }

@@ -81,6 +81,7 @@ TEST(GenerateCommand, ThenContinuesOneMotionWithoutAJump) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"sentences\":[{\"text\":\"a person walks forward\""), std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("\"decoder_backend\":\"t2mx\""), std::string::npos) << r.out;
   const motion::SmplxSequence s = read_motion(path);
   ASSERT_EQ(s.frames.size(), 120u);
   // No frame-to-frame root step at the seam (frame 60) larger than 10 cm (3 m/s).
@@ -125,9 +126,10 @@ TEST(GenerateCommand, TheXnnpackDecoderBackendMakesTheSameMotionWithinFloatRound
   const std::string xnn = test_support::scratch_path("xnnpack.npz");
   const char* text = "a person squats and frowns";
   ASSERT_EQ(generate({text, "-o", own, "--seed", "2", "--seconds", "3"}).exit_code, 0);
-  const CommandRun r =
-      generate({text, "-o", xnn, "--seed", "2", "--seconds", "3", "--decoder-backend", "xnnpack"});
+  const CommandRun r = generate(
+      {text, "-o", xnn, "--seed", "2", "--seconds", "3", "--decoder-backend", "xnnpack", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"decoder_backend\":\"xnnpack\""), std::string::npos) << r.out;
   const motion::SmplxSequence a = read_motion(own);
   const motion::SmplxSequence b = read_motion(xnn);
   ASSERT_EQ(a.frames.size(), 90u);

@@ -51,7 +51,8 @@ constexpr const char* kHelp =
     "                (default: the model decides when the motion ends)\n"
     "--rig R         the rig to pose (default: $T2MX_RIG, else the stand-in rig)\n"
     "--preview PNG   a picture: key frames from the front, both hands, the expression curves\n"
-    "--json          print a JSON summary (tokens per part, frames, timings) on stdout\n"
+    "--json          print a JSON summary on stdout (decoder backend, tokens per part,\n"
+    "                frames, timings)\n"
     "--decoder-backend B\n"
     "                who runs the VQ decoders' convolutions: t2mx (default; int8 kernels,\n"
     "                weights in place) or xnnpack (XNNPACK's f32 convolution on the\n"
@@ -97,7 +98,8 @@ struct SentenceFigures {
 };
 
 std::string summary_json(const std::string& output, const std::string& preview,
-                         const std::string& model_path, std::uint64_t seed, int frames, int fps,
+                         const std::string& model_path, vq::DecoderBackend decoder_backend,
+                         std::uint64_t seed, int frames, int fps,
                          const std::vector<SentenceFigures>& sentences, double load_ms,
                          double first_frame_ms, int first_frame_tokens, double generate_ms,
                          double write_ms) {
@@ -118,9 +120,11 @@ std::string summary_json(const std::string& output, const std::string& preview,
                 load_ms, first_frame_ms, first_frame_tokens, generate_ms, write_ms);
   return "{\"output\":" + json_string(output) +
          ",\"preview\":" + (preview.empty() ? std::string("null") : json_string(preview)) +
-         ",\"model\":" + json_string(model_path) + ",\"seed\":" + std::to_string(seed) +
-         ",\"fps\":" + std::to_string(fps) + ",\"frames\":" + std::to_string(frames) +
-         ",\"sentences\":" + s + ",\"timings\":" + timings + "}\n";
+         ",\"model\":" + json_string(model_path) +
+         ",\"decoder_backend\":" + json_string(vq::decoder_backend_name(decoder_backend)) +
+         ",\"seed\":" + std::to_string(seed) + ",\"fps\":" + std::to_string(fps) +
+         ",\"frames\":" + std::to_string(frames) + ",\"sentences\":" + s +
+         ",\"timings\":" + timings + "}\n";
 }
 
 }  // namespace
@@ -413,8 +417,8 @@ int generate_command(int argc, char** argv, std::FILE* out, std::FILE* err) {
   const int frames = static_cast<int>(sequence.frames.size());
   if (json) {
     std::fputs(summary_json(output_path, preview_path != nullptr ? preview_path : "", model_path,
-                            options.seed, frames, fps, figures, load_ms, first_frame_ms,
-                            first_frame_tokens, generate_ms, write_ms)
+                            model_options.decoder_backend, options.seed, frames, fps, figures,
+                            load_ms, first_frame_ms, first_frame_tokens, generate_ms, write_ms)
                    .c_str(),
                out);
   } else {
