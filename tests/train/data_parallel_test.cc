@@ -496,6 +496,28 @@ TEST_F(DataParallelTest, OptionsThatCannotMakeAGroupAreUsageErrors) {
   EXPECT_NE(read_text(log).find("optim.batch_size 6 is not a multiple of --world-size 4"),
             std::string::npos)
       << read_text(log);
+
+  args = vq_args(run, config_path(), "adamw", 2);
+  args.insert(args.end(), {"--world-size", "2", "--rank", "0", "--local-rank", "-1", "--master",
+                           "127.0.0.1:1"});
+  EXPECT_EQ(train_alone(args, log), 2);
+  EXPECT_NE(read_text(log).find("--local-rank '-1' is not a rank count"), std::string::npos)
+      << read_text(log);
+}
+
+TEST_F(DataParallelTest, ACudaRankWithoutCudaIsRefusedBeforeWaitingForItsPeers) {
+  if (torch::cuda::is_available()) GTEST_SKIP() << "this LibTorch has CUDA";
+  // Without the check before the rendezvous it would wait the whole --peer-timeout (300 s) for
+  // a peer that never comes.
+  const std::string run = test_support::scratch_folder("run");
+  const std::string log = test_support::scratch_path("cuda.log");
+  std::vector<std::string> args = vq_args(run, config_path(), "adamw", 2);
+  args.insert(args.end(), {"--device", "cuda", "--world-size", "2", "--rank", "1", "--local-rank",
+                           "1", "--store-file", test_support::scratch_path("cuda.store")});
+  EXPECT_EQ(finish(start(args, log), 60), 1);
+  EXPECT_NE(read_text(log).find("--device cuda: this LibTorch has no usable CUDA device"),
+            std::string::npos)
+      << read_text(log);
 }
 
 }  // namespace

@@ -36,6 +36,9 @@ const char* const kTrainOptionsHelp =
     "  --master HOST:PORT   rank 0's address, where it listens (or $MASTER_ADDR:$MASTER_PORT)\n"
     "  --store-file PATH    instead of --master: a fresh file every rank sees (one machine or a\n"
     "                       shared filesystem)\n"
+    "  --local-rank R       this process's index on its machine (or $LOCAL_RANK): with\n"
+    "                       --device cuda it trains on GPU R (default: the rank), modulo the\n"
+    "                       machine's GPUs\n"
     "  --interface IFACE    network interface for the ranks' traffic (or $GLOO_SOCKET_IFNAME)\n"
     "  --peer-timeout S     seconds to wait for another rank before stopping (default 300)\n"
     "\n"
@@ -56,6 +59,7 @@ std::vector<OptionSpec> train_option_specs(const std::vector<OptionSpec>& extra)
                                    {"--optimizer", nullptr, true},
                                    {"--world-size", nullptr, true},
                                    {"--rank", nullptr, true},
+                                   {"--local-rank", nullptr, true},
                                    {"--master", nullptr, true},
                                    {"--store-file", nullptr, true},
                                    {"--interface", nullptr, true},
@@ -76,9 +80,15 @@ std::string option_or_environment(const Arguments& args, const char* option, con
 
 bool read_parallel_options(const Arguments& args, train::ProcessGroupOptions* parallel,
                            std::string* error) {
-  const std::pair<const char*, const char*> counts[] = {{"--world-size", "WORLD_SIZE"},
-                                                        {"--rank", "RANK"}};
-  for (const auto& [option, variable] : counts) {
+  struct Count {
+    const char* option;
+    const char* variable;
+    int* field;
+  };
+  const Count counts[] = {{"--world-size", "WORLD_SIZE", &parallel->world_size},
+                          {"--rank", "RANK", &parallel->rank},
+                          {"--local-rank", "LOCAL_RANK", &parallel->local_rank}};
+  for (const auto& [option, variable, field] : counts) {
     const std::string text = option_or_environment(args, option, variable);
     if (text.empty()) continue;
     unsigned long long value = 0;
@@ -87,8 +97,7 @@ bool read_parallel_options(const Arguments& args, train::ProcessGroupOptions* pa
                (args.has(option) ? "the command line" : std::string("$") + variable) + ")";
       return false;
     }
-    (std::string(option) == "--rank" ? parallel->rank : parallel->world_size) =
-        static_cast<int>(value);
+    *field = static_cast<int>(value);
   }
   parallel->master = args.get("--master");
   const char* address = std::getenv("MASTER_ADDR");

@@ -1,12 +1,16 @@
-// Data-parallel processes on c10d's Gloo group (see process_group.h).
+// Data-parallel processes on c10d's Gloo or NCCL group (see process_group.h).
 #include "training/train/process_group.h"
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <torch/csrc/distributed/c10d/FileStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
+#ifdef USE_C10D_NCCL  // defined by LibTorch's targets when it is built with NCCL
+#include <torch/csrc/distributed/c10d/ProcessGroupNCCL.hpp>
+#endif
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
 #include "platform/clock.h"
@@ -19,9 +23,9 @@ bool is_loopback(const std::string& host) {
   return host == "localhost" || host.rfind("127.", 0) == 0 || host == "::1";
 }
 
-// Gloo's message without its "[./gloo/transport/tcp/pair.cc:589] " source prefix (the part
+// c10d's message without its "[./gloo/transport/tcp/pair.cc:589] " source prefix (the part
 // that fits in a Status is the part a user can act on).
-std::string gloo_message(const std::exception& error) {
+std::string c10d_message(const std::exception& error) {
   std::string text = torch_error_message(error);
   const std::size_t end = text.find("] ");
   if (!text.empty() && text[0] == '[' && end != std::string::npos) text.erase(0, end + 2);
@@ -30,9 +34,66 @@ std::string gloo_message(const std::exception& error) {
 
 }  // namespace
 
+// The store and one c10d group: NCCL for a rank on a GPU where LibTorch has NCCL, else Gloo.
+// The calls wait for the collective (the two groups' Work types differ between LibTorch
+// versions, so they do not leave here).
 struct ProcessGroup::Connection {
   c10::intrusive_ptr<c10d::Store> store;
-  c10::intrusive_ptr<c10d::ProcessGroupGloo> group;
+  c10::intrusive_ptr<c10d::ProcessGroupGloo> gloo;
+#ifdef USE_C10D_NCCL
+  c10::intrusive_ptr<c10d::ProcessGroupNCCL> nccl;
+#endif
+  torch::Device device = torch::kCPU;  // where the collectives' tensors must be
+
+  void allreduce(std::vector<torch::Tensor>& tensors, const c10d::AllreduceOptions& options) {
+#ifdef USE_C10D_NCCL
+    if (nccl) {
+      nccl->allreduce(tensors, options)->wait();
+      return;
+    }
+#endif
+    gloo->allreduce(tensors, options)->wait();
+  }
+  void allgather(std::vector<std::vector<torch::Tensor>>& output,
+                 std::vector<torch::Tensor>& input) {
+#ifdef USE_C10D_NCCL
+    if (nccl) {
+      nccl->allgather(output, input)->wait();
+      return;
+    }
+#endif
+    gloo->allgather(output, input)->wait();
+  }
+
+  void make_gloo(const ProcessGroupOptions& options, const HostPort& address,
+                 std::chrono::milliseconds timeout) {
+    auto gloo_options = c10d::ProcessGroupGloo::Options::create(timeout);
+    auto& devices = gloo_options->devices;
+    if (!options.interface.empty()) {
+      devices.push_back(c10d::ProcessGroupGloo::createDeviceForInterface(options.interface));
+    } else if (!options.store_file.empty() || is_loopback(address.host)) {
+      devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
+    } else {
+      devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
+    }
+    gloo = c10::make_intrusive<c10d::ProcessGroupGloo>(store, options.rank, options.world_size,
+                                                       gloo_options);
+  }
+
+#ifdef USE_C10D_NCCL
+  void make_nccl(const ProcessGroupOptions& options, std::chrono::milliseconds timeout) {
+    // A collective that outlives the timeout throws from wait() (a Status here) instead of
+    // blocking: NCCL_BLOCKING_WAIT before LibTorch 2.2, TORCH_NCCL_BLOCKING_WAIT after; a value
+    // the user set wins.
+    setenv("NCCL_BLOCKING_WAIT", "1", /*overwrite=*/0);
+    setenv("TORCH_NCCL_BLOCKING_WAIT", "1", /*overwrite=*/0);
+    auto nccl_options = c10d::ProcessGroupNCCL::Options::create();
+    nccl_options->timeout = timeout;
+    nccl = c10::make_intrusive<c10d::ProcessGroupNCCL>(store, options.rank, options.world_size,
+                                                       nccl_options);
+    device = torch::Device(torch::kCUDA, static_cast<c10::DeviceIndex>(options.cuda_device));
+  }
+#endif
 };
 
 Result<std::unique_ptr<ProcessGroup>> ProcessGroup::connect(const ProcessGroupOptions& options) {
@@ -60,22 +121,21 @@ Result<std::unique_ptr<ProcessGroup>> ProcessGroup::connect(const ProcessGroupOp
           c10::make_intrusive<c10d::FileStore>(options.store_file, options.world_size);
       connection->store->setTimeout(timeout);
     }
-    auto gloo = c10d::ProcessGroupGloo::Options::create(timeout);
-    if (!options.interface.empty()) {
-      gloo->devices.push_back(c10d::ProcessGroupGloo::createDeviceForInterface(options.interface));
-    } else if (!options.store_file.empty() || is_loopback(address.host)) {
-      gloo->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
+#ifdef USE_C10D_NCCL
+    if (options.cuda_device >= 0) {
+      connection->make_nccl(options, timeout);
     } else {
-      gloo->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
+      connection->make_gloo(options, address, timeout);
     }
-    connection->group = c10::make_intrusive<c10d::ProcessGroupGloo>(connection->store, options.rank,
-                                                                    options.world_size, gloo);
+#else
+    connection->make_gloo(options, address, timeout);
+#endif
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kIoError,
                          "rank %d of %d: joining the group through %s failed (every rank must "
                          "start within --peer-timeout %d s): %.100s",
                          options.rank, options.world_size, where.c_str(), options.timeout_seconds,
-                         gloo_message(e).c_str());
+                         c10d_message(e).c_str());
   }
   return std::unique_ptr<ProcessGroup>(new ProcessGroup(options, std::move(connection)));
 }
@@ -115,19 +175,20 @@ Status ProcessGroup::reduce(torch::Tensor& tensor, bool max, const char* what) c
   if (connection_ == nullptr) return Status::success();
   const CommunicationTimer timer(&communication_seconds_);
   try {
-    // Gloo reduces CPU tensors here (Debian's LibTorch has no CUDA); other devices go through a
-    // CPU copy.
-    std::vector<torch::Tensor> buffer = {tensor.device().is_cpu() ? tensor.contiguous()
-                                                                  : tensor.to(torch::kCPU)};
+    // The group's device: Gloo reduces CPU tensors (a GPU tensor goes through a CPU copy), NCCL
+    // the rank's GPU (a CPU tensor, such as the stop flag, goes through a copy there).
+    const torch::Device device = connection_->device;
+    std::vector<torch::Tensor> buffer = {tensor.device() == device ? tensor.contiguous()
+                                                                   : tensor.to(device)};
     c10d::AllreduceOptions options;
     options.reduceOp = max ? c10d::ReduceOp::MAX : c10d::ReduceOp::SUM;
-    connection_->group->allreduce(buffer, options)->wait();
+    connection_->allreduce(buffer, options);
     if (!buffer[0].is_same(tensor)) tensor.copy_(buffer[0]);
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kIoError,
                          "%s: %s failed, another rank died or stopped answering "
                          "(--peer-timeout %d s): %.90s",
-                         describe().c_str(), what, timeout_seconds_, gloo_message(e).c_str());
+                         describe().c_str(), what, timeout_seconds_, c10d_message(e).c_str());
   }
   return Status::success();
 }
@@ -188,17 +249,17 @@ torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
   if (connection_ == nullptr) return rows;
   const CommunicationTimer timer(&communication_seconds_);
   try {
-    std::vector<torch::Tensor> input = {rows.detach().to(torch::kCPU).contiguous()};
+    std::vector<torch::Tensor> input = {rows.detach().to(connection_->device).contiguous()};
     std::vector<std::vector<torch::Tensor>> output(1);
     for (int r = 0; r < world_size_; ++r) output[0].push_back(torch::empty_like(input[0]));
-    connection_->group->allgather(output, input)->wait();
+    connection_->allgather(output, input);
     return torch::cat(output[0]).to(rows.device());
   } catch (const std::exception& e) {
     char message[Status::kMessageCapacity];
     std::snprintf(message, sizeof(message),
                   "%s: the all-gather of the batch's rows failed, another rank died or stopped "
                   "answering (--peer-timeout %d s): %.90s",
-                  describe().c_str(), timeout_seconds_, gloo_message(e).c_str());
+                  describe().c_str(), timeout_seconds_, c10d_message(e).c_str());
     throw std::runtime_error(message);
   }
 }

@@ -1,7 +1,9 @@
 // Data-parallel training's processes: one ProcessGroup per training command, on PyTorch's c10d
-// (ProcessGroupGloo; rendezvous through rank 0's TCPStore at --master HOST:PORT, or a FileStore
-// on a filesystem every rank sees). World size 1 is the plain single-process run: no socket, no
-// store, every collective is the identity.
+// (rendezvous through rank 0's TCPStore at --master HOST:PORT, or a FileStore on a filesystem
+// every rank sees). The collectives run on ProcessGroupGloo with CPU tensors, or, for a rank on a
+// GPU (ProcessGroupOptions::cuda_device) where LibTorch is built with NCCL (USE_C10D_NCCL), on
+// ProcessGroupNCCL with the rank's GPU tensors. World size 1 is the plain single-process run: no
+// socket, no store, every collective is the identity.
 //
 // What it is used for (trainer.h, the stages): every rank draws the same global batch and
 // computes its rows; after backward the gradients are averaged in buckets; the quantizer and the

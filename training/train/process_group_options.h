@@ -16,6 +16,11 @@ struct ProcessGroupOptions {
   std::string interface;      // network interface Gloo binds ("" : the address that reaches
                               // --master; loopback for a FileStore)
   int timeout_seconds = 300;  // longest wait for a peer, in rendezvous and in each collective
+  int local_rank = -1;        // this rank's index on its machine (--local-rank, $LOCAL_RANK);
+                              // -1: not given (the rank stands in for it)
+  int cuda_device = -1;       // the GPU this rank trains on (--device cuda; set by the stage);
+                              // >= 0: the collectives run there, on NCCL where LibTorch has it,
+                              // else on Gloo through CPU copies. -1: CPU tensors, Gloo
 };
 
 // Errors (kInvalidArgument, naming the option): world size < 1, rank outside [0, world), a

@@ -111,6 +111,15 @@ Status check_memory(const StageRunOptions& run, const models::ModelConfig& confi
   return fits.with_context("--config %s", run.config.c_str());
 }
 
+// The GPU a rank trains on with --device cuda: its index on its machine (--local-rank,
+// torchrun's LOCAL_RANK; else its rank) modulo the machine's GPUs, so that the ranks of one
+// machine do not share a GPU while it has enough (NCCL refuses two ranks on one).
+int rank_cuda_device(const ProcessGroupOptions& parallel) {
+  const int local = parallel.local_rank >= 0 ? parallel.local_rank : parallel.rank;
+  const int count = static_cast<int>(torch::cuda::device_count());
+  return count > 0 ? local % count : 0;
+}
+
 struct Prepared {
   models::ModelConfig config;
   std::unique_ptr<data::PackedDataset> dataset;
@@ -125,7 +134,11 @@ Result<Prepared> prepare(const StageRunOptions& run, models::TrainingStageKind s
   Result<data::PackedDataset> dataset = data::PackedDataset::open(run.data);
   if (!dataset.ok()) return dataset.status().with_context("--data %s", run.data.c_str());
   prepared.dataset = std::make_unique<data::PackedDataset>(std::move(dataset).value());
-  prepared.device = torch::Device(run.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  prepared.device =
+      run.device == "cuda"
+          ? torch::Device(torch::kCUDA,
+                          static_cast<c10::DeviceIndex>(rank_cuda_device(run.parallel)))
+          : torch::Device(torch::kCPU);
   prepare_torch(run);
   return prepared;
 }
@@ -285,7 +298,10 @@ Result<std::unique_ptr<ProcessGroup>> join(const StageRunOptions& run) {
   const Status split =
       check_batch_split(config.optim.batch_size, run.parallel.world_size, /*have_collective=*/true);
   if (!split.is_ok()) return split.with_context("--config %s", run.config.c_str());
-  return ProcessGroup::connect(run.parallel);
+  T2MX_RETURN_IF_ERROR(check_device(run.device));
+  ProcessGroupOptions parallel = run.parallel;
+  if (run.device == "cuda") parallel.cuda_device = rank_cuda_device(parallel);
+  return ProcessGroup::connect(parallel);
 }
 
 }  // namespace
