@@ -37,7 +37,7 @@ for source in training/train/process_group.cc training/train/stage_runs.cc; do
   # The project's own compile command for the file, without its output and precompiled header
   # (the defines differ), with the NCCL define and the CUDA headers.
   command=$(/usr/bin/python3 - "$COMMANDS" "$ROOT/$source" <<'EOF'
-import json, re, shlex, sys
+import json, shlex, sys
 for entry in json.load(open(sys.argv[1])):
     if entry["file"] == sys.argv[2]:
         args = shlex.split(entry["command"])

@@ -45,24 +45,16 @@ struct ProcessGroup::Connection {
 #endif
   torch::Device device = torch::kCPU;  // where the collectives' tensors must be
 
-  void allreduce(std::vector<torch::Tensor>& tensors, const c10d::AllreduceOptions& options) {
+  // Calls `collective(group)` on this connection's group and waits for what it returns.
+  template <typename Collective>
+  void run(Collective collective) {
 #ifdef USE_C10D_NCCL
     if (nccl) {
-      nccl->allreduce(tensors, options)->wait();
+      collective(*nccl)->wait();
       return;
     }
 #endif
-    gloo->allreduce(tensors, options)->wait();
-  }
-  void allgather(std::vector<std::vector<torch::Tensor>>& output,
-                 std::vector<torch::Tensor>& input) {
-#ifdef USE_C10D_NCCL
-    if (nccl) {
-      nccl->allgather(output, input)->wait();
-      return;
-    }
-#endif
-    gloo->allgather(output, input)->wait();
+    collective(*gloo)->wait();
   }
 
   void make_gloo(const ProcessGroupOptions& options, const HostPort& address,
@@ -182,7 +174,7 @@ Status ProcessGroup::reduce(torch::Tensor& tensor, bool max, const char* what) c
                                                                    : tensor.to(device)};
     c10d::AllreduceOptions options;
     options.reduceOp = max ? c10d::ReduceOp::MAX : c10d::ReduceOp::SUM;
-    connection_->allreduce(buffer, options);
+    connection_->run([&](auto& group) { return group.allreduce(buffer, options); });
     if (!buffer[0].is_same(tensor)) tensor.copy_(buffer[0]);
   } catch (const std::exception& e) {
     return Status::error(StatusCode::kIoError,
@@ -252,7 +244,7 @@ torch::Tensor ProcessGroup::gather_rows(const torch::Tensor& rows) const {
     std::vector<torch::Tensor> input = {rows.detach().to(connection_->device).contiguous()};
     std::vector<std::vector<torch::Tensor>> output(1);
     for (int r = 0; r < world_size_; ++r) output[0].push_back(torch::empty_like(input[0]));
-    connection_->allgather(output, input);
+    connection_->run([&](auto& group) { return group.allgather(output, input); });
     return torch::cat(output[0]).to(rows.device());
   } catch (const std::exception& e) {
     char message[Status::kMessageCapacity];
