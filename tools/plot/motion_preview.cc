@@ -277,6 +277,19 @@ Color span_color(const std::string& text) {
   return with_alpha(palette_color(static_cast<int>(hash % 10)), 0.16);
 }
 
+// A panel that shows a picture rather than a plot: one metre is as long on both axes, no ticks,
+// the view [x_min, x_max] x [y_min, y_max].
+void show_picture(Panel* p, double x_min, double x_max, double y_min, double y_max,
+                  LegendPlace legend) {
+  p->equal_aspect = true;
+  p->x.ticks = p->y.ticks = false;
+  p->x.min = x_min;
+  p->x.max = x_max;
+  p->y.min = y_min;
+  p->y.max = y_max;
+  p->legend = legend;
+}
+
 void add_spans(const MotionPreviewOptions& options, PreviewTrack track,
                const std::vector<double>& key_times, double duration, Panel* panel) {
   // Spans of one time range become one band naming them all (a gesture of both hands is a
@@ -373,13 +386,7 @@ Result<Figure> motion_preview(const motion::SmplxSequence& sequence,
       Panel& p = figure.add_panel(row, c, kBodyUnits, 1);
       p.title = view == 0 ? frame_title(options, PreviewTrack::kBody, key_times[c])
                           : "side, " + seconds_text(key_times[c]);
-      p.equal_aspect = true;
-      p.x.ticks = p.y.ticks = false;
-      p.x.min = -0.75;
-      p.x.max = 0.75;
-      p.y.min = -0.05;
-      p.y.max = 2.05;
-      p.legend = LegendPlace::kTopLeft;
+      show_picture(&p, -0.75, 0.75, -0.05, 2.05, LegendPlace::kTopLeft);
       draw_body(posed[keys[c]], c == 0 && view == 0, view == 0 ? kBodyViewYaw : kSideViewYaw, &p);
     }
     row += kBodyUnits;
@@ -388,13 +395,8 @@ Result<Figure> motion_preview(const motion::SmplxSequence& sequence,
     for (int c = 0; c < columns; ++c) {
       Panel& p = figure.add_panel(row, c, kHandUnits, 1);
       p.title = frame_title(options, PreviewTrack::kHand, key_times[c]);
-      p.equal_aspect = true;
-      p.x.ticks = p.y.ticks = false;
-      p.x.min = -0.23;
-      p.x.max = 0.23;
-      p.y.min = -0.2;  // room below the fingers for the first panel's legend
-      p.y.max = 0.1;
-      p.legend = LegendPlace::kBottomLeft;
+      // y from -0.2: room below the fingers for the first panel's legend
+      show_picture(&p, -0.23, 0.23, -0.2, 0.1, LegendPlace::kBottomLeft);
       draw_hands(posed[keys[c]], skeleton, c == 0, &p);
     }
     row += kHandUnits;
@@ -403,13 +405,7 @@ Result<Figure> motion_preview(const motion::SmplxSequence& sequence,
     for (int c = 0; c < columns; ++c) {
       Panel& p = figure.add_panel(row, c, kFaceUnits, 1);
       p.title = frame_title(options, PreviewTrack::kFace, key_times[c]);
-      p.equal_aspect = true;
-      p.x.ticks = p.y.ticks = false;
-      p.x.min = -0.9;
-      p.x.max = 0.9;
-      p.y.min = -1.05;
-      p.y.max = 1.05;
-      p.legend = LegendPlace::kNone;
+      show_picture(&p, -0.9, 0.9, -1.05, 1.05, LegendPlace::kNone);
       draw_face(sequence.frames[keys[c]], &p);
     }
     row += kFaceUnits;

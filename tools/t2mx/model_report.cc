@@ -24,11 +24,13 @@ struct Totals {
   std::uint64_t tensors = 0, bytes = 0;
 };
 
-std::string shape_text(const fb::Tensor& t) {
+// A vector of numbers as "[a,b,c]" (a tensor's shape, a decoder's dilations).
+template <typename T>
+std::string list_text(const flatbuffers::Vector<T>& values) {
   std::string s = "[";
-  for (flatbuffers::uoffset_t i = 0; i < t.shape()->size(); ++i) {
+  for (flatbuffers::uoffset_t i = 0; i < values.size(); ++i) {
     if (i) s += ",";
-    s += std::to_string(t.shape()->Get(i));
+    s += std::to_string(values.Get(i));
   }
   return s + "]";
 }
@@ -38,15 +40,6 @@ std::string str(const flatbuffers::String* s) {
 }
 
 using exporter::json_string;
-
-std::string dilations_text(const fb::VqDecoder& d) {
-  std::string s = "[";
-  for (flatbuffers::uoffset_t i = 0; i < d.dilations()->size(); ++i) {
-    if (i) s += ",";
-    s += std::to_string(d.dilations()->Get(i));
-  }
-  return s + "]";
-}
 
 // Everything the report needs, gathered once for both formats.
 struct Report {
@@ -61,7 +54,7 @@ struct Report {
           TensorRow row{module,
                         path,
                         model::dtype_name(t.dtype()),
-                        shape_text(t),
+                        list_text(*t.shape()),
                         t.data()->size(),
                         t.layout() == fb::TensorLayout::INT8_GEMM_16X4};
           if (per_module.find(row.module) == per_module.end()) module_order.push_back(row.module);
@@ -139,7 +132,7 @@ void write_text(const model::Model& m, const char* path, std::FILE* out) {
     std::fprintf(out,
                  "  decoder width %u, down_t %u, depth %u, dilations %s, padding %s, lookahead "
                  "%u frames\n",
-                 d.width(), d.down_t(), d.depth(), dilations_text(d).c_str(),
+                 d.width(), d.down_t(), d.depth(), list_text(*d.dilations()).c_str(),
                  fb::EnumNamePaddingMode(d.padding_mode()), d.lookahead_frames());
   }
   std::fprintf(out, "tensors (%" PRIu64 ")\n", r.all.tensors);
@@ -293,7 +286,7 @@ void write_json(const model::Model& m, const char* path, std::FILE* out) {
     num("width", d.width());
     num("down_t", d.down_t());
     num("depth", d.depth());
-    text("dilations", dilations_text(d));
+    text("dilations", list_text(*d.dilations()));
     text("padding_mode", fb::EnumNamePaddingMode(d.padding_mode()));
     num("lookahead_frames", d.lookahead_frames());
     close('}');

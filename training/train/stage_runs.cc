@@ -217,11 +217,12 @@ Status check_device(const std::string& device) {
 
 namespace {
 
-// Each stage trains with `group`'s ranks (one process: a world of one).
-Status train_vq(const StageRunOptions& run, models::Modality modality, ProcessGroup& group) {
-  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
-  VqStageOptions options;
-  options.modality = modality;
+// What every stage's options share: the prepared data and config, the seed, the device and this
+// rank's place in `group`.
+template <typename StageOptions>
+StageOptions shared_stage_options(const Prepared& prepared, const StageRunOptions& run,
+                                  ProcessGroup& group) {
+  StageOptions options;
   options.dataset = prepared.dataset.get();
   options.config = prepared.config;
   options.seed = run.seed;
@@ -229,6 +230,14 @@ Status train_vq(const StageRunOptions& run, models::Modality modality, ProcessGr
   options.rank = group.rank();
   options.world_size = group.world_size();
   options.collective = &group;
+  return options;
+}
+
+// Each stage trains with `group`'s ranks (one process: a world of one).
+Status train_vq(const StageRunOptions& run, models::Modality modality, ProcessGroup& group) {
+  T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kVq));
+  VqStageOptions options = shared_stage_options<VqStageOptions>(prepared, run, group);
+  options.modality = modality;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<VqStage> stage,
                         create_stage([&] { return VqStage::create(options); }));
   TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kVq);
@@ -238,15 +247,8 @@ Status train_vq(const StageRunOptions& run, models::Modality modality, ProcessGr
 
 Status train_text(const StageRunOptions& run, ProcessGroup& group) {
   T2MX_ASSIGN_OR_RETURN(Prepared prepared, prepare(run, models::TrainingStageKind::kText));
-  TextStageOptions options;
-  options.dataset = prepared.dataset.get();
-  options.config = prepared.config;
+  TextStageOptions options = shared_stage_options<TextStageOptions>(prepared, run, group);
   options.run_dir = run.out;
-  options.seed = run.seed;
-  options.device = prepared.device;
-  options.rank = group.rank();
-  options.world_size = group.world_size();
-  options.collective = &group;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<TextStage> stage,
                         create_stage([&] { return TextStage::create(options); }));
   TrainerOptions trainer = trainer_options(run, prepared.config, models::TrainingStageKind::kText);
@@ -266,16 +268,9 @@ Status train_gpt(const StageRunOptions& run, ProcessGroup& group) {
   // Reused experts and text encoder stay as they are, so runs that share them differ in the
   // GPT alone.
   if (!run.experts_from.empty()) prepared.config.text.trainable = false;
-  GptStageOptions options;
-  options.dataset = prepared.dataset.get();
-  options.config = prepared.config;
+  GptStageOptions options = shared_stage_options<GptStageOptions>(prepared, run, group);
   options.run_dir = run.out;
   options.clip = run.clip;
-  options.seed = run.seed;
-  options.device = prepared.device;
-  options.rank = group.rank();
-  options.world_size = group.world_size();
-  options.collective = &group;
   T2MX_ASSIGN_OR_RETURN(std::unique_ptr<GptStage> stage,
                         create_stage([&] { return GptStage::create(options); }));
   if (stage->long_train_motions() > 0 && group.leader()) {
