@@ -117,6 +117,33 @@ TEST_F(StagePipelineTest, PretrainedFrozenConsistencyExtractorsDoNotChangeWhileT
   EXPECT_FALSE(models::validate_config(config).is_ok());  // frozen random extractors: refused
 }
 
+// A body-only GPT has no pair of parts to be consistent about: with consistency enabled (and
+// pre-training asked for, as `small` does) it trains as without, and its checkpoint holds no
+// extractors.
+TEST_F(StagePipelineTest, ABodyOnlyGptWithConsistencyEnabledTrainsWithoutExtractors) {
+  const std::string base = run_dir("body_only_base");
+  ASSERT_TRUE(run_all(run_options(base, 2)).is_ok());
+  models::ModelConfig config = tiny_config();
+  config.gpt.hand_branch = config.gpt.face_branch = false;
+  config.consistency.enabled = true;
+  config.consistency.pretrain_steps = 5;
+  EXPECT_FALSE(models::consistency_applies(config));
+  const std::string config_path = run_dir("body_only.txt");
+  std::ofstream(config_path) << models::config_to_text(config);
+  StageRunOptions options = run_options(run_dir("body_only"), 2);
+  options.config = config_path;
+  options.experts_from = base;
+  const Status status = run_gpt(options);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  models::ConsistencyExtractors extractors(config.gpt.codebook_size, config.consistency);
+  CheckpointParts parts;
+  parts.torch_cpu_generator = false;
+  parts.modules = {{"consistency", extractors.ptr().get()}};
+  EXPECT_FALSE(load_checkpoint(checkpoint_path(run_dir("body_only"), "gpt"), parts, "gpt").ok());
+  config.gpt.hand_branch = true;  // one pair: body and hand
+  EXPECT_TRUE(models::consistency_applies(config));
+}
+
 // Generation starts from the condition alone, so training must too: position 0 predicts a
 // motion's first token, never a token from its middle; a motion longer than the block keeps
 // its first block_size targets (no END), a shorter one ends in END, then PAD.

@@ -80,7 +80,7 @@ u64 gpt_activation_floats_per_sample(const ModelConfig& config) {
                                               static_cast<u64>(g.heads));
   floats += branch_count(g) * (length * e + 2 * length * classes);  // ln_f, logits, log-softmax
   const ConsistencyConfig& k = config.consistency;
-  if (k.enabled && branch_count(g) > 1) {
+  if (consistency_applies(config)) {
     const u64 h = static_cast<u64>(k.hidden_dim), directions = k.bidirectional ? 2 : 1;
     // Per extractor: softmax, one-hot, their concatenation and mask; the input projection; the
     // GRU's gates and states per step; the output and its normalisation.
@@ -95,7 +95,7 @@ u64 gpt_activation_floats_per_sample(const ModelConfig& config) {
 // double: B^2 of an absurd batch would overflow 64 bits.
 double consistency_batch_floats(const ModelConfig& config, double batch) {
   const GptConfig& g = config.gpt;
-  if (!config.consistency.enabled || branch_count(g) < 2) return 0.0;
+  if (!consistency_applies(config)) return 0.0;
   const double pairs = branch_count(g) == 3 ? 3.0 : 1.0;
   return pairs * 2.0 * 4.0 * static_cast<double>(g.block_size) * batch * batch;
 }
@@ -200,7 +200,7 @@ ParameterCounts stage_parameter_counts(const ModelConfig& config, TrainingStageK
       break;
     case TrainingStageKind::kGpt: {
       counts.trainable = gpt_parameter_count(config.gpt);
-      if (config.consistency.enabled) {
+      if (consistency_applies(config)) {
         counts.trainable +=
             consistency_parameter_count(config.gpt.codebook_size, config.consistency);
       }

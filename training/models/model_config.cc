@@ -589,6 +589,10 @@ Status validate_stage_optim(const std::string& p, const StageOptimConfig& s) {
 
 }  // namespace
 
+bool consistency_applies(const ModelConfig& config) {
+  return config.consistency.enabled && (config.gpt.hand_branch || config.gpt.face_branch);
+}
+
 Status validate_config(const ModelConfig& c) {
   T2MX_RETURN_IF_ERROR(check_float_positive("fps", c.fps));
   const char* names[3] = {"body", "hand", "face"};

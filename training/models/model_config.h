@@ -177,4 +177,9 @@ Result<ModelConfig> config_from_text(std::string_view text);
 // betas in [0, 1), weight decay >= 0, ...). The message names the key.
 Status validate_config(const ModelConfig& config);
 
+// Whether the GPT trains with the consistency loss (and its extractors): consistency.enabled and
+// a hand or face branch beside the body. A body-only GPT has no pair of parts to be consistent
+// about, so there the flag does nothing (and its pre-training, which needs pairs, is skipped).
+bool consistency_applies(const ModelConfig& config);
+
 }  // namespace t2mx::models

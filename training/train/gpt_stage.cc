@@ -127,7 +127,7 @@ GptStage::GptStage(const GptStageOptions& options, CaptionTokens captions)
       gpt_(models::MultiIndexGpt(options.config.gpt)),
       text_(models::ClipTextEncoder(options.config.text)),
       crop_(options.seed ^ 0x2545f4914f6cdd1dull) {
-  if (options.config.consistency.enabled) {
+  if (models::consistency_applies(options.config)) {
     extractors_ =
         models::ConsistencyExtractors(options.config.gpt.codebook_size, options.config.consistency);
   }
