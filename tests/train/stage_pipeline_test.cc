@@ -23,6 +23,16 @@ StageRunOptions run_options(const std::string& out, std::int64_t steps) {
   return TinyRunTest::tiny_run_options(out, steps, 9);
 }
 
+// Reads the consistency extractors from a run's GPT checkpoint into `extractors`; fails where the
+// checkpoint holds none.
+bool load_consistency_extractors(const std::string& run,
+                                 models::ConsistencyExtractors& extractors) {
+  CheckpointParts parts;
+  parts.torch_cpu_generator = false;
+  parts.modules = {{"consistency", extractors.ptr().get()}};
+  return load_checkpoint(checkpoint_path(run, "gpt"), parts, "gpt").ok();
+}
+
 class StagePipelineTest : public TinyRunTest {};
 
 TEST_F(StagePipelineTest, AllRunsEveryStageAndTheGptResumesExactly) {
@@ -99,10 +109,7 @@ TEST_F(StagePipelineTest, PretrainedFrozenConsistencyExtractorsDoNotChangeWhileT
     const Status status = run_gpt(options);
     EXPECT_TRUE(status.is_ok()) << status.message();
     models::ConsistencyExtractors extractors(config.gpt.codebook_size, config.consistency);
-    CheckpointParts parts;
-    parts.torch_cpu_generator = false;
-    parts.modules = {{"consistency", extractors.ptr().get()}};
-    EXPECT_TRUE(load_checkpoint(checkpoint_path(run_dir(name), "gpt"), parts, "gpt").ok());
+    EXPECT_TRUE(load_consistency_extractors(run_dir(name), extractors));
     return torch::cat({extractors->body_extractor->output->weight.flatten(),
                        extractors->hand_extractor->output->weight.flatten()});
   };
@@ -136,10 +143,7 @@ TEST_F(StagePipelineTest, ABodyOnlyGptWithConsistencyEnabledTrainsWithoutExtract
   const Status status = run_gpt(options);
   ASSERT_TRUE(status.is_ok()) << status.message();
   models::ConsistencyExtractors extractors(config.gpt.codebook_size, config.consistency);
-  CheckpointParts parts;
-  parts.torch_cpu_generator = false;
-  parts.modules = {{"consistency", extractors.ptr().get()}};
-  EXPECT_FALSE(load_checkpoint(checkpoint_path(run_dir("body_only"), "gpt"), parts, "gpt").ok());
+  EXPECT_FALSE(load_consistency_extractors(run_dir("body_only"), extractors));
   config.gpt.hand_branch = true;  // one pair: body and hand
   EXPECT_TRUE(models::consistency_applies(config));
 }
