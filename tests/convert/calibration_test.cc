@@ -152,11 +152,13 @@ TEST_F(CalibrationCommandTest, StaticScalesAreDeterministicAndEveryGptLayerReads
       convert("--run " + run_path() + " -o " + a + " --activations static --calib " + texts +
               " --report " + report + " --report-prompts 2");
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  // The same inputs, the report included: a layer the report finds under --min-sqnr is kept
+  // fp16 in the file, so a conversion without it may differ.
   const CommandResult second =
       convert("--run " + run_path() + " -o " + b + " --activations static --calib " + texts +
-              " --report-prompts 2");
+              " --report " + test_support::scratch_path("static_b.json") + " --report-prompts 2");
   ASSERT_EQ(second.exit_code, 0) << second.output;
-  EXPECT_EQ(read_file(a), read_file(b));
+  EXPECT_EQ(read_file(a), read_file(b)) << first.output;
 
   const std::vector<std::uint8_t> bytes = read_file(a);
   auto m = fb::UnPackModel(bytes.data());

@@ -1,12 +1,14 @@
 // End-to-end tests of the whole pipeline in-process on a small synthetic packed dataset:
 // `all` (vq body/hand/face, text, gpt) writes every checkpoint and lowers the GPT's validation
 // loss; the GPT stage resumes to the same losses; its windows start at each motion's first
-// token; the text/gpt stages name a missing expert; a bad config or a batch that cannot fit is
+// token; the text stage aligns the text with every part the GPT generates; the text/gpt stages
+// name a missing expert; a bad config or a batch that cannot fit is
 // refused before anything trains, naming the key.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "tests/train/tiny_run_fixture.h"
@@ -14,6 +16,7 @@
 #include "training/train/checkpoint.h"
 #include "training/train/gpt_stage.h"
 #include "training/train/stage_runs.h"
+#include "training/train/text_stage.h"
 #include "training/train/trainer.h"
 
 namespace t2mx::train {
@@ -217,6 +220,79 @@ TEST_F(StagePipelineTest, BadConfigOrBatchTooLargeForMemoryIsRefusedNamingTheKey
     }
   }
   EXPECT_FALSE(std::filesystem::exists(checkpoint_path(run_dir("refused"), "vq_body")));
+}
+
+// Aligned with the body alone, a frozen text encoder need not keep the gesture and expression
+// words (docs/quality.md): the text stage's motion feature sums a projection per part, so the
+// face's and the hand's projections enter its loss; text.align_all_parts=0 keeps the body alone.
+TEST_F(StagePipelineTest, TheTextStageAlignsTheTextWithEveryPartTheGptGenerates) {
+  const std::string experts = run_dir("text_alignment");
+  for (models::Modality modality :
+       {models::Modality::kBody, models::Modality::kHand, models::Modality::kFace}) {
+    const Status trained = run_vq(run_options(experts, 2), modality);
+    ASSERT_TRUE(trained.is_ok()) << trained.message();
+  }
+  Result<data::PackedDataset> dataset = data::PackedDataset::open(data_path());
+  ASSERT_TRUE(dataset.ok()) << dataset.status().message();
+  auto projections_of = [](TextStage& stage) {
+    CheckpointParts parts;
+    stage.add_checkpoint_parts(&parts);
+    std::map<std::string, torch::nn::Module*> projections;
+    for (const auto& [name, module] : parts.modules) {
+      if (name.rfind("text_motion_projection", 0) == 0) projections[name] = module;
+    }
+    return projections;
+  };
+  // The first training batch's loss (the tiny dataset's few validation samples have no face);
+  // every stage made here draws the same batch and starts from the same weights.
+  auto first_batch_loss = [](TextStage& stage) {
+    torch::NoGradGuard no_grad;
+    return stage.train_losses().front().second.item<double>();
+  };
+  TextStageOptions options;
+  options.dataset = &dataset.value();
+  options.config = tiny_config();
+  options.run_dir = experts;
+  auto make_stage = [&options]() {
+    torch::manual_seed(5);
+    return TextStage::create(options);
+  };
+  Result<std::unique_ptr<TextStage>> aligned = make_stage();
+  ASSERT_TRUE(aligned.ok()) << aligned.status().message();
+  ASSERT_EQ(projections_of(**aligned).size(), 3u);
+  const double whole = first_batch_loss(**aligned);
+  Result<std::unique_ptr<TextStage>> again = make_stage();
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  ASSERT_EQ(first_batch_loss(**again), whole) << "two stages made alike differ";
+  for (const char* part : {"text_motion_projection_face", "text_motion_projection_hand"}) {
+    Result<std::unique_ptr<TextStage>> stage = make_stage();
+    ASSERT_TRUE(stage.ok()) << stage.status().message();
+    std::map<std::string, torch::nn::Module*> projections = projections_of(**stage);
+    ASSERT_EQ(projections.count(part), 1u) << part;
+    {
+      torch::NoGradGuard no_grad;
+      for (torch::Tensor& p : projections[part]->parameters()) p.zero_();
+    }
+    const double without = first_batch_loss(**stage);
+    EXPECT_GT(std::abs(without - whole), 1e-6) << part << " does not enter the loss";
+  }
+
+  options.config.text.align_all_parts = false;
+  Result<std::unique_ptr<TextStage>> body_alone = TextStage::create(options);
+  ASSERT_TRUE(body_alone.ok()) << body_alone.status().message();
+  const std::map<std::string, torch::nn::Module*> projections = projections_of(**body_alone);
+  ASSERT_EQ(projections.size(), 1u);
+  EXPECT_EQ(projections.begin()->first, "text_motion_projection");
+  EXPECT_EQ(text_aligned_modalities(options.config),
+            std::vector<models::Modality>{models::Modality::kBody});
+  // A checkpoint's config from before the key existed means the body alone.
+  std::string before = models::config_to_text(tiny_config());
+  const std::size_t key = before.find("text.align_all_parts=");
+  ASSERT_NE(key, std::string::npos) << before;
+  before.erase(key, before.find('\n', key) + 1 - key);
+  const Result<models::ModelConfig> old = models::config_from_text(before);
+  ASSERT_TRUE(old.ok()) << old.status().message();
+  EXPECT_FALSE(old->text.align_all_parts);
 }
 
 TEST_F(StagePipelineTest, LaterStagesNameTheMissingExpert) {

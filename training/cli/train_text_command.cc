@@ -10,7 +10,9 @@ constexpr const char* kUsage =
     "usage: t2mx-train text --data PACKED --out RUN_DIR [options]\n"
     "\n"
     "Trains the small text encoder (configs with text.trainable=1) contrastively against the\n"
-    "frozen body expert's motion features; needs RUN_DIR/vq_body.ckpt.\n"
+    "frozen experts' motion features: the body's, and the hand's and face's where the config\n"
+    "has their GPT branches (text.align_all_parts=1, the default; 0: the body alone). Needs\n"
+    "RUN_DIR/vq_<part>.ckpt of each of those parts.\n"
     "\n"
     "  --clip PATH          TorchScript CLIP text weights (frozen-text configs such as paper)\n";
 

@@ -50,6 +50,7 @@ void visit_fields(ModelConfig& c, Visitor&& visit) {
   visit("text.heads", c.text.heads);
   visit("text.output_dim", c.text.output_dim);
   visit("text.trainable", c.text.trainable);
+  visit("text.align_all_parts", c.text.align_all_parts);
   GptConfig& g = c.gpt;
   visit("gpt.codebook_size", g.codebook_size);
   visit("gpt.code_dim", g.code_dim);
@@ -459,6 +460,7 @@ struct AddedLater {
 const AddedLater kAddedLater[] = {
     {"consistency.pretrain_steps", [](ModelConfig* c) { c->consistency.pretrain_steps = 0; }},
     {"consistency.finetune", [](ModelConfig* c) { c->consistency.finetune = true; }},
+    {"text.align_all_parts", [](ModelConfig* c) { c->text.align_all_parts = false; }},
 };
 
 const AddedLater* added_later(const std::string& key) {

@@ -52,6 +52,9 @@ struct TextEncoderConfig {
   int heads = 8;
   int output_dim = 512;    // text_projection columns: the condition feature size
   bool trainable = false;  // false: frozen (real CLIP weights); true: trained jointly with the GPT
+  // A trainable encoder's text stage aligns it with every part the GPT generates (body, and the
+  // hand and face where their branches are), not the body alone (train/text_stage.h).
+  bool align_all_parts = true;
 };
 
 // The multi-indexing GPT (paper §3.2) or, with no hand/face branch, T2M-GPT's single-branch model.

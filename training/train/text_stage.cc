@@ -1,13 +1,41 @@
 // The text-encoder stage (see text_stage.h).
 #include "training/train/text_stage.h"
 
-#include <filesystem>
+#include <algorithm>
+#include <string>
 
 #include "training/models/consistency.h"
 #include "training/train/global_batch.h"
 #include "training/train/stage_data.h"
 
 namespace t2mx::train {
+
+std::vector<models::Modality> text_aligned_modalities(const models::ModelConfig& config) {
+  std::vector<models::Modality> parts = {models::Modality::kBody};
+  if (config.text.align_all_parts && config.gpt.hand_branch)
+    parts.push_back(models::Modality::kHand);
+  if (config.text.align_all_parts && config.gpt.face_branch)
+    parts.push_back(models::Modality::kFace);
+  return parts;
+}
+
+namespace {
+
+// Samples of `split` with at least `window` frames that carry one of `parts`, in index order.
+std::vector<std::size_t> samples_with_a_part(const data::PackedDataset& dataset, data::Split split,
+                                             const std::vector<models::Modality>& parts,
+                                             int window) {
+  std::vector<std::size_t> samples;
+  for (models::Modality part : parts) {
+    const std::vector<std::size_t> with = select_samples(dataset, split, part, false, window);
+    samples.insert(samples.end(), with.begin(), with.end());
+  }
+  std::sort(samples.begin(), samples.end());
+  samples.erase(std::unique(samples.begin(), samples.end()), samples.end());
+  return samples;
+}
+
+}  // namespace
 
 Result<std::unique_ptr<TextStage>> TextStage::create(const TextStageOptions& options) {
   const models::ModelConfig& config = options.config;
@@ -18,20 +46,21 @@ Result<std::unique_ptr<TextStage>> TextStage::create(const TextStageOptions& opt
   }
   T2MX_RETURN_IF_ERROR(check_batch_split(config.optim.batch_size, options.world_size,
                                          options.collective != nullptr));
-  const std::string path = options.run_dir + "/vq_body.ckpt";
-  if (!std::filesystem::exists(path)) {
-    return Status::error(StatusCode::kNotFound,
-                         "%s is missing: run t2mx-train vq --modality body first", path.c_str());
+  const std::vector<models::Modality> aligned = text_aligned_modalities(config);
+  for (models::Modality part : aligned) {
+    T2MX_RETURN_IF_ERROR(expert_checkpoint(options.run_dir, part).status());
   }
   const int window = config.optim.window_frames;
   const std::vector<std::size_t> train =
-      select_samples(*options.dataset, data::Split::kTrain, models::Modality::kBody, false, window);
+      samples_with_a_part(*options.dataset, data::Split::kTrain, aligned, window);
   if (train.empty()) {
     return Status::error(StatusCode::kInvalidArgument,
-                         "--data has no body train sample of at least %d frames", window);
+                         "--data has no train sample of at least %d frames with a part the text "
+                         "is aligned with",
+                         window);
   }
   const std::vector<std::size_t> val =
-      select_samples(*options.dataset, data::Split::kVal, models::Modality::kBody, false, window);
+      samples_with_a_part(*options.dataset, data::Split::kVal, aligned, window);
   std::vector<std::size_t> all = train;
   all.insert(all.end(), val.begin(), val.end());
   T2MX_ASSIGN_OR_RETURN(CaptionTokens captions, CaptionTokens::create(*options.dataset, all));
@@ -39,19 +68,17 @@ Result<std::unique_ptr<TextStage>> TextStage::create(const TextStageOptions& opt
                         BatchSampler::create(train, std::vector<ModalityBits>(train.size(), 1),
                                              config.optim.batch_size, options.seed));
   std::unique_ptr<TextStage> stage(new TextStage(options, std::move(captions), std::move(sampler)));
-  CheckpointParts parts;
-  parts.modules = {{"vq_body", stage->body_.ptr().get()},
-                   {"norm_body", stage->normalizer_.ptr().get()}};
-  parts.torch_cpu_generator = false;
-  T2MX_ASSIGN_OR_RETURN(const CheckpointMeta meta, load_checkpoint(path, parts, "vq_body"));
-  (void)meta;
-  stage->body_->eval();
-  for (torch::Tensor& p : stage->body_->parameters()) p.set_requires_grad(false);
+  for (AlignedPart& part : stage->parts_) {
+    T2MX_ASSIGN_OR_RETURN(
+        part.expert, load_frozen_expert(options.run_dir, config.vq(part.modality), part.modality,
+                                        static_cast<int>(part.dim)));
+    for (torch::Tensor& p : part.expert.model->parameters()) p.set_requires_grad(false);
+    part.expert.model->to(options.device);
+    part.expert.normalizer->to(options.device);
+    part.projection->to(options.device);
+  }
   stage->validation_ = val;
-  stage->body_->to(options.device);
-  stage->normalizer_->to(options.device);
   stage->text_->to(options.device);
-  stage->projection_->to(options.device);
   return stage;
 }
 
@@ -60,33 +87,42 @@ TextStage::TextStage(const TextStageOptions& options, CaptionTokens captions, Ba
       captions_(std::move(captions)),
       sampler_(std::move(sampler)),
       text_(models::ClipTextEncoder(options.config.text)),
-      projection_(torch::nn::Linear(options.config.body.code_dim, options.config.text.output_dim)),
-      body_(models::VqVae(options.config.body)),
-      normalizer_(FeatureNormalizer(
-          static_cast<int>(modality_dim(options.dataset->header(), models::Modality::kBody)))),
-      crop_(options.seed ^ 0x9e3779b97f4a7c15ull) {}
+      crop_(options.seed ^ 0x9e3779b97f4a7c15ull) {
+  for (models::Modality modality : text_aligned_modalities(options.config)) {
+    AlignedPart part;
+    part.modality = modality;
+    part.dim = modality_dim(options.dataset->header(), modality);
+    part.projection =
+        torch::nn::Linear(options.config.vq(modality).code_dim, options.config.text.output_dim);
+    parts_.push_back(std::move(part));
+  }
+}
 
 std::vector<torch::Tensor> TextStage::parameters() {
   std::vector<torch::Tensor> parameters = text_->parameters();
-  for (const torch::Tensor& p : projection_->parameters()) parameters.push_back(p);
+  for (AlignedPart& part : parts_) {
+    for (const torch::Tensor& p : part.projection->parameters()) parameters.push_back(p);
+  }
   return parameters;
 }
 
 void TextStage::set_training(bool training) {
   text_->train(training);
-  projection_->train(training);
-  body_->eval();  // frozen
+  for (AlignedPart& part : parts_) {
+    part.projection->train(training);
+    part.expert.model->eval();  // frozen
+  }
 }
 
 LossTerms TextStage::batch_losses(const std::vector<std::size_t>& samples, bool train) {
   const int window = options_.config.optim.window_frames;
-  const std::size_t dim = modality_dim(options_.dataset->header(), models::Modality::kBody);
   const std::int64_t count = static_cast<std::int64_t>(samples.size());
   // A training batch is the global one (this rank encodes its rows); validation is whole.
   const models::BatchRows rows =
       train ? models::rows_of_rank(count, options_.rank, options_.world_size)
             : models::BatchRows{0, count, count};
-  std::vector<torch::Tensor> crops;
+  std::vector<data::PackedSampleView> views;  // this rank's rows
+  std::vector<int> begins;
   std::vector<text::ClipContext> contexts;
   for (std::int64_t i = 0; i < count; ++i) {
     const data::PackedSampleView sample = options_.dataset->sample(samples[i]);
@@ -96,25 +132,44 @@ LossTerms TextStage::batch_losses(const std::vector<std::size_t>& samples, bool 
     const std::vector<text::ClipContext>& captions = captions_.of(samples[i]);
     const text::ClipContext& chosen = captions[train ? uniform_below(crop_, captions.size()) : 0];
     if (!rows.contains(i)) continue;
-    crops.push_back(copy_frames(sample.body, dim, begin, window));
+    views.push_back(sample);
+    begins.push_back(begin);
     contexts.push_back(chosen);
   }
-  torch::Tensor motion_latents;
-  {
-    torch::NoGradGuard no_grad;
-    const torch::Tensor x = normalizer_->normalize(torch::stack(crops).to(options_.device));
-    motion_latents = body_->encoder->forward(x.transpose(1, 2)).mean(2);  // (B, code_dim)
+  const std::int64_t local = static_cast<std::int64_t>(views.size());
+  // Each row's motion feature: the sum of its parts' projected latents (the experts frozen).
+  torch::Tensor motion_features = torch::zeros({local, options_.config.text.output_dim},
+                                               torch::TensorOptions().device(options_.device));
+  for (AlignedPart& part : parts_) {
+    std::vector<torch::Tensor> crops;
+    std::vector<std::int64_t> with_part;
+    for (std::int64_t r = 0; r < local; ++r) {
+      const float* part_rows = modality_rows(views[r], part.modality);
+      if (part_rows == nullptr) continue;
+      crops.push_back(copy_frames(part_rows, part.dim, begins[r], window));
+      with_part.push_back(r);
+    }
+    if (crops.empty()) continue;
+    torch::Tensor latents;
+    {
+      torch::NoGradGuard no_grad;
+      const torch::Tensor x =
+          part.expert.normalizer->normalize(torch::stack(crops).to(options_.device));
+      latents = part.expert.model->encoder->forward(x.transpose(1, 2)).mean(2);  // (n, code_dim)
+    }
+    motion_features = motion_features.index_add(0, torch::tensor(with_part).to(options_.device),
+                                                part.projection->forward(latents));
   }
   const models::ClipBatch batch = models::clip_batch(contexts);
   const torch::Tensor text_features =
       text_->forward(batch.ids.to(options_.device), batch.eot_index.to(options_.device));
   const auto unit = torch::nn::functional::NormalizeFuncOptions().dim(-1);
   // Both embeddings of the global batch, in one all-gather.
-  const std::vector<torch::Tensor> e = global_rows_with_local_gradient(
-      options_.collective,
-      {torch::nn::functional::normalize(text_features, unit),
-       torch::nn::functional::normalize(projection_->forward(motion_latents), unit)},
-      rows);
+  const std::vector<torch::Tensor> e =
+      global_rows_with_local_gradient(options_.collective,
+                                      {torch::nn::functional::normalize(text_features, unit),
+                                       torch::nn::functional::normalize(motion_features, unit)},
+                                      rows);
   const torch::Tensor& e1 = e[0];
   const torch::Tensor& e2 = e[1];
   const torch::Tensor valid =
@@ -139,7 +194,12 @@ LossTerms TextStage::validation_losses() {
 
 void TextStage::add_checkpoint_parts(CheckpointParts* parts) {
   parts->modules.emplace_back("text", text_.ptr().get());
-  parts->modules.emplace_back("text_motion_projection", projection_.ptr().get());
+  for (AlignedPart& part : parts_) {
+    const std::string suffix = part.modality == models::Modality::kBody
+                                   ? ""
+                                   : std::string("_") + models::modality_name(part.modality);
+    parts->modules.emplace_back("text_motion_projection" + suffix, part.projection.ptr().get());
+  }
   parts->generators.emplace_back("crop", &crop_);
 }
 
