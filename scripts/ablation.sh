@@ -13,7 +13,9 @@
 # eval-report --order; default "body_only,no_cl,with_cl"; empty: no ordering check),
 # CL_ROWS (the consistency extractors' other variants, first seed only; default "cl_joint
 # cl_frozen": trained with the GPT from the start, and pre-trained on ground-truth token triples
-# then frozen; with_cl is small's default, pre-trained then fine-tuned), T2MX_TRAIN (the t2mx-train to run, default the host-release
+# then frozen; with_cl is small's default, pre-trained then fine-tuned; also cl_light: with_cl
+# with every pair's weight 0.1 instead of 1, which asks whether the loss costs what it costs by
+# its weight), T2MX_TRAIN (the t2mx-train to run, default the host-release
 # build's; point it at a copy to keep rebuilding while the ablation runs), T2MX_CONVERT (the
 # t2mx-convert that makes each run's int8 .t2mx for its runtime row, eval_runtime.json).
 set -euo pipefail
@@ -62,6 +64,9 @@ printf 'base=small\nname=small-body-only\ngpt.hand_branch=0\ngpt.face_branch=0\n
 # pre-trained then frozen.
 printf 'base=small\nname=small-cl-joint\nconsistency.pretrain_steps=0\n' >"$WORK/cl_joint.txt"
 printf 'base=small\nname=small-cl-frozen\nconsistency.finetune=0\n' >"$WORK/cl_frozen.txt"
+# with_cl at a tenth of the consistency loss's weight.
+printf 'base=small\nname=small-cl-light\nconsistency.lambda_body_hand=0.1\nconsistency.lambda_body_face=0.1\nconsistency.lambda_hand_face=0.1\n' \
+  >"$WORK/cl_light.txt"
 STEPS=()
 [ -n "${GPT_STEPS:-}" ] && STEPS=(--steps "$GPT_STEPS")
 
