@@ -15,7 +15,9 @@
 # cl_frozen": trained with the GPT from the start, and pre-trained on ground-truth token triples
 # then frozen; with_cl is small's default, pre-trained then fine-tuned; also cl_light: with_cl
 # with every pair's weight 0.1 instead of 1, which asks whether the loss costs what it costs by
-# its weight), T2MX_TRAIN (the t2mx-train to run, default the host-release
+# its weight). Two more rows, for what the budget does (run with ROWS): no_cl_half and
+# no_cl_long, no_cl at half and twice the GPT's steps with the learning-rate step at the same
+# share of them. T2MX_TRAIN (the t2mx-train to run, default the host-release
 # build's; point it at a copy to keep rebuilding while the ablation runs), T2MX_CONVERT (the
 # t2mx-convert that makes each run's int8 .t2mx for its runtime row, eval_runtime.json).
 set -euo pipefail
@@ -67,6 +69,11 @@ printf 'base=small\nname=small-cl-frozen\nconsistency.finetune=0\n' >"$WORK/cl_f
 # with_cl at a tenth of the consistency loss's weight.
 printf 'base=small\nname=small-cl-light\nconsistency.lambda_body_hand=0.1\nconsistency.lambda_body_face=0.1\nconsistency.lambda_hand_face=0.1\n' \
   >"$WORK/cl_light.txt"
+# no_cl at half and twice small's 3,500 GPT steps (its lr step after 3,000: the same 6/7).
+printf 'base=small\nname=small-no-cl-half\nconsistency.enabled=0\noptim.gpt.steps=1750\noptim.gpt.lr_step_every=1500\n' \
+  >"$WORK/no_cl_half.txt"
+printf 'base=small\nname=small-no-cl-long\nconsistency.enabled=0\noptim.gpt.steps=7000\noptim.gpt.lr_step_every=6000\n' \
+  >"$WORK/no_cl_long.txt"
 STEPS=()
 [ -n "${GPT_STEPS:-}" ] && STEPS=(--steps "$GPT_STEPS")
 
