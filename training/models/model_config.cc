@@ -302,7 +302,9 @@ ModelConfig paper_config() {
   c.optim.text.steps = 5000;
   // The consistency extractors are pre-trained on ground-truth token triples, then fine-tuned
   // with the GPT: of jointly trained (the paper's), pre-trained then frozen and pre-trained then
-  // fine-tuned, the last matched the generated parts best (pair-matching R-precision; the
+  // fine-tuned, the last matched the generated parts best at 12k sequences; at 44k the other two
+  // led it by 0.012-0.019 pair-matching R-precision (one seed each, 0.002 apart) and trailed it
+  // by 0.07-0.08 text R-precision; it stays until their further seeds pick the winner (the
   // ablation in docs/quality.md). The struct's default (0) is what configs written before the
   // key existed meant.
   c.consistency.pretrain_steps = 1000;
